@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.20)
+project(fling VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+
+option(FLING_BUILD_TESTS "Build the test suite" ON)
+option(FLING_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(CHOLMOD REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(urdfdom REQUIRED CONFIG)
+
+# Warnings shared by every target of ours (IPC Toolkit style).
+add_library(fling_warnings INTERFACE)
+target_compile_options(fling_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-sign-compare)
+
+# The library: every source under src/fling. Layers are folders; dependencies point one way
+# (core <- mesh <- physics <- sim; core <- robot; scene/io see all below).
+file(GLOB_RECURSE FLING_SOURCES CONFIGURE_DEPENDS src/fling/*.cpp)
+add_library(fling ${FLING_SOURCES})
+add_library(fling::fling ALIAS fling)
+target_include_directories(fling PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(fling
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE CHOLMOD::CHOLMOD nlohmann_json::nlohmann_json urdfdom::urdfdom_model fling_warnings)
+target_compile_definitions(fling PUBLIC FLING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+set_target_properties(fling PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The command-line program (target name differs from the library's; the binary is `fling`).
+file(GLOB FLING_CLI_SOURCES CONFIGURE_DEPENDS apps/fling/*.cpp)
+add_executable(fling_cli ${FLING_CLI_SOURCES})
+set_target_properties(fling_cli PROPERTIES OUTPUT_NAME fling)
+target_link_libraries(fling_cli PRIVATE fling CLI11::CLI11 nlohmann_json::nlohmann_json fling_warnings)
+
+if(FLING_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FLING_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(GNUInstallDirs)
+install(TARGETS fling fling_cli EXPORT flingTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY src/fling DESTINATION include FILES_MATCHING PATTERN "*.hpp")
