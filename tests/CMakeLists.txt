@@ -8,7 +8,7 @@ list(FILTER FLING_UNIT_TESTS EXCLUDE REGEX "/validation/")
 file(GLOB_RECURSE FLING_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 file(GLOB_RECURSE FLING_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*_test.cpp)
 
-add_library(fling_test_support STATIC ${FLING_TEST_SUPPORT} ${CMAKE_CURRENT_SOURCE_DIR}/support/random.cpp)
+add_library(fling_test_support STATIC ${FLING_TEST_SUPPORT} )
 target_include_directories(fling_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fling_test_support PUBLIC fling GTest::gtest fling_warnings)
 

@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: MIT
+#include "fling/physics/cable_energy.hpp"
+
+#include "fling/core/error.hpp"
+
+namespace fling {
+
+CableEnergy::CableEnergy(std::vector<Cable> cables) : cables_(std::move(cables)) {
+  for (const auto& c : cables_) {
+    FLING_CHECK(c.rest_length > 0, "", "cables/rest_length", std::to_string(c.rest_length), "must be positive");
+    FLING_CHECK(c.stiffness > 0, "", "cables/stiffness", std::to_string(c.stiffness), "must be positive");
+  }
+}
+
+double CableEnergy::value(const VecX& x, const VecX& a) const {
+  double sum = 0.0;
+  for (const auto& c : cables_) {
+    const double s = (x.segment<3>(3 * c.node) - a.segment<3>(3 * c.anchor)).norm() - c.rest_length;
+    if (s > 0) sum += 0.5 * c.stiffness * s * s;
+  }
+  return sum;
+}
+
+void CableEnergy::add_gradient(const VecX& x, const VecX& a, VecX& g) const {
+  for (const auto& c : cables_) {
+    const Vec3 r = x.segment<3>(3 * c.node) - a.segment<3>(3 * c.anchor);
+    const double d = r.norm();
+    const double s = d - c.rest_length;
+    if (s > 0) g.segment<3>(3 * c.node) += c.stiffness * s / d * r;
+  }
+}
+
+Mat3 CableEnergy::block(const Cable& c, const VecX& x, const VecX& a) const {
+  const Vec3 r = x.segment<3>(3 * c.node) - a.segment<3>(3 * c.anchor);
+  const double d = r.norm();
+  const double s = d - c.rest_length;
+  if (s <= 0) return Mat3::Zero();
+  const Vec3 n = r / d;
+  const Mat3 nnT = n * n.transpose();
+  // k [n nᵀ + (s/d)(I − n nᵀ)]: PSD whenever taut, so both Hessian modes agree.
+  return c.stiffness * (nnT + (s / d) * (Mat3::Identity() - nnT));
+}
+
+void CableEnergy::hessian_pattern(std::vector<SparseEntry>& entries) const {
+  for (const auto& c : cables_)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) entries.push_back({3 * c.node + i, 3 * c.node + j});
+}
+
+void CableEnergy::hessian_values(const VecX& x, const VecX& a, HessianMode /*mode*/, double* out) const {
+  for (const auto& c : cables_) {
+    Eigen::Map<Mat3>{out} = block(c, x, a);
+    out += 9;
+  }
+}
+
+void CableEnergy::anchor_jacobian_pattern(std::vector<SparseEntry>& entries) const {
+  for (const auto& c : cables_)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) entries.push_back({3 * c.node + i, 3 * c.anchor + j});
+}
+
+void CableEnergy::anchor_jacobian_values(const VecX& x, const VecX& a, double* out) const {
+  for (const auto& c : cables_) {
+    Eigen::Map<Mat3>{out} = -block(c, x, a);
+    out += 9;
+  }
+}
+
+}  // namespace fling

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: MIT
+#include "fling/physics/elastic_energy.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "fling/core/error.hpp"
+
+namespace fling {
+
+ElasticEnergy::ElasticEnergy(const TetMesh& mesh, double mu, double kappa, int node_offset) : mu_(mu), kappa_(kappa) {
+  FLING_CHECK(mu > 0, "", "material/shear_modulus", std::to_string(mu), "must be positive");
+  FLING_CHECK(kappa >= 0, "", "material/bulk_modulus", std::to_string(kappa), "must be non-negative");
+  tets_.resize(mesh.num_tets());
+  rest_.resize(mesh.num_tets());
+  for (int t = 0; t < mesh.num_tets(); ++t) {
+    Vec3 c[4];
+    for (int k = 0; k < 4; ++k) {
+      tets_[t][k] = mesh.tets(t, k) + node_offset;
+      c[k] = mesh.rest.row(mesh.tets(t, k)).transpose();
+    }
+    rest_[t] = make_tet_rest(c[0], c[1], c[2], c[3]);
+    FLING_CHECK(rest_[t].volume > 0, "", detail::concat("mesh/tets[", t, "]"), detail::concat("volume ", rest_[t].volume),
+                "tetrahedron must have positive rest volume");
+  }
+}
+
+Eigen::Matrix<double, 3, 4> ElasticEnergy::corners(const VecX& x, int t) const {
+  Eigen::Matrix<double, 3, 4> X;
+  for (int k = 0; k < 4; ++k) X.col(k) = x.segment<3>(3 * tets_[t][k]);
+  return X;
+}
+
+double ElasticEnergy::value(const VecX& x, const VecX& /*anchors*/) const {
+  double sum = 0.0;
+  bool inverted = false;
+#pragma omp parallel for reduction(+ : sum) reduction(|| : inverted) schedule(static) if (rest_.size() > 2000)
+  for (int t = 0; t < num_tets(); ++t) {
+    const double e = tet_energy(corners(x, t), rest_[t], mu_, kappa_);
+    if (std::isfinite(e))
+      sum += e;
+    else
+      inverted = true;
+  }
+  return inverted ? std::numeric_limits<double>::infinity() : sum;
+}
+
+void ElasticEnergy::add_gradient(const VecX& x, const VecX& /*anchors*/, VecX& g) const {
+  // Serial scatter: the per-element work is small next to the Hessian's; keeps g free of races.
+  for (int t = 0; t < num_tets(); ++t) {
+    const Vec12 ge = tet_gradient(corners(x, t), rest_[t], mu_, kappa_);
+    for (int k = 0; k < 4; ++k) g.segment<3>(3 * tets_[t][k]) += ge.segment<3>(3 * k);
+  }
+}
+
+void ElasticEnergy::hessian_pattern(std::vector<SparseEntry>& entries) const {
+  entries.reserve(entries.size() + 144 * tets_.size());
+  for (const auto& tet : tets_)
+    for (int b = 0; b < 4; ++b)
+      for (int j = 0; j < 3; ++j)
+        for (int a = 0; a < 4; ++a)
+          for (int i = 0; i < 3; ++i) entries.push_back({3 * tet[a] + i, 3 * tet[b] + j});
+}
+
+void ElasticEnergy::hessian_values(const VecX& x, const VecX& /*anchors*/, HessianMode mode, double* out) const {
+  const bool project = mode == HessianMode::projected;
+#pragma omp parallel for schedule(static) if (rest_.size() > 200)
+  for (int t = 0; t < num_tets(); ++t) {
+    const Mat12 K = tet_hessian(corners(x, t), rest_[t], mu_, kappa_, project);
+    Eigen::Map<Mat12>(out + 144 * static_cast<size_t>(t)) = K;  // column-major = the pattern's order
+  }
+}
+
+}  // namespace fling

@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// E_el(x) = Σ_t V_t Ψ(F_t(x)) over a tetrahedral mesh (Eq. 1), linear elements, rest-shape data precomputed.
+#include <array>
+#include <vector>
+
+#include "fling/mesh/tet_mesh.hpp"
+#include "fling/physics/energy_term.hpp"
+#include "fling/physics/neo_hookean.hpp"
+
+namespace fling {
+
+class ElasticEnergy final : public EnergyTerm {
+ public:
+  /// @param node_offset index of the mesh's node 0 in the system's node numbering
+  /// @param mu shear modulus, Pa; @param kappa the second parameter of Eq. 1, Pa (see neo_hookean.hpp)
+  ElasticEnergy(const TetMesh& mesh, double mu, double kappa, int node_offset = 0);
+
+  std::string_view name() const override { return "elastic"; }
+  double value(const VecX& x, const VecX& anchors) const override;
+  void add_gradient(const VecX& x, const VecX& anchors, VecX& g) const override;
+  void hessian_pattern(std::vector<SparseEntry>& entries) const override;
+  void hessian_values(const VecX& x, const VecX& anchors, HessianMode mode, double* out) const override;
+
+  int num_tets() const { return static_cast<int>(rest_.size()); }
+  double mu() const { return mu_; }
+  double kappa() const { return kappa_; }
+
+ private:
+  Eigen::Matrix<double, 3, 4> corners(const VecX& x, int t) const;
+
+  std::vector<std::array<int, 4>> tets_;  ///< system node indices
+  std::vector<TetRest> rest_;
+  double mu_, kappa_;
+};
+
+}  // namespace fling

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// One potential-energy term W_k(x, a) of the mechanical system: value, gradient and sparse Hessian, and the
+/// mixed block ∂(∇ₓW_k)/∂a for terms that depend on kinematic anchors (the points the robot moves).
+///
+/// x is the stacked #nodes·3 vector of node positions (m); a is the stacked #anchors·3 vector of anchor
+/// points (m). Sparse outputs follow a fixed-pattern protocol: a term declares its (row, col) entries once
+/// (`*_pattern`), and every evaluation writes exactly that many values in the same order (`*_values`),
+/// zeros included (an inactive contact or a slack cable), so the assembled matrices keep one sparsity
+/// pattern and the sparse factorization's symbolic analysis runs once per model.
+#include <string_view>
+#include <vector>
+
+#include "fling/core/types.hpp"
+
+namespace fling {
+
+/// Exact Hessian, or each element's block projected to positive semi-definite (Newton may project; the
+/// implicit-function-theorem derivatives must use the exact matrix).
+enum class HessianMode { exact, projected };
+
+class EnergyTerm {
+ public:
+  virtual ~EnergyTerm() = default;
+  virtual std::string_view name() const = 0;
+
+  /// W_k(x, a), J. +inf where the configuration is not admissible (an inverted tetrahedron).
+  virtual double value(const VecX& x, const VecX& anchors) const = 0;
+  /// g += ∂W_k/∂x (#nodes·3).
+  virtual void add_gradient(const VecX& x, const VecX& anchors, VecX& g) const = 0;
+
+  /// Appends the entries of ∂²W_k/∂x² this term writes (rows and columns index x).
+  virtual void hessian_pattern(std::vector<SparseEntry>& entries) const = 0;
+  /// Writes the values of the entries declared by `hessian_pattern`, in order, to `out`.
+  virtual void hessian_values(const VecX& x, const VecX& anchors, HessianMode mode, double* out) const = 0;
+
+  /// Appends the entries of ∂(∂W_k/∂x)/∂a (rows index x, columns index a). Default: no anchors.
+  virtual void anchor_jacobian_pattern(std::vector<SparseEntry>& /*entries*/) const {}
+  /// Writes the values of the entries declared by `anchor_jacobian_pattern`, in order, to `out`.
+  virtual void anchor_jacobian_values(const VecX& /*x*/, const VecX& /*anchors*/, double* /*out*/) const {}
+};
+
+}  // namespace fling

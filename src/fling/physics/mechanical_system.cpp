@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+#include "fling/physics/mechanical_system.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace fling {
+
+VecX MechanicalSystem::mass_diagonal() const {
+  VecX m(num_dofs());
+  for (int i = 0; i < num_nodes(); ++i) m.segment<3>(3 * i).setConstant(node_mass[i]);
+  return m;
+}
+
+double MechanicalSystem::energy(const VecX& x, const VecX& anchors) const {
+  double sum = 0.0;
+  for (const auto& term : terms) {
+    const double e = term->value(x, anchors);
+    if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
+    sum += e;
+  }
+  return sum;
+}
+
+void MechanicalSystem::gradient(const VecX& x, const VecX& anchors, VecX& g) const {
+  g.setZero(num_dofs());
+  for (const auto& term : terms) term->add_gradient(x, anchors, g);
+}
+
+}  // namespace fling

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The mechanical system (a model: fixed after set-up): nodes with lumped masses, the potential-energy
+/// terms W = Σ_k W_k(x, a) acting on them, and the number of anchor points the terms read.
+#include <memory>
+#include <vector>
+
+#include "fling/physics/energy_term.hpp"
+
+namespace fling {
+
+struct MechanicalSystem {
+  VecX node_mass;  ///< #nodes, kg (> 0)
+  int num_anchors = 0;
+  std::vector<std::shared_ptr<const EnergyTerm>> terms;
+
+  int num_nodes() const { return static_cast<int>(node_mass.size()); }
+  int num_dofs() const { return 3 * num_nodes(); }
+  /// The diagonal of the mass matrix M (#nodes·3), kg.
+  VecX mass_diagonal() const;
+
+  /// W(x, a), J (+inf when some term is not admissible).
+  double energy(const VecX& x, const VecX& anchors) const;
+  /// g = ∂W/∂x (overwrites g).
+  void gradient(const VecX& x, const VecX& anchors, VecX& g) const;
+};
+
+}  // namespace fling

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+#include "fling/physics/plane_contact_energy.hpp"
+
+#include <cmath>
+
+#include "fling/core/error.hpp"
+
+namespace fling {
+
+PenaltyValue contact_penalty(double p, double k, double delta) {
+  if (p <= 0.0) return {0.0, 0.0, 0.0};
+  if (p <= delta) return {k * p * p * p / (6.0 * delta), k * p * p / (2.0 * delta), k * p / delta};
+  const double q = p - delta;
+  return {k * delta * delta / 6.0 + 0.5 * k * delta * q + 0.5 * k * q * q, k * (0.5 * delta + q), k};
+}
+
+PlaneContactEnergy::PlaneContactEnergy(const ContactPlane& plane, std::vector<int> nodes)
+    : plane_(plane), nodes_(std::move(nodes)) {
+  FLING_CHECK(std::abs(plane.normal.norm() - 1.0) < 1e-9, "", "contact/normal", "", "must be a unit vector");
+  FLING_CHECK(plane.stiffness > 0, "", "contact/stiffness", std::to_string(plane.stiffness), "must be positive");
+  FLING_CHECK(plane.transition > 0, "", "contact/transition", std::to_string(plane.transition), "must be positive");
+}
+
+double PlaneContactEnergy::value(const VecX& x, const VecX& /*anchors*/) const {
+  double sum = 0.0;
+  for (int i : nodes_) sum += contact_penalty(penetration(x, i), plane_.stiffness, plane_.transition).e;
+  return sum;
+}
+
+void PlaneContactEnergy::add_gradient(const VecX& x, const VecX& /*anchors*/, VecX& g) const {
+  for (int i : nodes_) {
+    const double de = contact_penalty(penetration(x, i), plane_.stiffness, plane_.transition).de;
+    if (de != 0.0) g.segment<3>(3 * i) -= de * plane_.normal;  // ∂p/∂x = −n
+  }
+}
+
+void PlaneContactEnergy::hessian_pattern(std::vector<SparseEntry>& entries) const {
+  for (int i : nodes_)
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) entries.push_back({3 * i + r, 3 * i + c});
+}
+
+void PlaneContactEnergy::hessian_values(const VecX& x, const VecX& /*anchors*/, HessianMode /*mode*/, double* out) const {
+  // e'' ≥ 0, so the block e'' n nᵀ is already PSD: both modes agree.
+  const Mat3 nnT = plane_.normal * plane_.normal.transpose();
+  for (int i : nodes_) {
+    const double d2e = contact_penalty(penetration(x, i), plane_.stiffness, plane_.transition).d2e;
+    Eigen::Map<Mat3>{out} = d2e * nnT;
+    out += 9;
+  }
+}
+
+}  // namespace fling

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+// Every energy term, every case of the factory: gradient, Hessian and anchor Jacobian against central
+// differences; the projected Hessian is PSD and the pattern protocol is respected.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include "fling/core/finite_diff.hpp"
+#include "support/energy_cases.hpp"
+
+namespace fling::testing {
+namespace {
+
+class EnergyDerivatives : public ::testing::TestWithParam<EnergyCase> {};
+
+VecX gradient_of(const EnergyTerm& term, const VecX& x, const VecX& a) {
+  VecX g = VecX::Zero(x.size());
+  term.add_gradient(x, a, g);
+  return g;
+}
+
+TEST_P(EnergyDerivatives, GradientMatchesFiniteDifferences) {
+  const EnergyCase& c = GetParam();
+  auto f = [&](const VecX& x) { return c.term->value(x, c.anchors); };
+  const FdReport r = check_gradient(f, c.x, gradient_of(*c.term, c.x, c.anchors), {.step = c.fd_step});
+  EXPECT_TRUE(r.passes(1e-6)) << c.name << ": " << r.summary();
+}
+
+TEST_P(EnergyDerivatives, HessianMatchesFiniteDifferences) {
+  const EnergyCase& c = GetParam();
+  auto grad = [&](const VecX& x) { return gradient_of(*c.term, x, c.anchors); };
+  const MatX H = dense_hessian(*c.term, c.x, c.anchors, HessianMode::exact);
+  const FdReport r = check_jacobian(grad, c.x, H, {.step = c.fd_step});
+  EXPECT_TRUE(r.passes(1e-6)) << c.name << ": " << r.summary();
+  EXPECT_LT((H - H.transpose()).norm(), 1e-10 * (1.0 + H.norm())) << c.name << ": Hessian not symmetric";
+}
+
+TEST_P(EnergyDerivatives, AnchorJacobianMatchesFiniteDifferences) {
+  const EnergyCase& c = GetParam();
+  if (c.anchors.size() == 0) GTEST_SKIP() << c.name << " reads no anchors";
+  auto grad = [&](const VecX& a) { return gradient_of(*c.term, c.x, a); };
+  const FdReport r = check_jacobian(grad, c.anchors, dense_anchor_jacobian(*c.term, c.x, c.anchors), {.step = c.fd_step});
+  EXPECT_TRUE(r.passes(1e-6)) << c.name << ": " << r.summary();
+}
+
+TEST_P(EnergyDerivatives, ProjectedHessianIsPositiveSemiDefinite) {
+  const EnergyCase& c = GetParam();
+  const MatX H = dense_hessian(*c.term, c.x, c.anchors, HessianMode::projected);
+  if (H.size() == 0) return;
+  const double min_eig = Eigen::SelfAdjointEigenSolver<MatX>(H).eigenvalues().minCoeff();
+  EXPECT_GE(min_eig, -1e-9 * (1.0 + H.norm())) << c.name;
+}
+
+TEST_P(EnergyDerivatives, PatternIsFixed) {
+  // The number of entries written does not depend on the configuration (fixed sparsity for CHOLMOD).
+  const EnergyCase& c = GetParam();
+  std::vector<SparseEntry> p1, p2;
+  c.term->hessian_pattern(p1);
+  c.term->hessian_pattern(p2);
+  ASSERT_EQ(p1.size(), p2.size());
+  for (const auto& e : p1) {
+    EXPECT_GE(e.row, 0);
+    EXPECT_LT(e.row, c.x.size());
+    EXPECT_GE(e.col, 0);
+    EXPECT_LT(e.col, c.x.size());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllEnergies, EnergyDerivatives, ::testing::ValuesIn(all_energy_cases()),
+                         [](const ::testing::TestParamInfo<EnergyCase>& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace fling::testing
