@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: MIT
+#include "fling/sim/linear_solver.hpp"
+
+#include <cholmod.h>
+
+#include <Eigen/SparseCholesky>
+#include <stdexcept>
+
+#include "fling/core/error.hpp"
+
+namespace fling {
+
+std::string_view to_string(LinearSolverKind kind) {
+  switch (kind) {
+    case LinearSolverKind::automatic: return "automatic";
+    case LinearSolverKind::eigen_ldlt: return "eigen_ldlt";
+    case LinearSolverKind::cholmod_simplicial: return "cholmod_simplicial";
+    case LinearSolverKind::cholmod_supernodal: return "cholmod_supernodal";
+  }
+  return "?";
+}
+
+LinearSolverKind parse_linear_solver(const std::string& name, const std::string& field) {
+  for (auto kind : {LinearSolverKind::automatic, LinearSolverKind::eigen_ldlt, LinearSolverKind::cholmod_simplicial,
+                    LinearSolverKind::cholmod_supernodal})
+    if (name == to_string(kind)) return kind;
+  throw InputError("", field, name, "unknown linear solver (automatic, eigen_ldlt, cholmod_simplicial, cholmod_supernodal)");
+}
+
+namespace {
+
+/// Eigen's simplicial LDLᵀ with AMD ordering. Eigen's solvers cannot be copied, so a clone repeats the
+/// (cheap, for the sizes this backend is chosen for) symbolic analysis.
+class EigenLdlt final : public SpdFactorization {
+ public:
+  explicit EigenLdlt(std::shared_ptr<const SpMat> pattern) : pattern_(std::move(pattern)) {
+    ldlt_.analyzePattern(*pattern_);
+  }
+  std::string_view name() const override { return "eigen_ldlt"; }
+  bool factorize(const SpMat& A) override {
+    ldlt_.factorize(A);
+    return ldlt_.info() == Eigen::Success && (ldlt_.vectorD().array() > 0.0).all();
+  }
+  void solve(const VecX& b, VecX& x) override { x = ldlt_.solve(b); }
+  void solve(const MatX& B, MatX& X) override { X = ldlt_.solve(B); }
+  std::unique_ptr<SpdFactorization> clone_symbolic() const override { return std::make_unique<EigenLdlt>(pattern_); }
+
+ private:
+  std::shared_ptr<const SpMat> pattern_;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+};
+
+/// A non-owning cholmod_sparse view of an Eigen matrix; stype 1: only the upper triangle is read.
+cholmod_sparse view(const SpMat& A) {
+  cholmod_sparse s{};
+  s.nrow = static_cast<size_t>(A.rows());
+  s.ncol = static_cast<size_t>(A.cols());
+  s.nzmax = static_cast<size_t>(A.nonZeros());
+  s.p = const_cast<int*>(A.outerIndexPtr());
+  s.i = const_cast<int*>(A.innerIndexPtr());
+  s.x = const_cast<double*>(A.valuePtr());
+  s.stype = 1;
+  s.itype = CHOLMOD_INT;
+  s.xtype = CHOLMOD_REAL;
+  s.dtype = CHOLMOD_DOUBLE;
+  s.sorted = 1;
+  s.packed = 1;
+  return s;
+}
+
+cholmod_dense view(const double* data, Eigen::Index rows, Eigen::Index cols) {
+  cholmod_dense d{};
+  d.nrow = static_cast<size_t>(rows);
+  d.ncol = static_cast<size_t>(cols);
+  d.nzmax = d.nrow * d.ncol;
+  d.d = d.nrow;
+  d.x = const_cast<double*>(data);
+  d.xtype = CHOLMOD_REAL;
+  d.dtype = CHOLMOD_DOUBLE;
+  return d;
+}
+
+void configure(cholmod_common& c, bool supernodal) {
+  cholmod_start(&c);
+  c.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+  c.final_ll = 0;
+  c.print = 0;
+  c.quick_return_if_not_posdef = 1;
+}
+
+/// The symbolic analysis of one pattern, shared by every factorization object of that pattern.
+struct CholmodSymbolic {
+  cholmod_common common{};
+  cholmod_factor* factor = nullptr;
+  CholmodSymbolic(const SpMat& pattern, bool supernodal) {
+    configure(common, supernodal);
+    cholmod_sparse A = view(pattern);
+    factor = cholmod_analyze(&A, &common);
+    if (!factor) throw std::runtime_error("CHOLMOD symbolic analysis failed");
+  }
+  ~CholmodSymbolic() {
+    cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
+  CholmodSymbolic(const CholmodSymbolic&) = delete;
+  CholmodSymbolic& operator=(const CholmodSymbolic&) = delete;
+};
+
+/// CHOLMOD: each object owns a copy of the shared symbolic factor and factorizes numerically into it.
+class Cholmod final : public SpdFactorization {
+ public:
+  Cholmod(std::shared_ptr<const CholmodSymbolic> symbolic, bool supernodal)
+      : symbolic_(std::move(symbolic)), supernodal_(supernodal) {
+    configure(common_, supernodal_);
+    factor_ = cholmod_copy_factor(symbolic_->factor, &common_);
+    if (!factor_) throw std::runtime_error("CHOLMOD could not copy the symbolic factor");
+  }
+  ~Cholmod() override {
+    cholmod_free_dense(&y_, &common_);
+    cholmod_free_dense(&e_, &common_);
+    cholmod_free_factor(&factor_, &common_);
+    cholmod_finish(&common_);
+  }
+  Cholmod(const Cholmod&) = delete;
+  Cholmod& operator=(const Cholmod&) = delete;
+
+  std::string_view name() const override { return supernodal_ ? "cholmod_supernodal" : "cholmod_simplicial"; }
+  bool factorize(const SpMat& A) override {
+    cholmod_sparse view_A = view(A);
+    const int ok = cholmod_factorize(&view_A, factor_, &common_);
+    if (!ok || common_.status != CHOLMOD_OK || factor_->minor != factor_->n) return false;
+    if (factor_->is_super || factor_->is_ll) return true;  // a Cholesky factor exists only for SPD matrices
+    // Simplicial LDLᵀ succeeds on some indefinite matrices: D (first entry of each column) must be > 0.
+    const int* p = static_cast<const int*>(factor_->p);
+    const double* x = static_cast<const double*>(factor_->x);
+    for (size_t j = 0; j < factor_->n; ++j)
+      if (!(x[p[j]] > 0.0)) return false;
+    return true;
+  }
+  void solve(const VecX& b, VecX& x) override {
+    x.resize(b.size());
+    solve_into(b.data(), x.data(), b.size(), 1);
+  }
+  void solve(const MatX& B, MatX& X) override {
+    X.resize(B.rows(), B.cols());
+    solve_into(B.data(), X.data(), B.rows(), B.cols());
+  }
+  std::unique_ptr<SpdFactorization> clone_symbolic() const override {
+    return std::make_unique<Cholmod>(symbolic_, supernodal_);
+  }
+
+ private:
+  void solve_into(const double* b, double* x, Eigen::Index rows, Eigen::Index cols) {
+    cholmod_dense B = view(b, rows, cols);
+    cholmod_dense* X = nullptr;
+    cholmod_solve2(CHOLMOD_A, factor_, &B, nullptr, &X, nullptr, &y_, &e_, &common_);
+    if (!X) throw std::runtime_error("CHOLMOD solve failed");
+    std::copy(static_cast<const double*>(X->x), static_cast<const double*>(X->x) + rows * cols, x);
+    cholmod_free_dense(&X, &common_);
+  }
+
+  std::shared_ptr<const CholmodSymbolic> symbolic_;
+  bool supernodal_;
+  cholmod_common common_{};
+  cholmod_factor* factor_ = nullptr;
+  cholmod_dense* y_ = nullptr;  // solve workspaces, reused across solves
+  cholmod_dense* e_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<SpdFactorization> make_factorization(LinearSolverKind kind, const SpMat& pattern) {
+  if (kind == LinearSolverKind::automatic)
+    kind = pattern.rows() <= 6000 ? LinearSolverKind::eigen_ldlt : LinearSolverKind::cholmod_supernodal;
+  switch (kind) {
+    case LinearSolverKind::eigen_ldlt: return std::make_unique<EigenLdlt>(std::make_shared<const SpMat>(pattern));
+    case LinearSolverKind::cholmod_simplicial:
+    case LinearSolverKind::cholmod_supernodal: {
+      const bool supernodal = kind == LinearSolverKind::cholmod_supernodal;
+      return std::make_unique<Cholmod>(std::make_shared<const CholmodSymbolic>(pattern, supernodal), supernodal);
+    }
+    case LinearSolverKind::automatic: break;
+  }
+  throw std::logic_error("unreachable");
+}
+
+}  // namespace fling

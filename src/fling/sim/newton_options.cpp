@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: MIT
+#include "fling/sim/newton_options.hpp"
+
+#include "fling/core/error.hpp"
+
+namespace fling {
+
+void NewtonOptions::validate(const std::string& where) const {
+  FLING_CHECK(tolerance > 0, "", where + "/tolerance", std::to_string(tolerance), "must be positive");
+  FLING_CHECK(max_iterations >= 1, "", where + "/max_iterations", std::to_string(max_iterations), "must be at least 1");
+  FLING_CHECK(max_line_search >= 1, "", where + "/max_line_search", std::to_string(max_line_search),
+              "must be at least 1");
+  FLING_CHECK(armijo > 0 && armijo < 0.5, "", where + "/armijo", std::to_string(armijo), "must lie in (0, 0.5)");
+}
+
+std::string_view to_string(StepStatus status) {
+  switch (status) {
+    case StepStatus::converged: return "converged";
+    case StepStatus::max_iterations: return "max_iterations";
+    case StepStatus::line_search_failed: return "line_search_failed";
+    case StepStatus::invalid_start: return "invalid_start";
+  }
+  return "?";
+}
+
+}  // namespace fling

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <string>
+#include <string_view>
+
+#include "fling/physics/energy_term.hpp"
+#include "fling/sim/linear_solver.hpp"
+
+namespace fling {
+
+/// Options of the per-step Newton solver (Ceres-style: plain struct, documented defaults, validate()).
+struct NewtonOptions {
+  /// Converged when ‖g‖₂ ≤ tolerance · f_ref, with f_ref = 9.81 m/s² · ‖m‖₂ (the norm of the nodes'
+  /// weights in standard gravity: a force scale fixed by the model, whatever the scene's gravity).
+  double tolerance = 1e-9;
+  int max_iterations = 50;
+  int max_line_search = 40;   ///< halvings of the step before the line search gives up
+  double armijo = 1e-4;       ///< sufficient-decrease constant of the backtracking line search
+  HessianMode hessian = HessianMode::exact;  ///< or per-element PSD projection of the elastic Hessian
+  LinearSolverKind linear_solver = LinearSolverKind::automatic;
+
+  /// Throws InputError naming the offending field.
+  void validate(const std::string& where = "newton") const;
+};
+
+enum class StepStatus { converged, max_iterations, line_search_failed, invalid_start };
+std::string_view to_string(StepStatus status);
+
+}  // namespace fling

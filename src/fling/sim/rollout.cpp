@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+#include "fling/sim/rollout.hpp"
+
+#include <cstdio>
+
+#include "fling/core/error.hpp"
+
+namespace fling {
+
+History history_at_rest(const VecX& x0, const BdfScheme& scheme) { return History(scheme.history_size(), x0); }
+
+const VecX& Trajectory::state(int k) const {
+  if (k >= 0) return states.at(k);
+  return initial_history.at(-k);
+}
+
+std::string Trajectory::failure_message(double h) const {
+  if (ok()) return "ok";
+  const StepRecord& r = steps.at(failed_step);
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, "step %d (t = %.4g s): %s after %d Newton iterations, |g| = %.3e N",
+                failed_step, (failed_step + 1) * h, std::string(to_string(r.status)).c_str(), r.iterations,
+                r.residual_norm);
+  return buffer;
+}
+
+Trajectory rollout(const StepModel& model, const History& initial_history, const std::vector<VecX>& anchors,
+                   const RolloutOptions& options) {
+  const int k = model.scheme().history_size();
+  FLING_CHECK(static_cast<int>(initial_history.size()) >= k, "", "initial_history",
+              std::to_string(initial_history.size()), "needs ", k, " states");
+  Trajectory traj;
+  traj.initial_history = initial_history;
+  traj.states.reserve(anchors.size() + 1);
+  traj.states.push_back(initial_history[0]);
+  traj.steps.reserve(anchors.size());
+
+  StepData scratch(model);
+  std::vector<const VecX*> history(k);
+  for (size_t i = 0; i < anchors.size(); ++i) {
+    const int step = static_cast<int>(i);
+    for (int j = 0; j < k; ++j) history[j] = &traj.state(step - j);
+    if (options.keep_step_data) traj.data.emplace_back(model);
+    StepData& data = options.keep_step_data ? traj.data.back() : scratch;
+    solve_step(model, history, anchors[i], data, options.keep_step_data);
+    traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status});
+    if (data.status != StepStatus::converged) {
+      traj.failed_step = step;
+      break;
+    }
+    traj.states.push_back(data.x);
+  }
+  return traj;
+}
+
+}  // namespace fling

@@ -1,0 +1,174 @@
+// SPDX-License-Identifier: MIT
+#include "fling/sim/step_model.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+#include "fling/core/error.hpp"
+
+namespace fling {
+
+StepModel::StepModel(MechanicalSystem system, BdfScheme scheme, double time_step, NewtonOptions options)
+    : system_(std::move(system)), scheme_(std::move(scheme)), h_(time_step), options_(options) {
+  FLING_CHECK(h_ > 0 && std::isfinite(h_), "", "integrator/time_step", std::to_string(h_), "must be positive");
+  FLING_CHECK(system_.num_nodes() > 0, "", "object", "", "the system has no nodes");
+  FLING_CHECK((system_.node_mass.array() > 0).all(), "", "object", "", "every node needs a positive mass");
+  options_.validate();
+  mass_ = system_.mass_diagonal();
+  force_scale_ = 9.81 * system_.node_mass.norm();
+  pattern_ = std::make_shared<const SystemPattern>(system_);
+  symbolic_ = make_factorization(options_.linear_solver, pattern_->hessian_structure());
+}
+
+StepData::StepData(const StepModel& model)
+    : x(VecX::Zero(model.system().num_dofs())),
+      g(VecX::Zero(model.system().num_dofs())),
+      dg_dx(model.pattern().hessian_structure()),
+      factor(model.new_factorization()) {}
+
+void inertial_target(const BdfScheme& scheme, std::span<const VecX* const> history, VecX& y) {
+  assert(static_cast<int>(history.size()) >= scheme.history_size());
+  y.setZero(history[0]->size());
+  for (int j = 1; j <= scheme.history_size(); ++j) y.noalias() -= (scheme.c[j] / scheme.c[0]) * *history[j - 1];
+}
+
+namespace {
+
+/// U(x) = (w/2)(x − y)ᵀM(x − y) + W(x, a) and its derivatives; w = 0 for statics.
+struct IncrementalPotential {
+  const StepModel& model;
+  double w;
+  const VecX& y;
+  const VecX& anchors;
+
+  double value(const VecX& x) const {
+    const double W = model.system().energy(x, anchors);
+    if (!std::isfinite(W)) return std::numeric_limits<double>::infinity();
+    if (w == 0.0) return W;
+    return 0.5 * w * (x - y).cwiseAbs2().dot(model.mass_diagonal()) + W;
+  }
+  void gradient(const VecX& x, VecX& g) const {
+    model.system().gradient(x, anchors, g);
+    if (w != 0.0) g.array() += w * model.mass_diagonal().array() * (x - y).array();
+  }
+  void hessian(const VecX& x, HessianMode mode, StepData& data, double shift) const {
+    assemble_hessian(model.system(), model.pattern(), x, anchors, mode, data.dg_dx, data.scratch);
+    double* values = data.dg_dx.valuePtr();
+    const auto& diag = model.pattern().diagonal_slots();
+    for (size_t i = 0; i < diag.size(); ++i) values[diag[i]] += w * model.mass_diagonal()[i] + shift;
+  }
+};
+
+/// Factorizes the Hessian at x; when it is not positive definite, shifts its diagonal by growing multiples
+/// of its scale (Levenberg–Marquardt) until it is. Returns false if no shift helps.
+bool factorize_descent_matrix(const IncrementalPotential& U, const VecX& x, HessianMode mode, StepData& data,
+                              bool& exact) {
+  U.hessian(x, mode, data, 0.0);
+  exact = mode == HessianMode::exact;
+  if (data.factor->factorize(data.dg_dx)) return true;
+  exact = false;
+  double scale = 0.0;
+  const double* values = data.dg_dx.valuePtr();
+  for (int slot : U.model.pattern().diagonal_slots()) scale = std::max(scale, std::abs(values[slot]));
+  if (scale == 0.0) scale = 1.0;
+  for (double shift = 1e-10 * scale; shift < 1e12 * scale; shift *= 10.0) {
+    U.hessian(x, mode, data, shift);
+    if (data.factor->factorize(data.dg_dx)) return true;
+  }
+  return false;
+}
+
+StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool factor_at_solution) {
+  const NewtonOptions& opt = U.model.options();
+  const double tolerance = opt.tolerance * U.model.force_scale();
+  data.iterations = 0;
+  data.line_search_halvings = 0;
+  data.factor_valid = false;
+  data.factor_exact_at_x = false;
+
+  double value = U.value(data.x);
+  if (!std::isfinite(value)) return data.status = StepStatus::invalid_start;
+  U.gradient(data.x, data.g);
+  data.residual_norm = data.g.norm();
+
+  for (;;) {
+    if (data.residual_norm <= tolerance) {
+      data.status = StepStatus::converged;
+      if (factor_at_solution) {
+        U.hessian(data.x, HessianMode::exact, data, 0.0);
+        data.factor_valid = data.factor->factorize(data.dg_dx);
+        data.factor_exact_at_x = data.factor_valid;
+      }
+      return data.status;
+    }
+    if (data.iterations == opt.max_iterations) return data.status = StepStatus::max_iterations;
+    ++data.iterations;
+
+    bool exact = false;
+    data.factor_valid = factorize_descent_matrix(U, data.x, opt.hessian, data, exact);
+    data.factor_exact_at_x = false;
+    if (!data.factor_valid) return data.status = StepStatus::line_search_failed;
+    data.factor->solve(data.g, data.direction);
+    data.direction = -data.direction;
+    const double slope = data.g.dot(data.direction);  // < 0: the matrix is positive definite
+
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int halving = 0; halving <= opt.max_line_search; ++halving, alpha *= 0.5) {
+      data.trial = data.x + alpha * data.direction;
+      const double trial_value = U.value(data.trial);
+      if (!std::isfinite(trial_value)) {
+        ++data.line_search_halvings;
+        continue;  // an inverted element: infinite energy, never accepted
+      }
+      bool ok = trial_value <= value + opt.armijo * alpha * slope;
+      // Near the solution the decrease drops below the round-off of U itself; there a step that reduces
+      // the residual is accepted.
+      if (!ok && std::abs(trial_value - value) <= 1e-12 * std::max(1.0, std::abs(value))) {
+        U.gradient(data.trial, data.trial_g);
+        ok = data.trial_g.norm() < data.residual_norm;
+      }
+      if (ok) {
+        data.x.swap(data.trial);
+        value = trial_value;
+        accepted = true;
+        break;
+      }
+      ++data.line_search_halvings;
+    }
+    if (!accepted) return data.status = StepStatus::line_search_failed;
+    U.gradient(data.x, data.g);
+    data.residual_norm = data.g.norm();
+  }
+}
+
+}  // namespace
+
+StepStatus solve_step(const StepModel& model, std::span<const VecX* const> history, const VecX& anchors,
+                      StepData& data, bool factor_at_solution, const VecX* guess) {
+  const BdfScheme& scheme = model.scheme();
+  FLING_CHECK(static_cast<int>(history.size()) >= scheme.history_size(), "", "history",
+              std::to_string(history.size()), "a ", scheme.name, " step needs ", scheme.history_size(), " previous states");
+  FLING_CHECK(anchors.size() == 3 * model.system().num_anchors, "", "anchors", std::to_string(anchors.size()),
+              "expected ", 3 * model.system().num_anchors, " anchor coordinates");
+  inertial_target(scheme, history, data.target);
+  const IncrementalPotential U{model, scheme.inertia_weight(model.time_step()), data.target, anchors};
+
+  if (guess) {
+    data.x = *guess;
+  } else {
+    data.x = 2.0 * *history[0] - *history[1];
+  }
+  if (!std::isfinite(U.value(data.x))) data.x = *history[0];
+  return newton_minimize(U, data, factor_at_solution);
+}
+
+StepStatus solve_static_equilibrium(const StepModel& model, const VecX& guess, const VecX& anchors, StepData& data) {
+  data.target.setZero(model.system().num_dofs());
+  const IncrementalPotential U{model, 0.0, data.target, anchors};
+  data.x = guess;
+  return newton_minimize(U, data, false);
+}
+
+}  // namespace fling

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// One implicit time step as a model (fixed: system, scheme, h, options, sparsity pattern and its symbolic
+/// analysis) and its data (everything a step changes, allocated once and reused from step to step).
+/// The model is the single source of truth for the step residual
+///   g(x_{i+1}; x_i … x_{i+1−k}, a) = M ẍ_{i+1} + ∇W(x_{i+1}, a)
+/// and its blocks: ∂g/∂x_{i+1} = (c₀/h²) M + ∇²W, ∂g/∂x_{i+1−j} = (c_j/h²) M, ∂g/∂a = ∂(∇W)/∂a.
+#include <memory>
+#include <span>
+
+#include "fling/physics/assembly.hpp"
+#include "fling/physics/mechanical_system.hpp"
+#include "fling/sim/bdf.hpp"
+#include "fling/sim/linear_solver.hpp"
+#include "fling/sim/newton_options.hpp"
+
+namespace fling {
+
+class StepModel {
+ public:
+  /// @param time_step h, s (> 0)
+  StepModel(MechanicalSystem system, BdfScheme scheme, double time_step, NewtonOptions options = {});
+
+  const MechanicalSystem& system() const { return system_; }
+  const BdfScheme& scheme() const { return scheme_; }
+  double time_step() const { return h_; }
+  const NewtonOptions& options() const { return options_; }
+  const SystemPattern& pattern() const { return *pattern_; }
+  const VecX& mass_diagonal() const { return mass_; }
+  /// f_ref of NewtonOptions::tolerance, N.
+  double force_scale() const { return force_scale_; }
+  /// The backend the automatic choice resolved to.
+  std::string_view linear_solver_name() const { return symbolic_->name(); }
+  /// A fresh factorization object sharing the model's symbolic analysis.
+  std::unique_ptr<SpdFactorization> new_factorization() const { return symbolic_->clone_symbolic(); }
+
+ private:
+  MechanicalSystem system_;
+  BdfScheme scheme_;
+  double h_;
+  NewtonOptions options_;
+  VecX mass_;
+  double force_scale_;
+  std::shared_ptr<const SystemPattern> pattern_;
+  std::shared_ptr<const SpdFactorization> symbolic_;
+};
+
+/// What one step changes. Construct once per model; `solve_step` reuses every buffer.
+struct StepData {
+  explicit StepData(const StepModel& model);
+
+  VecX x;      ///< x_{i+1}: the solution on return (the best iterate when not converged)
+  VecX g;      ///< g at x
+  SpMat dg_dx;  ///< ∂g/∂x_{i+1} as last assembled
+  std::unique_ptr<SpdFactorization> factor;  ///< factorization of dg_dx (when factor_valid)
+  bool factor_valid = false;
+  /// True when `factor` is the exact (unprojected, unshifted) ∂g/∂x_{i+1} at the returned x.
+  bool factor_exact_at_x = false;
+
+  int iterations = 0;
+  int line_search_halvings = 0;  ///< summed over iterations
+  double residual_norm = 0.0;    ///< ‖g(x)‖₂, N
+  StepStatus status = StepStatus::converged;
+
+  // Scratch, reused.
+  VecX target, direction, trial, trial_g;
+  AssemblyScratch scratch;
+};
+
+/// The inertial target y and weight w of a step: the inertia term of U is (w/2)(x − y)ᵀM(x − y), i.e.
+/// w = c₀/h² and y = −(Σ_{j≥1} c_j x_{i+1−j}) / c₀. history[0] = x_i, history[1] = x_{i−1}, …
+void inertial_target(const BdfScheme& scheme, std::span<const VecX* const> history, VecX& y);
+
+/// Solves one implicit step: x_{i+1} = argmin U(x) by Newton's method with a backtracking (Armijo) line
+/// search that never accepts an inverted element, from `guess` or, if null, the constant-velocity
+/// extrapolation 2x_i − x_{i−1} (falling back to x_i if that inverts an element).
+/// With `factor_at_solution`, on convergence data.factor holds the factorization of the exact ∂g/∂x_{i+1}
+/// at data.x — what the implicit-function-theorem derivatives need.
+StepStatus solve_step(const StepModel& model, std::span<const VecX* const> history, const VecX& anchors,
+                      StepData& data, bool factor_at_solution = false, const VecX* guess = nullptr);
+
+/// Static equilibrium ∇W(x, a) = 0 (no inertia) by the same Newton solver, from `guess`; the Hessian is
+/// shifted where singular (free directions), Levenberg–Marquardt style.
+StepStatus solve_static_equilibrium(const StepModel& model, const VecX& guess, const VecX& anchors, StepData& data);
+
+}  // namespace fling

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: MIT
+// The step residual, its Jacobian and the Newton solver on small elastic systems.
+#include <gtest/gtest.h>
+
+#include "fling/core/finite_diff.hpp"
+#include "fling/mesh/box_mesh.hpp"
+#include "fling/sim/rollout.hpp"
+#include "support/systems.hpp"
+
+namespace fling::testing {
+namespace {
+
+struct SmallBar {
+  TetMesh mesh = box_mesh(5, 2, 2, Vec3(0.2, 0.03, 0.03));
+  ElasticBodySpec spec;
+  SmallBar() { spec.clamped = nodes_at_min_x(mesh); }
+};
+
+class StepSchemes : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(StepSchemes, ConvergedStepSatisfiesTheResidualAndItsFactorIsTheExactJacobian) {
+  SmallBar s;
+  const BdfScheme scheme = parse_bdf_scheme(GetParam(), "");
+  StepModel model(elastic_body(s.mesh, s.spec), scheme, 0.025);
+  const VecX x0 = flatten(s.mesh.rest);
+  const VecX anchors = rest_anchors(s.mesh, s.spec) + VecX::Constant(3 * s.spec.clamped.size(), 0.01);
+  History hist = history_at_rest(x0, scheme);
+  std::vector<const VecX*> ptrs;
+  for (const auto& h : hist) ptrs.push_back(&h);
+  StepData data(model);
+  ASSERT_EQ(solve_step(model, ptrs, anchors, data, true), StepStatus::converged);
+  EXPECT_LE(data.residual_norm, model.options().tolerance * model.force_scale());
+  ASSERT_TRUE(data.factor_exact_at_x);
+
+  // g(x) = M ẍ + ∇W, written out independently of the solver.
+  const double h = model.time_step();
+  auto residual = [&](const VecX& x) -> VecX {
+    VecX acc = scheme.c[0] * x;
+    for (int j = 1; j <= scheme.history_size(); ++j) acc += scheme.c[j] * hist[j - 1];
+    VecX g;
+    model.system().gradient(x, anchors, g);
+    return model.mass_diagonal().cwiseProduct(acc) / (h * h) + g;
+  };
+  EXPECT_LE(residual(data.x).norm(), 1e-8 * model.force_scale());
+  const FdReport r = check_jacobian(residual, data.x, MatX(data.dg_dx));
+  EXPECT_TRUE(r.passes(1e-6)) << r.summary();
+
+  // The kept factor solves with ∂g/∂x.
+  const VecX b = VecX::Random(data.x.size());
+  VecX y;
+  data.factor->solve(b, y);
+  EXPECT_LT((data.dg_dx * y - b).norm(), 1e-9 * b.norm());
+}
+
+TEST_P(StepSchemes, ProjectedHessianNewtonReachesTheSameState) {
+  SmallBar s;
+  const BdfScheme scheme = parse_bdf_scheme(GetParam(), "");
+  NewtonOptions projected;
+  projected.hessian = HessianMode::projected;
+  StepModel exact_model(elastic_body(s.mesh, s.spec), scheme, 0.025);
+  StepModel projected_model(elastic_body(s.mesh, s.spec), scheme, 0.025, projected);
+  const VecX x0 = flatten(s.mesh.rest);
+  std::vector<VecX> anchors(10, rest_anchors(s.mesh, s.spec));
+  const Trajectory a = rollout(exact_model, history_at_rest(x0, scheme), anchors);
+  const Trajectory b = rollout(projected_model, history_at_rest(x0, scheme), anchors);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_LT((a.states.back() - b.states.back()).norm(), 1e-8);
+}
+
+INSTANTIATE_TEST_SUITE_P(Bdf, StepSchemes, ::testing::Values("bdf1", "bdf2"));
+
+TEST(Step, InvertingGuessFallsBackAndNeverAcceptsInversion) {
+  SmallBar s;
+  StepModel model(elastic_body(s.mesh, s.spec), BdfScheme::bdf1(), 0.025);
+  const VecX x0 = flatten(s.mesh.rest);
+  VecX inverted = x0;
+  for (int i = 0; i < s.mesh.num_nodes(); ++i) inverted[3 * i + 2] *= -1.0;  // mirror: every tet inverted
+  History hist = history_at_rest(x0, model.scheme());
+  std::vector<const VecX*> ptrs = {&hist[0], &hist[1]};
+  StepData data(model);
+  EXPECT_EQ(solve_step(model, ptrs, rest_anchors(s.mesh, s.spec), data, false, &inverted), StepStatus::converged);
+  EXPECT_TRUE(std::isfinite(model.system().energy(data.x, rest_anchors(s.mesh, s.spec))));
+}
+
+TEST(Step, IterationCapIsReportedAndTheBestIterateKept) {
+  SmallBar s;
+  NewtonOptions opt;
+  opt.max_iterations = 1;
+  opt.tolerance = 1e-14;
+  StepModel model(elastic_body(s.mesh, s.spec), BdfScheme::bdf1(), 0.025, opt);
+  const VecX x0 = flatten(s.mesh.rest);
+  std::vector<VecX> anchors(3, rest_anchors(s.mesh, s.spec) + VecX::Constant(3 * s.spec.clamped.size(), 0.05));
+  const Trajectory t = rollout(model, history_at_rest(x0, model.scheme()), anchors);
+  EXPECT_FALSE(t.ok());
+  EXPECT_EQ(t.failed_step, 0);
+  EXPECT_EQ(t.steps[0].status, StepStatus::max_iterations);
+  EXPECT_NE(t.failure_message(0.025).find("step 0"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fling::testing
