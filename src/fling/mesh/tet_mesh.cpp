@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "fling/mesh/tet_mesh.hpp"
 
+#include <Eigen/LU>  // Matrix3d::determinant
 #include <algorithm>
 #include <array>
 #include <map>
