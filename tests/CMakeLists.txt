@@ -18,6 +18,15 @@ target_compile_definitions(fling_tests PRIVATE FLING_CLI_PATH="$<TARGET_FILE:fli
 add_dependencies(fling_tests fling_cli)
 gtest_discover_tests(fling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
+# KDL (orocos_kdl + kdl_parser) is the independent reference for the robot kinematics, in the tests only.
+# kdl_parser's CMake config and .pc file pull in ROS (ament, pluginlib), so its library is found directly.
+find_package(orocos_kdl REQUIRED CONFIG)
+find_library(FLING_OROCOS_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} orocos-kdl REQUIRED)
+find_library(FLING_KDL_PARSER_LIBRARY NAMES kdl_parser REQUIRED)
+find_path(FLING_KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
+target_include_directories(fling_tests SYSTEM PRIVATE ${FLING_KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(fling_tests PRIVATE ${FLING_KDL_PARSER_LIBRARY} ${FLING_OROCOS_KDL_LIBRARY})
+
 if(FLING_VALIDATION_TESTS)
   add_executable(fling_validation_tests ${FLING_VALIDATION_TESTS})
   target_link_libraries(fling_validation_tests PRIVATE fling_test_support GTest::gtest_main)
