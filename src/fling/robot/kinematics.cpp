@@ -43,21 +43,28 @@ void forward_kinematics(const RobotModel& model, const Eigen::Ref<const VecX>& u
     }
     data.q[jj] = q;
 
-    const Eigen::Isometry3d frame = data.link_frames[joint.parent_link] * joint.origin;
-    data.joint_origins[j] = frame.translation();
-    data.joint_axes[j] = frame.linear() * joint.axis;
+    // Joint frame = parent frame · origin, written out on the 3×3 and 3×1 blocks (cheaper than the
+    // general Transform product).
+    const Eigen::Isometry3d& parent = data.link_frames[joint.parent_link];
+    const Mat3 R = parent.linear() * joint.origin.linear();
+    const Vec3 t = parent.linear() * joint.origin.translation() + parent.translation();
+    data.joint_origins[j] = t;
+    data.joint_axes[j] = R * joint.axis;
     Eigen::Isometry3d& child = data.link_frames[joint.child_link];
     switch (joint.type) {
       case JointType::revolute:
       case JointType::continuous:
-        child.translation() = frame.translation();
-        child.linear() = frame.linear() * Eigen::AngleAxisd(q, joint.axis).toRotationMatrix();
+        child.linear().noalias() = R * Eigen::AngleAxisd(q, joint.axis).toRotationMatrix();
+        child.translation() = t;
         break;
       case JointType::prismatic:
-        child.linear() = frame.linear();
-        child.translation() = frame.translation() + q * data.joint_axes[j];
+        child.linear() = R;
+        child.translation() = t + q * data.joint_axes[j];
         break;
-      case JointType::fixed: child = frame; break;
+      case JointType::fixed:
+        child.linear() = R;
+        child.translation() = t;
+        break;
     }
   }
 }
