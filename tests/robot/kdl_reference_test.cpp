@@ -90,7 +90,8 @@ TEST_F(KdlReference, LinkFramesAndPointsAgree) {
 
 TEST_F(KdlReference, PointJacobiansAgree) {
   for (const std::string side : {"l", "r"}) {
-    for (const std::string& link : std::vector<std::string>{"yumi_tcp_" + side, "yumi_link_4_" + side, "yumi_link_6_" + side}) {
+    const std::vector<std::string> links{"yumi_tcp_" + side, "yumi_link_4_" + side, "yumi_link_6_" + side};
+    for (const std::string& link : links) {
       const ReferenceChain r = reference_chain(tree, model, link);
       KDL::ChainJntToJacSolver solver(r.chain);
       const int id = link_id(model, link);

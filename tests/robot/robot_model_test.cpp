@@ -94,7 +94,8 @@ TEST(RobotModel, WrongControlSizeNamesTheFile) {
 
 TEST(RobotModel, UnknownLinkNamesTheFile) {
   const RobotModel model = load_urdf(testing::planar3_urdf());
-  expect_mentions(input_error([&] { link_id(model, "gripper"); }), {testing::planar3_urdf(), "gripper", "no such link"});
+  expect_mentions(input_error([&] { link_id(model, "gripper"); }),
+                  {testing::planar3_urdf(), "gripper", "no such link"});
 }
 
 }  // namespace

@@ -59,7 +59,8 @@ TEST_F(YumiModel, JointOneAxesAndMountRotations) {
   EXPECT_LE((model.joints[joint_id(model, "yumi_joint_1_r")].origin.linear() - mount_r).cwiseAbs().maxCoeff(), 1e-6);
 
   // ABB's arm mounting direction (cos20·cos30, ±sin20, cos20·sin30): within 0.004° (left), 0.006° (right).
-  const Vec3 abb_l(std::cos(20 * kDeg) * std::cos(30 * kDeg), std::sin(20 * kDeg), std::cos(20 * kDeg) * std::sin(30 * kDeg));
+  const Vec3 abb_l(std::cos(20 * kDeg) * std::cos(30 * kDeg), std::sin(20 * kDeg),
+                   std::cos(20 * kDeg) * std::sin(30 * kDeg));
   const Vec3 abb_r(abb_l.x(), -abb_l.y(), abb_l.z());
   EXPECT_NEAR(std::acos(std::min(1.0, axis_l.dot(abb_l))) / kDeg, 0.004, 0.0006);
   EXPECT_NEAR(std::acos(std::min(1.0, axis_r.dot(abb_r))) / kDeg, 0.006, 0.0006);
@@ -71,7 +72,8 @@ TEST_F(YumiModel, ZeroPoseFlangePositionsInBody) {
   const Vec3 flange_r = in_body("gripper_r_base").translation();
   // Note §6.3, yumi_body coordinates, 6 decimals.
   std::cout.precision(9);
-  std::cout << "zero-pose flange in yumi_body: left " << flange_l.transpose() << ", right " << flange_r.transpose() << "\n";
+  std::cout << "zero-pose flange in yumi_body: left " << flange_l.transpose() << ", right " << flange_r.transpose()
+            << "\n";
   EXPECT_LE((flange_l - Vec3(0.568598, -0.004967, 0.413620)).norm(), 1e-6) << flange_l.transpose();
   EXPECT_LE((flange_r - Vec3(0.568464, 0.005869, 0.414620)).norm(), 1e-6) << flange_r.transpose();
   // The same points in the world frame carry the 0.1 m lift.
