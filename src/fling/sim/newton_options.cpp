@@ -7,6 +7,8 @@ namespace fling {
 
 void NewtonOptions::validate(const std::string& where) const {
   FLING_CHECK(tolerance > 0, "", where + "/tolerance", std::to_string(tolerance), "must be positive");
+  FLING_CHECK(step_tolerance >= 0, "", where + "/step_tolerance", std::to_string(step_tolerance),
+              "must be non-negative");
   FLING_CHECK(max_iterations >= 1, "", where + "/max_iterations", std::to_string(max_iterations), "must be at least 1");
   FLING_CHECK(max_line_search >= 1, "", where + "/max_line_search", std::to_string(max_line_search),
               "must be at least 1");

@@ -13,6 +13,9 @@ struct NewtonOptions {
   /// Converged when ‖g‖₂ ≤ tolerance · f_ref, with f_ref = 9.81 m/s² · ‖m‖₂ (the norm of the nodes'
   /// weights in standard gravity: a force scale fixed by the model, whatever the scene's gravity).
   double tolerance = 1e-9;
+  /// Also converged when the Newton step is below step_tolerance · (1 + ‖x‖∞) in every coordinate: x is then
+  /// known to round-off, which stiff terms (clamps, tiny h) can keep ‖g‖ from showing.
+  double step_tolerance = 1e-13;
   int max_iterations = 50;
   int max_line_search = 40;   ///< halvings of the step before the line search gives up
   double armijo = 1e-4;       ///< sufficient-decrease constant of the backtracking line search

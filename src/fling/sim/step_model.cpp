@@ -63,11 +63,11 @@ struct IncrementalPotential {
 /// Factorizes the Hessian at x; when it is not positive definite, shifts its diagonal by growing multiples
 /// of its scale (Levenberg–Marquardt) until it is. Returns false if no shift helps.
 bool factorize_descent_matrix(const IncrementalPotential& U, const VecX& x, HessianMode mode, StepData& data,
-                              bool& exact) {
+                              bool& unshifted) {
   U.hessian(x, mode, data, 0.0);
-  exact = mode == HessianMode::exact;
+  unshifted = true;
   if (data.factor->factorize(data.dg_dx)) return true;
-  exact = false;
+  unshifted = false;
   double scale = 0.0;
   const double* values = data.dg_dx.valuePtr();
   for (int slot : U.model.pattern().diagonal_slots()) scale = std::max(scale, std::abs(values[slot]));
@@ -92,8 +92,9 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
   U.gradient(data.x, data.g);
   data.residual_norm = data.g.norm();
 
+  bool stagnated = false;
   for (;;) {
-    if (data.residual_norm <= tolerance) {
+    if (data.residual_norm <= tolerance || stagnated) {
       data.status = StepStatus::converged;
       if (factor_at_solution) {
         U.hessian(data.x, HessianMode::exact, data, 0.0);
@@ -105,13 +106,20 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
     if (data.iterations == opt.max_iterations) return data.status = StepStatus::max_iterations;
     ++data.iterations;
 
-    bool exact = false;
-    data.factor_valid = factorize_descent_matrix(U, data.x, opt.hessian, data, exact);
+    bool unshifted = false;
+    data.factor_valid = factorize_descent_matrix(U, data.x, opt.hessian, data, unshifted);
     data.factor_exact_at_x = false;
     if (!data.factor_valid) return data.status = StepStatus::line_search_failed;
     data.factor->solve(data.g, data.direction);
     data.direction = -data.direction;
     const double slope = data.g.dot(data.direction);  // < 0: the matrix is positive definite
+    if (unshifted && data.direction.lpNorm<Eigen::Infinity>() <= opt.step_tolerance * (1.0 + data.x.lpNorm<Eigen::Infinity>())) {
+      data.x += data.direction;  // a full Newton step at round-off level: x is as exact as it gets
+      U.gradient(data.x, data.g);
+      data.residual_norm = data.g.norm();
+      stagnated = true;
+      continue;
+    }
 
     double alpha = 1.0;
     bool accepted = false;
