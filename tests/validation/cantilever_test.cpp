@@ -15,7 +15,7 @@ namespace {
 
 struct Beam {
   double L = 0.5, b = 0.05, t = 0.05;  // length, width, thickness, m
-  double density = 100, mu = 6e6, kappa = 3e6;
+  double density = 100, mu = 6e6, kappa = 1e6;
   double youngs() const { return mu * (3 * kappa + 2 * mu) / (kappa + mu); }
   double euler_bernoulli() const {
     const double A = b * t, I = b * t * t * t / 12;
@@ -54,7 +54,7 @@ TEST(Cantilever, TipDeflectionConvergesToEulerBernoulli) {
               beam.b, beam.t, beam.youngs(), nu, expected);
   double previous_error = 1e9;
   double error = 0;
-  for (auto [nx, nt] : {std::pair{11, 3}, std::pair{21, 5}, std::pair{41, 9}}) {
+  for (auto [nx, nt] : {std::pair{21, 3}, std::pair{41, 5}, std::pair{61, 7}, std::pair{81, 9}}) {
     const double delta = tip_deflection(beam, nx, nt);
     error = std::abs(delta - expected) / expected;
     std::printf("[cantilever] %d×%d×%d nodes: δ = %.4e m, relative error %.2f%%\n", nx, nt, nt, delta, 100 * error);
