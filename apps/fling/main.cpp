@@ -1,1 +1,27 @@
-int main() { return 0; }
+// SPDX-License-Identifier: MIT
+// fling: the command line. One file per subcommand; this one only wires them up and reports errors.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "fling/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"fling: plans dynamic robot manipulation of deformable objects (implicit FEM, trajectory optimization)"};
+  app.require_subcommand(1);
+  fling::cli::add_simulate(app);
+  fling::cli::add_check(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const fling::InputError& e) {
+    std::fprintf(stderr, "fling: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fling: internal error: %s\n", e.what());
+    return 3;
+  }
+  return fling::cli::exit_code();
+}

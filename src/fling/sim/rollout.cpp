@@ -44,6 +44,7 @@ Trajectory rollout(const StepModel& model, const History& initial_history, const
     StepData& data = options.keep_step_data ? traj.data.back() : scratch;
     solve_step(model, history, anchors[i], data, options.keep_step_data);
     traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status});
+    if (options.on_step) options.on_step(step, data);
     if (data.status != StepStatus::converged) {
       traj.failed_step = step;
       break;

@@ -3,6 +3,7 @@
 /// A forward simulation: from an initial state and the anchor positions of every step, all states.
 /// u_i (here: the anchors a_i) drives the step from x_i to x_{i+1} (the paper's Eq. 6b), so anchors[i]
 /// are the anchor points at time t_{i+1} = (i+1)h.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,8 @@ struct RolloutOptions {
   /// Keep every step's data, with the factorization of the exact ∂g/∂x_{i+1} at its solution, for the
   /// implicit-function-theorem derivatives (memory: one factor per step).
   bool keep_step_data = false;
+  /// Called after every step (converged or not) with its index i (x_i → x_{i+1}) and data: for progress.
+  std::function<void(int step, const StepData& data)> on_step;
 };
 
 struct StepRecord {

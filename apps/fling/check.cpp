@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "fling/scene/scene.hpp"
+
+namespace fling::cli {
+
+namespace {
+int g_exit_code = 0;
+}
+int exit_code() { return g_exit_code; }
+void set_exit_code(int code) { g_exit_code = code; }
+
+void add_check(CLI::App& app) {
+  auto scene_path = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("check", "Validate a scene file and report what it holds (runs nothing)");
+  cmd->add_option("scene", *scene_path, "scene file (.json)")->required();
+  cmd->callback([scene_path] {
+    const Scene scene = load_scene(*scene_path);
+    const StepModel& model = *scene.model;
+    std::printf("%s: ok — %s\n", scene_path->c_str(), scene.spec.name.c_str());
+    std::printf("  object: %d nodes, %d tets, mass %.6g kg, %d dofs\n", scene.mesh.num_nodes(), scene.mesh.num_tets(),
+                model.system().node_mass.sum(), model.system().num_dofs());
+    std::printf("  energy terms:");
+    for (const auto& term : model.system().terms) std::printf(" %s", std::string(term->name()).c_str());
+    std::printf("\n  anchors: %zu points on %zu handle(s)\n", scene.anchor_points.size(), scene.spec.handles.size());
+    std::printf("  integrator: %s, h = %g s, %d steps (%g s); linear solver %s\n", scene.spec.scheme.name.c_str(),
+                scene.spec.time_step, scene.spec.steps, scene.spec.steps * scene.spec.time_step,
+                std::string(model.linear_solver_name()).c_str());
+    if (scene.spec.initial_state == InitialState::equilibrium)
+      std::printf("  initial state: static equilibrium (%d Newton iterations)\n", scene.equilibrium_iterations);
+    else
+      std::printf("  initial state: rest shape\n");
+  });
+}
+
+}  // namespace fling::cli

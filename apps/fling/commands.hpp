@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace fling::cli {
+
+/// `fling simulate SCENE --out DIR`: forward simulation, ParaView series, states CSV, summary.json.
+void add_simulate(CLI::App& app);
+/// `fling check SCENE`: validates and builds a scene, prints what it holds, runs nothing.
+void add_check(CLI::App& app);
+
+/// The process exit code the subcommand that ran asked for (0 unless a simulation failed).
+int exit_code();
+void set_exit_code(int code);
+
+}  // namespace fling::cli

@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: MIT
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "commands.hpp"
+#include "fling/io/csv.hpp"
+#include "fling/io/robot_frames_csv.hpp"
+#include "fling/io/vtk_series.hpp"
+#include "fling/scene/scene.hpp"
+#include "fling/sim/explicit_euler.hpp"
+
+namespace fling::cli {
+namespace {
+
+struct SimulateArgs {
+  std::string scene;
+  std::string out = "out/simulate";
+  int steps = 0;
+  bool explicit_euler = false;
+  bool quiet = false;
+};
+
+void run_simulate(const SimulateArgs& args) {
+  using clock = std::chrono::steady_clock;
+  SceneSpec spec = read_scene(args.scene);
+  if (args.steps > 0) spec.steps = args.steps;
+  const Scene scene = build_scene(spec);
+  const StepModel& model = *scene.model;
+  const double h = spec.time_step;
+  const std::vector<VecX> anchors = scene.step_anchors();
+  if (!args.quiet)
+    std::fprintf(stderr, "fling simulate: %s — %d nodes, %d tets, %s, h = %g s, %d steps, %s\n", spec.name.c_str(),
+                 scene.mesh.num_nodes(), scene.mesh.num_tets(),
+                 args.explicit_euler ? "explicit Euler" : spec.scheme.name.c_str(), h, spec.steps,
+                 std::string(model.linear_solver_name()).c_str());
+
+  const auto start = clock::now();
+  std::vector<VecX> states;
+  nlohmann::json summary;
+  bool ok = true;
+  if (args.explicit_euler) {
+    const VecX& x0 = scene.initial_history[0];
+    const ExplicitEulerResult r = explicit_euler_rollout(model.system(), x0, VecX::Zero(x0.size()), anchors, h);
+    states = r.states;
+    ok = !r.blew_up;
+    summary["status"] = r.blew_up ? "blew_up" : "ok";
+    if (r.blew_up) summary["blow_up_step"] = r.blow_up_step;
+  } else {
+    RolloutOptions options;
+    const int report_every = std::max(1, spec.steps / 10);
+    options.on_step = [&](int i, const StepData& data) {
+      if (args.quiet || !((i + 1) % report_every == 0 || i + 1 == spec.steps)) return;
+      const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
+      std::fprintf(stderr, "  step %4d/%d  t = %.3f s  Newton %2d  |g| = %.2e N  elapsed %.2f s  eta %.2f s\n", i + 1,
+                   spec.steps, (i + 1) * h, data.iterations, data.residual_norm, elapsed,
+                   elapsed / (i + 1) * (spec.steps - i - 1));
+    };
+    const Trajectory traj = rollout(model, scene.initial_history, anchors, options);
+    int total_iterations = 0, max_iterations = 0;
+    for (const StepRecord& r : traj.steps) {
+      total_iterations += r.iterations;
+      max_iterations = std::max(max_iterations, r.iterations);
+    }
+    ok = traj.ok();
+    states = traj.states;
+    summary["status"] = ok ? "ok" : "step_failed";
+    if (!ok) summary["failure"] = traj.failure_message(h);
+    const int done = static_cast<int>(traj.steps.size());
+    summary["newton_iterations"] = {{"total", total_iterations},
+                                    {"mean_per_step", done ? double(total_iterations) / done : 0.0},
+                                    {"max_per_step", max_iterations}};
+  }
+  const double seconds = std::chrono::duration<double>(clock::now() - start).count();
+
+  std::filesystem::create_directories(args.out);
+  const std::string pvd = write_vtk_series(args.out, "mesh", scene.mesh, states, h);
+  write_states_csv(args.out + "/states.csv", states, h);
+  std::vector<std::vector<Eigen::Isometry3d>> frames;
+  std::vector<std::string> names;
+  for (const auto& hnd : spec.handles) names.push_back(hnd.name);
+  for (size_t i = 0; i < states.size(); ++i) frames.push_back(scene.handle_frames(i * h));
+  if (!names.empty()) write_link_frames_csv(args.out + "/handles.csv", names, frames, h);
+
+  summary["scene"] = spec.name;
+  summary["scene_file"] = args.scene;
+  summary["integrator"] = args.explicit_euler ? "explicit_euler" : spec.scheme.name;
+  summary["time_step"] = h;
+  summary["steps_requested"] = spec.steps;
+  summary["steps_done"] = static_cast<int>(states.size()) - 1;
+  summary["nodes"] = scene.mesh.num_nodes();
+  summary["tets"] = scene.mesh.num_tets();
+  summary["linear_solver"] = std::string(model.linear_solver_name());
+  summary["seconds"] = seconds;
+  summary["ms_per_step"] = states.size() > 1 ? 1e3 * seconds / (states.size() - 1) : 0.0;
+  summary["equilibrium_iterations"] = scene.equilibrium_iterations;
+  std::ofstream(args.out + "/summary.json") << summary.dump(2) << "\n";
+
+  std::printf("%s: %s, %d/%d steps in %.3f s (%.2f ms/step); wrote %s, %s/states.csv, %s/summary.json\n",
+              spec.name.c_str(), ok ? "ok" : summary.value("failure", std::string("blew up")).c_str(),
+              static_cast<int>(states.size()) - 1, spec.steps, seconds,
+              states.size() > 1 ? 1e3 * seconds / (states.size() - 1) : 0.0, pvd.c_str(), args.out.c_str(),
+              args.out.c_str());
+  if (!ok) set_exit_code(1);
+}
+
+}  // namespace
+
+void add_simulate(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Simulate a scene forward and write ParaView and CSV output");
+  cmd->add_option("scene", args->scene, "scene file (.json)")->required();
+  cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
+  cmd->add_option("--steps", args->steps, "override the scene's number of steps")->check(CLI::PositiveNumber);
+  cmd->add_flag("--explicit", args->explicit_euler, "use explicit Euler (Eq. 2) instead: to see it blow up");
+  cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
+  cmd->callback([args] { run_simulate(*args); });
+}
+
+}  // namespace fling::cli

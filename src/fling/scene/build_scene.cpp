@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: MIT
+#include <filesystem>
+#include <memory>
+
+#include "fling/core/error.hpp"
+#include "fling/mesh/box_mesh.hpp"
+#include "fling/mesh/read_mesh.hpp"
+#include "fling/physics/cable_energy.hpp"
+#include "fling/physics/coupling_energy.hpp"
+#include "fling/physics/elastic_energy.hpp"
+#include "fling/physics/gravity_energy.hpp"
+#include "fling/physics/plane_contact_energy.hpp"
+#include "fling/scene/handle_path.hpp"
+#include "fling/scene/scene.hpp"
+
+namespace fling {
+namespace {
+
+TetMesh make_mesh(const SceneSpec& spec) {
+  const ObjectSpec& o = spec.object;
+  if (o.point_mass) {
+    TetMesh m;
+    m.rest = o.point_position.transpose();
+    return m;
+  }
+  if (o.box) {
+    try {
+      return box_mesh(o.box->nodes[0], o.box->nodes[1], o.box->nodes[2], o.box->size, o.box->origin);
+    } catch (const InputError& e) {
+      throw e.located(spec.file, "/object");
+    }
+  }
+  std::filesystem::path file(o.mesh_file);
+  if (file.is_relative()) file = std::filesystem::path(spec.folder) / file;
+  try {
+    return read_mesh(file.string());
+  } catch (const InputError& e) {
+    if (e.file().empty()) throw e.located(spec.file, "/object/mesh/file");
+    throw;
+  }
+}
+
+int find_handle(const SceneSpec& spec, const std::string& name, const std::string& where) {
+  for (size_t h = 0; h < spec.handles.size(); ++h)
+    if (spec.handles[h].name == name) return static_cast<int>(h);
+  std::string known;
+  for (const auto& h : spec.handles) known += (known.empty() ? "" : ", ") + h.name;
+  throw InputError(spec.file, where + "/handle", name, "no such handle (known: " + (known.empty() ? "none" : known) + ")");
+}
+
+std::vector<int> select(const Scene& scene, const NodeSelector& sel, const std::string& where) {
+  try {
+    return select_nodes(scene.mesh, sel, scene.node_sets, where);
+  } catch (const InputError& e) {
+    throw e.located(scene.spec.file);
+  }
+}
+
+}  // namespace
+
+VecX Scene::anchors_at(double t) const {
+  const std::vector<Eigen::Isometry3d> frames = handle_frames(t);
+  VecX a(3 * anchor_points.size());
+  for (size_t j = 0; j < anchor_points.size(); ++j) a.segment<3>(3 * j) = frames[anchor_points[j].handle] * anchor_points[j].local;
+  return a;
+}
+
+std::vector<VecX> Scene::step_anchors() const {
+  std::vector<VecX> out(spec.steps);
+  for (int i = 0; i < spec.steps; ++i) out[i] = anchors_at((i + 1) * spec.time_step);
+  return out;
+}
+
+std::vector<Eigen::Isometry3d> Scene::handle_frames(double t) const {
+  std::vector<Eigen::Isometry3d> frames;
+  for (const auto& h : spec.handles) frames.push_back(handle_pose(h, t));
+  return frames;
+}
+
+Scene build_scene(const SceneSpec& spec) {
+  Scene scene;
+  scene.spec = spec;
+  scene.mesh = make_mesh(spec);
+  const ObjectSpec& o = spec.object;
+  for (const auto& [name, sel] : o.node_sets) scene.node_sets[name] = select(scene, sel, "/object/node_sets/" + name);
+
+  MechanicalSystem system;
+  if (o.point_mass) {
+    system.node_mass = VecX::Constant(1, *o.point_mass);
+  } else {
+    system.node_mass = lumped_node_masses(scene.mesh, o.density);
+    try {
+      system.terms.push_back(std::make_shared<ElasticEnergy>(scene.mesh, o.shear_modulus, o.bulk_modulus));
+    } catch (const InputError& e) {
+      throw e.located(spec.file, "/object");
+    }
+  }
+  if (spec.gravity.norm() > 0) system.terms.push_back(std::make_shared<GravityEnergy>(system.node_mass, spec.gravity));
+  for (const ContactSpec& c : spec.contacts) {
+    std::vector<int> nodes;
+    if (c.nodes) {
+      nodes = select(scene, *c.nodes, c.where + "/nodes");
+    } else {
+      for (int i = 0; i < scene.mesh.num_nodes(); ++i) nodes.push_back(i);
+    }
+    system.terms.push_back(std::make_shared<PlaneContactEnergy>(c.plane, nodes));
+  }
+
+  // Anchor points: each attached node's point coincides with the node at t = 0 (its rest position).
+  std::vector<Eigen::Isometry3d> frames0;
+  for (const auto& h : spec.handles) frames0.push_back(handle_pose(h, 0.0));
+  std::vector<Coupling> couplings;
+  for (const AttachmentSpec& a : spec.attachments) {
+    const int h = find_handle(spec, a.handle, a.where);
+    for (int node : select(scene, a.nodes, a.where + "/nodes")) {
+      const Vec3 p = scene.mesh.rest.row(node).transpose();
+      couplings.push_back({node, static_cast<int>(scene.anchor_points.size()), a.weight});
+      scene.anchor_points.push_back({h, frames0[h].inverse() * p});
+    }
+  }
+  if (!couplings.empty()) system.terms.push_back(std::make_shared<CouplingEnergy>(couplings));
+  std::vector<Cable> cables;
+  for (const CableSpec& c : spec.cables) {
+    const int h = find_handle(spec, c.handle, c.where);
+    FLING_CHECK(c.node >= 0 && c.node < scene.mesh.num_nodes(), spec.file, c.where + "/node", std::to_string(c.node),
+                "node index out of range [0, ", scene.mesh.num_nodes(), ")");
+    const double length = c.rest_length.value_or((scene.mesh.rest.row(c.node).transpose() - c.anchor).norm());
+    FLING_CHECK(length > 0, spec.file, c.where + "/rest_length", std::to_string(length), "must be positive");
+    cables.push_back({c.node, static_cast<int>(scene.anchor_points.size()), length, c.stiffness});
+    scene.anchor_points.push_back({h, frames0[h].inverse() * c.anchor});
+  }
+  if (!cables.empty()) system.terms.push_back(std::make_shared<CableEnergy>(cables));
+  system.num_anchors = static_cast<int>(scene.anchor_points.size());
+
+  try {
+    scene.model = std::make_shared<const StepModel>(std::move(system), spec.scheme, spec.time_step, spec.newton);
+  } catch (const InputError& e) {
+    throw e.located(spec.file);
+  }
+
+  VecX x0(scene.mesh.rest.size());
+  for (int i = 0; i < scene.mesh.num_nodes(); ++i) x0.segment<3>(3 * i) = scene.mesh.rest.row(i).transpose();
+  if (spec.initial_state == InitialState::equilibrium) {
+    StepData data(*scene.model);
+    const StepStatus status = solve_static_equilibrium(*scene.model, x0, scene.anchors_at(0.0), data);
+    FLING_CHECK(status == StepStatus::converged, spec.file, "/initial_state", "equilibrium",
+                "the static equilibrium did not converge (", to_string(status), " after ", data.iterations,
+                " Newton iterations, |g| = ", data.residual_norm,
+                " N); is the object held or supported? Use \"rest\" to start from the rest shape");
+    x0 = data.x;
+    scene.equilibrium_iterations = data.iterations;
+  }
+  scene.initial_history = history_at_rest(x0, spec.scheme);
+  return scene;
+}
+
+Scene load_scene(const std::string& path) { return build_scene(read_scene(path)); }
+
+}  // namespace fling

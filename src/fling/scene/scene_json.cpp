@@ -1,0 +1,209 @@
+// SPDX-License-Identifier: MIT
+// JSON → SceneSpec. The only place (with apps/) that sees JSON.
+#include <filesystem>
+
+#include "fling/scene/json_reader.hpp"
+#include "fling/scene/scene_spec.hpp"
+
+namespace fling {
+namespace {
+
+using scene_detail::json;
+using scene_detail::JsonObject;
+using scene_detail::show;
+
+NodeSelector read_selector(const JsonObject& parent, const std::string& key) {
+  const json& v = parent.raw(key);
+  if (v.is_string()) return NodeSetName{v.get<std::string>()};
+  if (v.is_array()) {
+    NodeIndexList list;
+    for (const auto& e : v) {
+      if (!e.is_number_integer()) throw parent.error(key, "a node list holds integer node indices");
+      list.indices.push_back(e.get<int>());
+    }
+    return list;
+  }
+  const JsonObject o(v, parent.file(), parent.field(key));
+  NodeSelector sel;
+  if (o.has("indices")) {
+    sel = NodeIndexList{o.integers("indices")};
+  } else if (o.has("box")) {
+    const JsonObject box = o.object("box");
+    sel = NodeBox{box.vec3("min"), box.vec3("max")};
+    box.finish();
+  } else if (o.has("set")) {
+    sel = NodeSetName{o.string("set")};
+  } else {
+    throw InputError(parent.file(), parent.field(key), show(v),
+                     "a node selection is a set name, a list of indices, {\"indices\": [...]}, "
+                     "{\"box\": {\"min\": [...], \"max\": [...]}} or {\"set\": name}");
+  }
+  o.finish();
+  return sel;
+}
+
+void read_object(const JsonObject& o, ObjectSpec& spec) {
+  if (o.has("point_mass")) {
+    const JsonObject p = o.object("point_mass");
+    spec.point_mass = p.positive("mass");
+    spec.point_position = p.vec3("position");
+    p.finish();
+  } else {
+    const JsonObject mesh = o.object("mesh");
+    if (mesh.has("box") == mesh.has("file"))
+      throw InputError(o.file(), mesh.pointer(), "", "give exactly one of \"box\" and \"file\"");
+    if (mesh.has("box")) {
+      const JsonObject box = mesh.object("box");
+      const std::vector<int> n = box.integers("nodes");
+      if (n.size() != 3 || n[0] < 2 || n[1] < 2 || n[2] < 2)
+        throw box.error("nodes", "expected [nx, ny, nz], each at least 2");
+      BoxMeshSpec b;
+      b.nodes = {n[0], n[1], n[2]};
+      b.size = box.vec3("size");
+      if ((b.size.array() <= 0).any()) throw box.error("size", "every extent must be positive");
+      b.origin = box.vec3("origin", Vec3::Zero());
+      box.finish();
+      spec.box = b;
+    } else {
+      spec.mesh_file = mesh.string("file");
+    }
+    mesh.finish();
+    spec.density = o.positive("density");
+    const JsonObject mat = o.object("material");
+    spec.shear_modulus = mat.positive("shear_modulus");
+    spec.bulk_modulus = mat.number("bulk_modulus");
+    if (spec.bulk_modulus < 0) throw mat.error("bulk_modulus", "must be non-negative");
+    mat.finish();
+  }
+  if (o.has("node_sets")) {
+    const JsonObject sets = o.object("node_sets");
+    for (const auto& [name, v] : sets.value().items()) spec.node_sets.emplace_back(name, read_selector(sets, name));
+  }
+  o.finish();
+}
+
+HandleSpec read_handle(const JsonObject& o) {
+  HandleSpec h;
+  h.name = o.string("name");
+  if (o.has("position")) {  // a handle that does not move
+    Keyframe k;
+    k.position = o.vec3("position");
+    k.rotation_rpy = o.vec3("rotation_rpy", Vec3::Zero());
+    h.keyframes.push_back(k);
+  } else {
+    for (const JsonObject& k : o.array_of_objects("keyframes")) {
+      Keyframe f;
+      f.time = k.number("time");
+      f.position = k.vec3("position");
+      f.rotation_rpy = k.vec3("rotation_rpy", Vec3::Zero());
+      k.finish();
+      if (!h.keyframes.empty() && f.time <= h.keyframes.back().time)
+        throw k.error("time", "keyframe times must increase strictly");
+      if (h.keyframes.empty() && f.time != 0.0) throw k.error("time", "the first keyframe must be at time 0");
+      h.keyframes.push_back(f);
+    }
+    if (h.keyframes.empty()) throw o.error("keyframes", "needs at least one keyframe");
+    const std::string interpolation = o.string("interpolation", "smooth");
+    if (interpolation != "smooth" && interpolation != "linear")
+      throw o.error("interpolation", "expected \"smooth\" or \"linear\"");
+    h.smooth = interpolation == "smooth";
+  }
+  o.finish();
+  return h;
+}
+
+SceneSpec read_scene_unlocated(const std::string& path) {
+  const json doc = scene_detail::parse_json_file(path);
+  SceneSpec s;
+  s.file = path;
+  s.folder = std::filesystem::path(path).parent_path().string();
+  const JsonObject root(doc, path, "");
+  s.name = root.string("name", std::filesystem::path(path).stem().string());
+  s.description = root.string("description", "");
+  read_object(root.object("object"), s.object);
+  s.gravity = root.vec3("gravity", s.gravity);
+
+  if (root.has("contact")) {
+    for (const JsonObject& c : root.array_of_objects("contact")) {
+      ContactSpec spec;
+      spec.where = c.pointer();
+      const Vec3 normal = c.vec3("normal", Vec3::UnitZ());
+      if (normal.norm() < 1e-12) throw c.error("normal", "must be a non-zero vector");
+      spec.plane.normal = normal.normalized();
+      spec.plane.offset = spec.plane.normal.dot(c.vec3("point", Vec3::Zero()));
+      spec.plane.stiffness = c.positive("stiffness", spec.plane.stiffness);
+      spec.plane.transition = c.positive("transition", spec.plane.transition);
+      if (c.has("nodes")) spec.nodes = read_selector(c, "nodes");
+      c.finish();
+      s.contacts.push_back(spec);
+    }
+  }
+  if (root.has("handles"))
+    for (const JsonObject& h : root.array_of_objects("handles")) s.handles.push_back(read_handle(h));
+  if (root.has("attachments")) {
+    for (const JsonObject& a : root.array_of_objects("attachments")) {
+      AttachmentSpec spec;
+      spec.where = a.pointer();
+      spec.nodes = read_selector(a, "nodes");
+      spec.handle = a.string("handle");
+      spec.weight = a.positive("weight", spec.weight);
+      a.finish();
+      s.attachments.push_back(spec);
+    }
+  }
+  if (root.has("cables")) {
+    for (const JsonObject& c : root.array_of_objects("cables")) {
+      CableSpec spec;
+      spec.where = c.pointer();
+      spec.node = c.integer("node", 0);
+      spec.handle = c.string("handle");
+      spec.anchor = c.vec3("anchor");
+      if (c.has("rest_length")) spec.rest_length = c.positive("rest_length");
+      spec.stiffness = c.positive("stiffness", spec.stiffness);
+      c.finish();
+      s.cables.push_back(spec);
+    }
+  }
+  if (root.has("integrator")) {
+    const JsonObject in = root.object("integrator");
+    s.scheme = parse_bdf_scheme(in.string("scheme", s.scheme.name), in.field("scheme"));
+    s.time_step = in.positive("time_step", s.time_step);
+    s.steps = in.integer("steps", s.steps);
+    if (s.steps < 1) throw in.error("steps", "must be at least 1");
+    in.finish();
+  }
+  if (root.has("newton")) {
+    const JsonObject n = root.object("newton");
+    s.newton.tolerance = n.positive("tolerance", s.newton.tolerance);
+    s.newton.max_iterations = n.integer("max_iterations", s.newton.max_iterations);
+    s.newton.max_line_search = n.integer("max_line_search", s.newton.max_line_search);
+    const std::string hessian = n.string("hessian", "exact");
+    if (hessian != "exact" && hessian != "projected") throw n.error("hessian", "expected \"exact\" or \"projected\"");
+    s.newton.hessian = hessian == "exact" ? HessianMode::exact : HessianMode::projected;
+    s.newton.linear_solver = parse_linear_solver(n.string("linear_solver", "automatic"), n.field("linear_solver"));
+    n.finish();
+    try {
+      s.newton.validate("/newton");
+    } catch (const InputError& e) {
+      throw e.located(path);
+    }
+  }
+  const std::string init = root.string("initial_state", "equilibrium");
+  if (init != "equilibrium" && init != "rest") throw root.error("initial_state", "expected \"equilibrium\" or \"rest\"");
+  s.initial_state = init == "equilibrium" ? InitialState::equilibrium : InitialState::rest;
+  root.finish();
+  return s;
+}
+
+}  // namespace
+
+SceneSpec read_scene(const std::string& path) {
+  try {
+    return read_scene_unlocated(path);
+  } catch (const InputError& e) {
+    if (e.file().empty()) throw e.located(path);
+    throw;
+  }
+}
+
+}  // namespace fling

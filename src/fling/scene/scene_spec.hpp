@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// A scene as typed structs (docs/scenes.md documents every field): filled from JSON at the edge
+/// (scene_json.cpp), turned into a simulation by build_scene (scene.hpp). No JSON type appears here.
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fling/mesh/node_set.hpp"
+#include "fling/physics/energy_term.hpp"
+#include "fling/physics/plane_contact_energy.hpp"
+#include "fling/sim/bdf.hpp"
+#include "fling/sim/newton_options.hpp"
+
+namespace fling {
+
+struct BoxMeshSpec {
+  std::array<int, 3> nodes{2, 2, 2};
+  Vec3 size = Vec3::Ones();   ///< m
+  Vec3 origin = Vec3::Zero();  ///< the box's minimum corner, m
+};
+
+/// The deformable object: a tet mesh (generated box or file) with a material, or a single point mass.
+struct ObjectSpec {
+  std::optional<BoxMeshSpec> box;
+  std::string mesh_file;  ///< .msh or .node/.ele, resolved against the scene's folder
+  double density = 0;          ///< kg/m³
+  double shear_modulus = 0;    ///< μ of Eq. 1, Pa
+  double bulk_modulus = 0;     ///< κ of Eq. 1, Pa (acts as Lamé's λ; see physics/neo_hookean.hpp)
+  std::optional<double> point_mass;  ///< kg: the object is one node (the pendulum's bob)
+  Vec3 point_position = Vec3::Zero();
+  std::vector<std::pair<std::string, NodeSelector>> node_sets;  ///< named, in file order
+};
+
+/// A keyframe of a prescribed rigid motion.
+struct Keyframe {
+  double time = 0;                  ///< s
+  Vec3 position = Vec3::Zero();     ///< m
+  Vec3 rotation_rpy = Vec3::Zero(); ///< roll, pitch, yaw (URDF convention R = Rz·Ry·Rx), rad
+};
+
+/// A rigid frame that holds the object (a gripper, before robots): moved along a prescribed path.
+struct HandleSpec {
+  std::string name;
+  std::vector<Keyframe> keyframes;  ///< times strictly increasing; the pose is held after the last one
+  bool smooth = true;               ///< ease in/out between keyframes (zero velocity at each) vs linear
+};
+
+struct AttachmentSpec {
+  NodeSelector nodes;
+  std::string handle;
+  double weight = 1e4;  ///< w of Eq. 3, N/m
+  std::string where;    ///< JSON pointer, for errors
+};
+
+struct CableSpec {
+  int node = 0;              ///< the node on the cable's end (0 for a point mass)
+  std::string handle;
+  Vec3 anchor = Vec3::Zero();        ///< world position of the cable's fixed end at t = 0, m
+  std::optional<double> rest_length;  ///< m; default: the distance at t = 0
+  double stiffness = 1e4;    ///< N/m
+  std::string where;
+};
+
+struct ContactSpec {
+  ContactPlane plane;
+  std::optional<NodeSelector> nodes;  ///< default: every node
+  std::string where;
+};
+
+enum class InitialState { equilibrium, rest };
+
+struct SceneSpec {
+  std::string file;  ///< where it was read from (for errors), and `folder` for relative paths
+  std::string folder;
+  std::string name;
+  std::string description;
+  ObjectSpec object;
+  Vec3 gravity = Vec3(0, 0, -9.81);
+  std::vector<ContactSpec> contacts;
+  std::vector<HandleSpec> handles;
+  std::vector<AttachmentSpec> attachments;
+  std::vector<CableSpec> cables;
+  BdfScheme scheme = BdfScheme::bdf2();
+  double time_step = 0.025;  ///< h, s
+  int steps = 40;
+  NewtonOptions newton;
+  InitialState initial_state = InitialState::equilibrium;
+};
+
+/// Reads and validates a scene file; every error names the file, the JSON pointer and the value.
+SceneSpec read_scene(const std::string& path);
+
+}  // namespace fling

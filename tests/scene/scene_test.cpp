@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: MIT
+#include "fling/scene/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "fling/core/error.hpp"
+#include "fling/scene/handle_path.hpp"
+
+namespace fling {
+namespace {
+
+const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "fling_scene_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+/// A valid minimal scene with `patch` spliced in at the top level (a trailing comma-separated member).
+std::string scene_with(const std::string& patch, const std::string& object = "") {
+  const std::string obj = object.empty()
+                              ? R"({"mesh": {"box": {"nodes": [3, 2, 2], "size": [0.2, 0.03, 0.03]}},
+                                   "density": 34.722, "material": {"shear_modulus": 21149, "bulk_modulus": 98696}})"
+                              : object;
+  return "{\"object\": " + obj + ", \"initial_state\": \"rest\"" + (patch.empty() ? "" : ", " + patch) + "}";
+}
+
+/// The InputError's message for a scene text, or "" if it loads.
+std::string error_of(const std::string& text) {
+  const std::string path = write_temp("bad.json", text);
+  try {
+    load_scene(path);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path) << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scene, DefaultSceneBuildsAtEquilibrium) {
+  const Scene s = load_scene(kScenes + "default.json");
+  EXPECT_EQ(s.mesh.num_nodes(), 68);
+  EXPECT_EQ(s.spec.steps, 40);
+  EXPECT_DOUBLE_EQ(s.spec.time_step, 0.025);
+  EXPECT_EQ(s.anchor_points.size(), 8u);  // two node layers of the held end
+  EXPECT_GT(s.equilibrium_iterations, 0);
+  // At equilibrium the gradient of W vanishes.
+  VecX g;
+  s.model->system().gradient(s.initial_history[0], s.anchors_at(0.0), g);
+  EXPECT_LT(g.norm(), 1e-6 * s.model->force_scale());
+  // Anchors coincide with the attached nodes' rest positions at t = 0.
+  const VecX a0 = s.anchors_at(0.0);
+  for (int node : s.node_sets.at("held_end")) {
+    bool found = false;
+    for (size_t j = 0; j < s.anchor_points.size(); ++j)
+      found |= (a0.segment<3>(3 * j) - s.mesh.rest.row(node).transpose()).norm() < 1e-12;
+    EXPECT_TRUE(found) << "node " << node;
+  }
+}
+
+TEST(Scene, PendulumSceneIsOnePointMassOnACable) {
+  const Scene s = load_scene(kScenes + "pendulum_swing.json");
+  EXPECT_EQ(s.mesh.num_nodes(), 1);
+  EXPECT_EQ(s.mesh.num_tets(), 0);
+  EXPECT_DOUBLE_EQ(s.model->system().node_mass[0], 0.045);
+  // Hanging at rest: straight below the anchor, the cable stretched by m g / k.
+  const Vec3 x = s.initial_history[0].head<3>();
+  EXPECT_NEAR(x.x(), 0.0, 1e-9);
+  EXPECT_NEAR(0.5 - x.z(), 0.3 + 0.045 * 9.81 / 2000, 1e-9);
+}
+
+TEST(Scene, HandlePathInterpolatesAndHolds) {
+  HandleSpec h;
+  h.keyframes = {{0.0, Vec3(0, 0, 0), Vec3::Zero()}, {1.0, Vec3(1, 0, 0), Vec3(0, 0, M_PI / 2)}};
+  h.smooth = false;
+  EXPECT_NEAR(handle_pose(h, 0.5).translation().x(), 0.5, 1e-12);
+  EXPECT_NEAR(handle_pose(h, 2.0).translation().x(), 1.0, 1e-12);
+  const Mat3 R = handle_pose(h, 0.5).linear();
+  EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)), M_PI / 4, 1e-12);
+  h.smooth = true;
+  EXPECT_NEAR(handle_pose(h, 0.25).translation().x(), 0.25 * 0.25 * (3 - 0.5), 1e-12);
+}
+
+struct BadScene {
+  std::string name, text, expected_field, expected_words;
+};
+
+class SceneErrors : public ::testing::TestWithParam<BadScene> {};
+
+TEST_P(SceneErrors, NameTheFileTheFieldAndTheValue) {
+  const BadScene& c = GetParam();
+  const std::string message = error_of(c.text);
+  ASSERT_FALSE(message.empty()) << c.name << " loaded without error";
+  EXPECT_NE(message.find(c.expected_field), std::string::npos) << message;
+  EXPECT_NE(message.find(c.expected_words), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    All, SceneErrors,
+    ::testing::Values(
+        BadScene{"syntax", "{\"object\": ", "", "JSON syntax error at line"},
+        BadScene{"unknown_field", scene_with("\"gravty\": [0, 0, -9.81]"), "/gravty", "unknown field"},
+        BadScene{"wrong_type", scene_with("\"gravity\": \"down\""), "/gravity", "expected an array"},
+        BadScene{"non_positive_step", scene_with("\"integrator\": {\"time_step\": -0.01}"), "/integrator/time_step",
+                 "must be positive"},
+        BadScene{"zero_steps", scene_with("\"integrator\": {\"steps\": 0}"), "/integrator/steps", "at least 1"},
+        BadScene{"unknown_scheme", scene_with("\"integrator\": {\"scheme\": \"rk4\"}"), "/integrator/scheme", "rk4"},
+        BadScene{"missing_mesh_file", scene_with("", R"({"mesh": {"file": "nope.msh"}, "density": 1,
+                   "material": {"shear_modulus": 1, "bulk_modulus": 1}})"),
+                 "nope.msh", ""},
+        BadScene{"empty_node_set",
+                 scene_with("\"handles\": [{\"name\": \"g\", \"position\": [0, 0, 0]}], \"attachments\": [{\"nodes\": "
+                            "{\"box\": {\"min\": [5, 5, 5], \"max\": [6, 6, 6]}}, \"handle\": \"g\"}]"),
+                 "/attachments/0/nodes", "selects no nodes"},
+        BadScene{"unknown_handle",
+                 scene_with("\"attachments\": [{\"nodes\": [0, 1], \"handle\": \"hand\"}]"), "/attachments/0/handle",
+                 "no such handle"},
+        BadScene{"node_out_of_range",
+                 scene_with("\"handles\": [{\"name\": \"g\", \"position\": [0, 0, 0]}], \"attachments\": [{\"nodes\": "
+                            "[0, 99], \"handle\": \"g\"}]"),
+                 "/attachments/0/nodes", "99"},
+        BadScene{"negative_modulus", scene_with("", R"({"mesh": {"box": {"nodes": [3, 2, 2], "size": [0.2, 0.03, 0.03]}},
+                   "density": 34.722, "material": {"shear_modulus": -5, "bulk_modulus": 98696}})"),
+                 "/object/material/shear_modulus", "must be positive"},
+        BadScene{"flat_box", scene_with("", R"({"mesh": {"box": {"nodes": [3, 1, 2], "size": [0.2, 0.03, 0.03]}},
+                   "density": 34.722, "material": {"shear_modulus": 5, "bulk_modulus": 9}})"),
+                 "/object/mesh/box/nodes", "at least 2"},
+        BadScene{"free_body_equilibrium",
+                 "{\"object\": {\"mesh\": {\"box\": {\"nodes\": [3, 2, 2], \"size\": [0.2, 0.03, 0.03]}}, \"density\": "
+                 "34.7, \"material\": {\"shear_modulus\": 21149, \"bulk_modulus\": 98696}}}",
+                 "/initial_state", "did not converge"},
+        BadScene{"keyframes_out_of_order",
+                 scene_with("\"handles\": [{\"name\": \"g\", \"keyframes\": [{\"time\": 0, \"position\": [0, 0, 0]}, "
+                            "{\"time\": 0, \"position\": [1, 0, 0]}]}]"),
+                 "/handles/0/keyframes/1/time", "increase strictly"}),
+    [](const auto& info) { return info.param.name; });
+
+TEST(Scene, MissingSceneFileIsAnError) {
+  try {
+    load_scene("/nonexistent/scene.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "/nonexistent/scene.json");
+  }
+}
+
+}  // namespace
+}  // namespace fling
