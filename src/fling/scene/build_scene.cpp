@@ -32,6 +32,8 @@ TetMesh make_mesh(const SceneSpec& spec) {
   }
   std::filesystem::path file(o.mesh_file);
   if (file.is_relative()) file = std::filesystem::path(spec.folder) / file;
+  FLING_CHECK(std::filesystem::is_regular_file(file), spec.file, "/object/mesh/file", o.mesh_file,
+              "mesh file not found (looked for ", file.string(), ")");
   try {
     return read_mesh(file.string());
   } catch (const InputError& e) {

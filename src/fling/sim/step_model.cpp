@@ -173,10 +173,28 @@ StepStatus solve_step(const StepModel& model, std::span<const VecX* const> histo
 }
 
 StepStatus solve_static_equilibrium(const StepModel& model, const VecX& guess, const VecX& anchors, StepData& data) {
+  // ∇²W alone may be singular (a slack cable, free directions), so approach the equilibrium through proximal
+  // steps x_{k+1} = argmin (τ/2)‖x − x_k‖²_M + W(x) — heavily damped implicit steps, each well posed — with
+  // τ shrinking tenfold per step, then finish with Newton on W itself.
+  const double tolerance = model.options().tolerance * model.force_scale();
+  data.x = guess;
+  int iterations = 0;
+  VecX previous;
+  for (double tau = 1e2; tau >= 1e-4; tau *= 0.1) {
+    previous = data.x;
+    const IncrementalPotential proximal{model, tau, previous, anchors};
+    const StepStatus status = newton_minimize(proximal, data, false);
+    iterations += data.iterations;
+    if (status == StepStatus::invalid_start) return data.status = status;
+    if (status != StepStatus::converged) data.x = previous;
+    model.system().gradient(data.x, anchors, data.g);
+    if (data.g.norm() <= tolerance) break;
+  }
   data.target.setZero(model.system().num_dofs());
   const IncrementalPotential U{model, 0.0, data.target, anchors};
-  data.x = guess;
-  return newton_minimize(U, data, false);
+  newton_minimize(U, data, false);
+  data.iterations += iterations;
+  return data.status;
 }
 
 }  // namespace fling

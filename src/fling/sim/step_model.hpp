@@ -79,8 +79,9 @@ void inertial_target(const BdfScheme& scheme, std::span<const VecX* const> histo
 StepStatus solve_step(const StepModel& model, std::span<const VecX* const> history, const VecX& anchors,
                       StepData& data, bool factor_at_solution = false, const VecX* guess = nullptr);
 
-/// Static equilibrium ∇W(x, a) = 0 (no inertia) by the same Newton solver, from `guess`; the Hessian is
-/// shifted where singular (free directions), Levenberg–Marquardt style.
+/// Static equilibrium ∇W(x, a) = 0 (no inertia) from `guess`: proximal (heavily damped implicit) steps with a
+/// shrinking mass-weighted damping, then Newton on W; fails (not converged) when W has no minimum, e.g. a
+/// free body under gravity. data.iterations counts every Newton iteration.
 StepStatus solve_static_equilibrium(const StepModel& model, const VecX& guess, const VecX& anchors, StepData& data);
 
 }  // namespace fling
