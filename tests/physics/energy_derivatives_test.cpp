@@ -37,7 +37,12 @@ TEST_P(EnergyDerivatives, HessianMatchesFiniteDifferences) {
 
 TEST_P(EnergyDerivatives, AnchorJacobianMatchesFiniteDifferences) {
   const EnergyCase& c = GetParam();
-  if (c.anchors.size() == 0) GTEST_SKIP() << c.name << " reads no anchors";
+  if (c.anchors.size() == 0) {  // a term without anchors declares no anchor-Jacobian entries
+    std::vector<SparseEntry> pattern;
+    c.term->anchor_jacobian_pattern(pattern);
+    EXPECT_TRUE(pattern.empty()) << c.name;
+    return;
+  }
   auto grad = [&](const VecX& a) { return gradient_of(*c.term, c.x, a); };
   const FdReport r = check_jacobian(grad, c.anchors, dense_anchor_jacobian(*c.term, c.x, c.anchors), {.step = c.fd_step});
   EXPECT_TRUE(r.passes(1e-6)) << c.name << ": " << r.summary();
