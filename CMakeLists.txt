@@ -25,7 +25,8 @@ add_library(fling_warnings INTERFACE)
 target_compile_options(fling_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-sign-compare)
 
 # The library: every source under src/fling. Layers are folders; dependencies point one way
-# (core <- mesh <- physics <- sim; core <- robot; scene/io see all below).
+# (core <- mesh <- physics <- sim; core <- robot <- sim, for sim/control_derivatives only; scene/io see all
+# below).
 file(GLOB_RECURSE FLING_SOURCES CONFIGURE_DEPENDS src/fling/*.cpp)
 add_library(fling ${FLING_SOURCES})
 add_library(fling::fling ALIAS fling)

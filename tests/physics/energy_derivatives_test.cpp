@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: MIT
-// Every energy term, every case of the factory: gradient, Hessian and anchor Jacobian against central
-// differences; the projected Hessian is PSD and the pattern protocol is respected.
+// Every energy term, every case of the factory: gradient, Hessian, anchor Jacobian and the anchor
+// contractions of the third derivative against central differences; the projected Hessian is PSD and the
+// pattern protocol is respected.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 
 #include "fling/core/finite_diff.hpp"
 #include "support/energy_cases.hpp"
+#include "support/random.hpp"
 
 namespace fling::testing {
 namespace {
@@ -41,6 +43,31 @@ TEST_P(EnergyDerivatives, AnchorJacobianMatchesFiniteDifferences) {
   auto grad = [&](const VecX& a) { return gradient_of(*c.term, c.x, a); };
   const FdReport r = check_jacobian(grad, c.anchors, dense_anchor_jacobian(*c.term, c.x, c.anchors), {.step = c.fd_step});
   EXPECT_TRUE(r.passes(1e-6)) << c.name << ": " << r.summary();
+}
+
+TEST_P(EnergyDerivatives, AnchorSecondContractionsMatchFiniteDifferences) {
+  // ∂(λᵀ∇ₓE)/∂a = Aᵀλ with A the (separately tested) anchor Jacobian; its derivatives in a and in x are the
+  // two contractions of the third derivative.
+  const EnergyCase& c = GetParam();
+  if (c.anchors.size() == 0) GTEST_SKIP() << c.name << " reads no anchors";
+  const VecX lambda = uniform_vector(static_cast<int>(c.x.size()), -1.0, 1.0);
+  auto mu = [&](const VecX& x, const VecX& a) -> VecX {
+    return dense_anchor_jacobian(*c.term, x, a).transpose() * lambda;
+  };
+  const Eigen::Index na = c.anchors.size(), nx = c.x.size();
+  const MatX pre_aa = MatX::Constant(na, na, 0.5), pre_xa = MatX::Constant(nx, na, -0.5);
+  MatX d2_aa = pre_aa, d2_xa = pre_xa;  // the method adds
+  c.term->add_anchor_second_contractions(c.x, c.anchors, lambda, d2_aa, d2_xa);
+  d2_aa -= pre_aa;
+  d2_xa -= pre_xa;
+
+  const FdReport r_aa =
+      check_jacobian([&](const VecX& a) { return mu(c.x, a); }, c.anchors, d2_aa, {.step = c.fd_step});
+  EXPECT_TRUE(r_aa.passes(1e-6)) << c.name << ", d2_aa: " << r_aa.summary();
+  const FdReport r_xa =
+      check_jacobian([&](const VecX& x) { return mu(x, c.anchors); }, c.x, d2_xa.transpose(), {.step = c.fd_step});
+  EXPECT_TRUE(r_xa.passes(1e-6)) << c.name << ", d2_xa: " << r_xa.summary();
+  EXPECT_LT((d2_aa - d2_aa.transpose()).norm(), 1e-10 * (1.0 + d2_aa.norm())) << c.name << ": d2_aa not symmetric";
 }
 
 TEST_P(EnergyDerivatives, ProjectedHessianIsPositiveSemiDefinite) {

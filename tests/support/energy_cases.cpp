@@ -99,6 +99,16 @@ std::vector<EnergyCase> all_energy_cases() {
     }
     cases.push_back({"cable_taut_slack_switching", std::make_shared<CableEnergy>(cables), x, a});
   }
+  {
+    // Cables sharing an anchor and a node (their contributions add up), all taut.
+    const std::vector<Cable> cables = {{0, 0, 0.3, 2e3}, {1, 0, 0.25, 5e2}, {2, 0, 0.4, 1e3}, {2, 1, 0.2, 3e3}};
+    auto direction = [] { return Vec3(uni(-1, 1), uni(-1, 1), uni(-1, 1)).normalized(); };
+    VecX a(6), x(9);
+    a.head<3>() = uni_vec(3, -1, 1);
+    for (int i = 0; i < 3; ++i) x.segment<3>(3 * i) = a.head<3>() + 0.6 * direction();
+    a.tail<3>() = x.segment<3>(6) + 0.35 * direction();
+    cases.push_back({"cable_shared_anchor_and_node", std::make_shared<CableEnergy>(cables), x, a});
+  }
   return cases;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "fling/robot/kinematics.hpp"
 #include "fling/robot/urdf_loader.hpp"
 #include "support/random.hpp"
 
@@ -58,6 +59,46 @@ std::vector<KinematicsCase> all_kinematics_cases() {
   set_fixed_position(*shuffled, "roll", 2.5);
   set_fixed_position(*shuffled, "telescope", 0.1);
   add("mixed_shuffled", shuffled, {"hand", "side_tip"});
+  return cases;
+}
+
+std::vector<Vec3> point_cloud(const Vec3& centre, double radius) {
+  const Mat3 R = Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  std::vector<Vec3> cloud = {centre};
+  for (int d = 0; d < 3; ++d)
+    for (double sign : {-1.0, 1.0}) cloud.push_back(centre + sign * radius * R.col(d));
+  return cloud;
+}
+
+std::vector<RobotPointsCase> all_robot_points_cases() {
+  std::vector<RobotPointsCase> cases;
+  // Points attached at a configuration u0 (neutral), then evaluated anywhere.
+  auto carried = [](const std::shared_ptr<const RobotModel>& model,
+                    const std::vector<std::pair<std::string, std::vector<Vec3>>>& link_offsets) {
+    RobotData data(*model);
+    forward_kinematics(*model, neutral_configuration(*model), data);
+    std::vector<RobotPoint> points;
+    for (const auto& [link_name, offsets] : link_offsets) {
+      const int link = link_id(*model, link_name);
+      std::vector<Vec3> world;
+      for (const Vec3& o : offsets) world.push_back(link_frame(data, link) * o);
+      const std::vector<RobotPoint> attached = attach_points(*model, data, link, world);
+      points.insert(points.end(), attached.begin(), attached.end());
+    }
+    return std::make_shared<const RobotPoints>(model, points);
+  };
+
+  auto yumi = std::make_shared<RobotModel>(yumi_with_controlled_arms("l"));
+  set_fixed_position(*yumi, "gripper_l_joint", 0.012);
+  cases.push_back({"yumi_left_gripper", carried(yumi, {{"yumi_tcp_l", point_cloud(Vec3::Zero(), 0.03)},
+                                                       {"gripper_l_finger_l", {Vec3(0.004, 0.0, 0.02)}},
+                                                       {"yumi_link_4_l", {Vec3(0.05, -0.02, 0.01)}},
+                                                       {"yumi_body", {Vec3(0.1, 0.0, 0.3)}}})});
+  cases.push_back({"yumi_left_tcp_only", carried(yumi, {{"yumi_tcp_l", {Vec3::Zero()}}})});
+
+  auto planar3 = std::make_shared<const RobotModel>(load_urdf(planar3_urdf()));
+  cases.push_back({"planar3", carried(planar3, {{"tool", point_cloud(Vec3(0.02, 0.0, 0.0), 0.05)},
+                                                {"link_2", {Vec3(0.1, 0.02, -0.01)}}})});
   return cases;
 }
 

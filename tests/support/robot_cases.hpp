@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fling/robot/robot_model.hpp"
+#include "fling/robot/robot_points.hpp"
 
 namespace fling::testing {
 
@@ -29,6 +30,19 @@ struct KinematicsCase {
 };
 
 std::vector<KinematicsCase> all_kinematics_cases();
+
+/// A set of points carried by a robot (RobotPoints) to test, likewise a factory.
+struct RobotPointsCase {
+  std::string name;  ///< valid as a GoogleTest name
+  std::shared_ptr<const RobotPoints> points;
+};
+
+/// The YuMi's left arm (7 joints) carrying its TCP, points around it, a finger point, a point on an inner link
+/// and one on the body (which does not move); planar3 carrying points on its tool and on link_2.
+std::vector<RobotPointsCase> all_robot_points_cases();
+
+/// A small cloud of 7 points (m): `centre` and centre ± `radius` along each axis of a tilted frame.
+std::vector<Vec3> point_cloud(const Vec3& centre, double radius);
 
 /// A random configuration inside the position limits of the controlled joints (continuous: [−π, π]),
 /// shrunk by `margin` (fraction of the range) at both ends.

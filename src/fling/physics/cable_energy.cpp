@@ -67,4 +67,21 @@ void CableEnergy::anchor_jacobian_values(const VecX& x, const VecX& a, double* o
   }
 }
 
+void CableEnergy::add_anchor_second_contractions(const VecX& x, const VecX& a, const VecX& lambda, MatX& d2_aa,
+                                                 MatX& d2_xa) const {
+  for (const auto& c : cables_) {
+    const Vec3 r = x.segment<3>(3 * c.node) - a.segment<3>(3 * c.anchor);
+    const double d = r.norm();
+    if (d - c.rest_length <= 0) continue;
+    const Vec3 n = r / d;
+    const Vec3 l = lambda.segment<3>(3 * c.node);
+    const double ln = l.dot(n);
+    // ∂f_i/∂r_j = k[(1 − L/d) δ_ij + L r_i r_j / d³] (f = ∂E/∂x); one more derivative, contracted with λ on i.
+    const Mat3 T = (c.stiffness * c.rest_length / (d * d)) *
+                   (l * n.transpose() + n * l.transpose() + ln * (Mat3::Identity() - 3.0 * n * n.transpose()));
+    d2_aa.block<3, 3>(3 * c.anchor, 3 * c.anchor) += T;
+    d2_xa.block<3, 3>(3 * c.node, 3 * c.anchor) -= T;
+  }
+}
+
 }  // namespace fling

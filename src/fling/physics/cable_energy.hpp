@@ -2,7 +2,8 @@
 #pragma once
 /// A unilateral cable from an anchor point a to a node x (the paper's pendulum): no force when slack,
 /// quadratic in the stretch beyond the rest length L:  E = k/2 · max(0, ‖x − a‖ − L)².
-/// C¹ in x and a; the Hessian jumps at ‖x − a‖ = L (from 0 to k n nᵀ).
+/// C¹ in x and a; the Hessian jumps at ‖x − a‖ = L (from 0 to k n nᵀ), the third derivative from 0 to
+/// O(k/L).
 #include <vector>
 
 #include "fling/physics/energy_term.hpp"
@@ -27,6 +28,11 @@ class CableEnergy final : public EnergyTerm {
   void hessian_values(const VecX& x, const VecX& anchors, HessianMode mode, double* out) const override;
   void anchor_jacobian_pattern(std::vector<SparseEntry>& entries) const override;
   void anchor_jacobian_values(const VecX& x, const VecX& anchors, double* out) const override;
+  /// With r = x − a, d = ‖r‖, n = r/d and φ = λ_nodeᵀ ∂E/∂x, taut cables add
+  /// T = (k L / d²) [λ nᵀ + n λᵀ + (λ·n)(I − 3 n nᵀ)] = ∂²φ/∂r² to d2_aa(anchor, anchor) and −T to
+  /// d2_xa(node, anchor) (since ∂r/∂a = −I); slack cables add nothing.
+  void add_anchor_second_contractions(const VecX& x, const VecX& anchors, const VecX& lambda, MatX& d2_aa,
+                                      MatX& d2_xa) const override;
 
   const std::vector<Cable>& cables() const { return cables_; }
 

@@ -25,6 +25,8 @@ class CouplingEnergy final : public EnergyTerm {
   void hessian_values(const VecX& x, const VecX& anchors, HessianMode mode, double* out) const override;
   void anchor_jacobian_pattern(std::vector<SparseEntry>& entries) const override;
   void anchor_jacobian_values(const VecX& x, const VecX& anchors, double* out) const override;
+  /// ∇ₓE is linear in (x, a), so both contractions of its third derivative vanish: adds nothing.
+  void add_anchor_second_contractions(const VecX&, const VecX&, const VecX&, MatX&, MatX&) const override {}
 
   const std::vector<Coupling>& couplings() const { return couplings_; }
 

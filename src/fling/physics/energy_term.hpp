@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// One potential-energy term W_k(x, a) of the mechanical system: value, gradient and sparse Hessian, and the
-/// mixed block ∂(∇ₓW_k)/∂a for terms that depend on kinematic anchors (the points the robot moves).
+/// mixed block ∂(∇ₓW_k)/∂a for terms that depend on kinematic anchors (the points the robot moves), and
+/// one contraction of the third derivative with a vector, for the second-order control derivatives.
 ///
 /// x is the stacked #nodes·3 vector of node positions (m); a is the stacked #anchors·3 vector of anchor
 /// points (m). Sparse outputs follow a fixed-pattern protocol: a term declares its (row, col) entries once
@@ -38,6 +39,17 @@ class EnergyTerm {
   virtual void anchor_jacobian_pattern(std::vector<SparseEntry>& /*entries*/) const {}
   /// Writes the values of the entries declared by `anchor_jacobian_pattern`, in order, to `out`.
   virtual void anchor_jacobian_values(const VecX& /*x*/, const VecX& /*anchors*/, double* /*out*/) const {}
+
+  /// The third derivative of W_k contracted with a vector λ on its x index, in the two blocks the control
+  /// derivatives need (∂²(λᵀg)/∂u² and ∂²(λᵀg)/∂x∂u, sim/control_derivatives.hpp):
+  ///   d2_aa += ∂²(λᵀ∇ₓW_k)/∂a²   (#anchors·3 × #anchors·3, symmetric),
+  ///   d2_xa += ∂²(λᵀ∇ₓW_k)/∂x∂a  (#nodes·3 × #anchors·3; rows index x, columns index a).
+  /// Dense, because the anchors are few (tens). Both outputs must already have their sizes; the method only
+  /// adds. Default: the term has no anchors, so it adds nothing; a term whose ∇ₓW_k is nonlinear in a must
+  /// override it (the generic energy test checks both blocks against finite differences).
+  /// @param lambda #nodes·3 (any unit; the outputs have the unit of λ·force per m²)
+  virtual void add_anchor_second_contractions(const VecX& /*x*/, const VecX& /*anchors*/, const VecX& /*lambda*/,
+                                              MatX& /*d2_aa*/, MatX& /*d2_xa*/) const {}
 };
 
 }  // namespace fling

@@ -27,4 +27,11 @@ void MechanicalSystem::gradient(const VecX& x, const VecX& anchors, VecX& g) con
   for (const auto& term : terms) term->add_gradient(x, anchors, g);
 }
 
+void MechanicalSystem::anchor_second_contractions(const VecX& x, const VecX& anchors, const VecX& lambda, MatX& d2_aa,
+                                                  MatX& d2_xa) const {
+  d2_aa.setZero(3 * num_anchors, 3 * num_anchors);
+  d2_xa.setZero(num_dofs(), 3 * num_anchors);
+  for (const auto& term : terms) term->add_anchor_second_contractions(x, anchors, lambda, d2_aa, d2_xa);
+}
+
 }  // namespace fling

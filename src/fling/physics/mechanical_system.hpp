@@ -23,6 +23,11 @@ struct MechanicalSystem {
   double energy(const VecX& x, const VecX& anchors) const;
   /// g = ∂W/∂x (overwrites g).
   void gradient(const VecX& x, const VecX& anchors, VecX& g) const;
+  /// d2_aa = ∂²(λᵀ∇ₓW)/∂a² (#anchors·3 square) and d2_xa = ∂²(λᵀ∇ₓW)/∂x∂a (#nodes·3 × #anchors·3), summed
+  /// over the terms (EnergyTerm::add_anchor_second_contractions); overwrites both, resizing only when their
+  /// shapes differ. @param lambda #nodes·3
+  void anchor_second_contractions(const VecX& x, const VecX& anchors, const VecX& lambda, MatX& d2_aa,
+                                  MatX& d2_xa) const;
 };
 
 }  // namespace fling

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Small mechanical systems whose anchors a robot carries (RobotPoints), for the control-derivative tests
+/// and, later, the optimizers' tests: registering one here gets it tested.
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "fling/physics/mechanical_system.hpp"
+#include "fling/robot/robot_points.hpp"
+
+namespace fling::testing {
+
+struct CarriedSystem {
+  std::string name;  ///< valid as a GoogleTest name
+  MechanicalSystem system;
+  std::shared_ptr<const RobotPoints> points;  ///< anchor j of the system is point j
+  VecX u0;  ///< the configuration at which the points were attached (n_c)
+  VecX x0;  ///< the initial state (#nodes·3, m): the gripped nodes coincide with their points at u0
+};
+
+inline void PrintTo(const CarriedSystem& c, std::ostream* os) { *os << c.name; }
+
+/// An elastic bar (5×2×2 nodes, 0.2 m, the paper's material, gravity) centred on the YuMi's left TCP at the
+/// neutral configuration, both end faces coupled (Eq. 3, w = 1e4 N/m) to points of yumi_tcp_l that coincide
+/// with them there. The left arm's 7 joints are the controls.
+CarriedSystem yumi_gripped_bar();
+
+/// A 0.1 kg point mass on a taut cable (L = 0.3 m, k = 1e3 N/m) hanging from the YuMi's left TCP, with
+/// gravity: the paper's pendulum carried by the arm.
+CarriedSystem yumi_tcp_pendulum();
+
+std::vector<CarriedSystem> all_carried_systems();
+
+}  // namespace fling::testing
