@@ -27,6 +27,19 @@ void add_check(CLI::App& app) {
     std::printf("  energy terms:");
     for (const auto& term : model.system().terms) std::printf(" %s", std::string(term->name()).c_str());
     std::printf("\n  anchors: %zu points on %zu handle(s)\n", scene.anchor_points.size(), scene.spec.handles.size());
+    if (scene.has_robot()) {
+      std::printf("  robot: %s (%s), %d controlled joints:", scene.robot->name.c_str(), scene.robot->source_file.c_str(),
+                  scene.robot->num_controlled());
+      for (const auto& name : controlled_names(*scene.robot)) std::printf(" %s", name.c_str());
+      RobotData data(*scene.robot);
+      forward_kinematics(*scene.robot, scene.initial_controls, data);
+      std::printf("\n");
+      for (const auto& h : scene.spec.handles) {
+        const Vec3 p = link_frame(data, link_id(*scene.robot, h.link)).translation();
+        std::printf("  handle %s = link %s at (%.4f, %.4f, %.4f) m at the initial configuration\n", h.name.c_str(),
+                    h.link.c_str(), p.x(), p.y(), p.z());
+      }
+    }
     std::printf("  integrator: %s, h = %g s, %d steps (%g s); linear solver %s\n", scene.spec.scheme.name.c_str(),
                 scene.spec.time_step, scene.spec.steps, scene.spec.steps * scene.spec.time_step,
                 std::string(model.linear_solver_name()).c_str());

@@ -10,15 +10,19 @@
 #include "commands.hpp"
 #include "fling/io/csv.hpp"
 #include "fling/io/robot_frames_csv.hpp"
+#include "fling/io/vtk_robot_series.hpp"
 #include "fling/io/vtk_series.hpp"
 #include "fling/scene/scene.hpp"
 #include "fling/sim/explicit_euler.hpp"
+#include "fling/core/error.hpp"
+#include "fling/robot/kinematics.hpp"
 
 namespace fling::cli {
 namespace {
 
 struct SimulateArgs {
   std::string scene;
+  std::string controls;
   std::string out = "out/simulate";
   int steps = 0;
   bool explicit_euler = false;
@@ -32,7 +36,15 @@ void run_simulate(const SimulateArgs& args) {
   const Scene scene = build_scene(spec);
   const StepModel& model = *scene.model;
   const double h = spec.time_step;
-  const std::vector<VecX> anchors = scene.step_anchors();
+  MatX controls;
+  bool held = false;
+  if (scene.has_robot()) {
+    controls = scene_controls(scene, args.controls, held);
+    if (held && !args.quiet) std::fprintf(stderr, "fling simulate: no controls given: the robot holds its initial configuration\n");
+  } else if (!args.controls.empty()) {
+    throw InputError(args.scene, "--controls", args.controls, "joint-angle controls need a scene with a \"robot\"");
+  }
+  const std::vector<VecX> anchors = scene.step_anchors(scene.has_robot() ? &controls : nullptr);
   if (!args.quiet)
     std::fprintf(stderr, "fling simulate: %s — %d nodes, %d tets, %s, h = %g s, %d steps, %s\n", spec.name.c_str(),
                  scene.mesh.num_nodes(), scene.mesh.num_tets(),
@@ -80,11 +92,33 @@ void run_simulate(const SimulateArgs& args) {
   std::filesystem::create_directories(args.out);
   const std::string pvd = write_vtk_series(args.out, "mesh", scene.mesh, states, h);
   write_states_csv(args.out + "/states.csv", states, h);
-  std::vector<std::vector<Eigen::Isometry3d>> frames;
-  std::vector<std::string> names;
-  for (const auto& hnd : spec.handles) names.push_back(hnd.name);
-  for (size_t i = 0; i < states.size(); ++i) frames.push_back(scene.handle_frames(i * h));
-  if (!names.empty()) write_link_frames_csv(args.out + "/handles.csv", names, frames, h);
+  if (scene.has_robot()) {
+    // The robot's link frames per frame (u before t = 0, then u_i at t_{i+1}), and the controls used.
+    const RobotModel& robot = *scene.robot;
+    RobotData data(robot);
+    std::vector<std::vector<Eigen::Isometry3d>> frames;
+    JointTrajectory used;
+    used.joint_names = controlled_names(robot);
+    used.positions.resize(static_cast<Eigen::Index>(states.size()), robot.num_controlled());
+    for (size_t k = 0; k < states.size(); ++k) {
+      const VecX u = k == 0 ? scene.initial_controls : VecX(controls.row(static_cast<Eigen::Index>(k) - 1).transpose());
+      forward_kinematics(robot, u, data);
+      frames.push_back(data.link_frames);
+      used.times.push_back(k * h);
+      used.positions.row(static_cast<Eigen::Index>(k)) = u.transpose();
+    }
+    write_robot_series(args.out, "robot", frames, parent_links(robot), h);
+    write_link_frames_csv(args.out + "/robot_frames.csv", robot.links, frames, h);
+    write_joint_trajectory_csv(args.out + "/controls.csv", used);
+    summary["controls"] = held ? "held at the initial configuration" : (args.controls.empty() ? spec.controls_csv : args.controls);
+    summary["robot"] = robot.source_file;
+  } else if (!spec.handles.empty()) {
+    std::vector<std::vector<Eigen::Isometry3d>> frames;
+    std::vector<std::string> names;
+    for (const auto& hnd : spec.handles) names.push_back(hnd.name);
+    for (size_t i = 0; i < states.size(); ++i) frames.push_back(scene.handle_frames(i * h));
+    write_link_frames_csv(args.out + "/handles.csv", names, frames, h);
+  }
 
   summary["scene"] = spec.name;
   summary["scene_file"] = args.scene;
@@ -115,6 +149,7 @@ void add_simulate(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("simulate", "Simulate a scene forward and write ParaView and CSV output");
   cmd->add_option("scene", args->scene, "scene file (.json)")->required();
   cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
+  cmd->add_option("--controls", args->controls, "joint trajectory CSV (time, one column per controlled joint)");
   cmd->add_option("--steps", args->steps, "override the scene's number of steps")->check(CLI::PositiveNumber);
   cmd->add_flag("--explicit", args->explicit_euler, "use explicit Euler (Eq. 2) instead: to see it blow up");
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");

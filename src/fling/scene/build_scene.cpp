@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: MIT
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 
 #include "fling/core/error.hpp"
@@ -12,6 +15,8 @@
 #include "fling/physics/plane_contact_energy.hpp"
 #include "fling/scene/handle_path.hpp"
 #include "fling/scene/scene.hpp"
+#include "fling/io/csv.hpp"
+#include "fling/robot/urdf_loader.hpp"
 
 namespace fling {
 namespace {
@@ -58,19 +63,112 @@ std::vector<int> select(const Scene& scene, const NodeSelector& sel, const std::
   }
 }
 
+/// Loads the robot, sets its controls and fixed joints, and returns u0 (controlled order), with errors
+/// that name the scene file and the field.
+VecX setup_robot(const SceneSpec& spec, RobotModel& robot) {
+  const RobotSpec& r = *spec.robot;
+  FLING_CHECK(std::filesystem::is_regular_file(r.urdf), spec.file, r.where + "/urdf", r.urdf, "URDF file not found");
+  robot = load_urdf(r.urdf);  // its errors name the URDF file and the item
+  auto relocate = [&](const InputError& e, const std::string& field) {
+    return InputError(spec.file, r.where + "/" + field, e.value(), e.what());
+  };
+  try {
+    set_controlled_joints(robot, r.controlled_joints);
+  } catch (const InputError& e) {
+    throw relocate(e, "controlled_joints");
+  }
+  for (const auto& [joint, value] : r.fixed) {
+    try {
+      set_fixed_position(robot, joint, value);
+    } catch (const InputError& e) {
+      throw relocate(e, "fixed_joints/" + joint);
+    }
+  }
+  const std::vector<std::string> names = controlled_names(robot);
+  const ControlLimits limits = controlled_limits(robot);
+  VecX u0 = VecX::Constant(robot.num_controlled(), std::numeric_limits<double>::quiet_NaN());
+  for (const auto& [joint, value] : r.initial) {
+    const auto it = std::find(names.begin(), names.end(), joint);
+    FLING_CHECK(it != names.end(), spec.file, r.where + "/initial_configuration/" + joint, std::to_string(value),
+                "not a controlled joint");
+    const int i = static_cast<int>(it - names.begin());
+    FLING_CHECK(std::isnan(u0[i]), spec.file, r.where + "/initial_configuration/" + joint, std::to_string(value),
+                "given twice");
+    FLING_CHECK(value >= limits.lower[i] && value <= limits.upper[i], spec.file,
+                r.where + "/initial_configuration/" + joint, std::to_string(value), "outside the joint's limits [",
+                limits.lower[i], ", ", limits.upper[i], "] of ", r.urdf);
+    u0[i] = value;
+  }
+  std::string missing;
+  for (int i = 0; i < u0.size(); ++i)
+    if (std::isnan(u0[i])) missing += (missing.empty() ? "" : ", ") + names[i];
+  FLING_CHECK(missing.empty(), spec.file, r.where + "/initial_configuration", "",
+              "no initial value for the controlled joint(s) ", missing);
+  return u0;
+}
+
 }  // namespace
 
+VecX Scene::anchors_for(const VecX& u) const {
+  RobotPointsData data(*robot_points);
+  robot_points_forward(*robot_points, u, data);
+  return data.a;
+}
+
 VecX Scene::anchors_at(double t) const {
+  if (has_robot()) return anchors_for(initial_controls);
   const std::vector<Eigen::Isometry3d> frames = handle_frames(t);
   VecX a(3 * anchor_points.size());
   for (size_t j = 0; j < anchor_points.size(); ++j) a.segment<3>(3 * j) = frames[anchor_points[j].handle] * anchor_points[j].local;
   return a;
 }
 
-std::vector<VecX> Scene::step_anchors() const {
+std::vector<VecX> Scene::step_anchors(const MatX* controls) const {
   std::vector<VecX> out(spec.steps);
+  if (has_robot()) {
+    FLING_CHECK(controls && controls->rows() == spec.steps && controls->cols() == robot->num_controlled(), spec.file,
+                "/controls", "", "a robot scene needs one row of ", robot->num_controlled(), " joint values per step");
+    RobotPointsData data(*robot_points);
+    for (int i = 0; i < spec.steps; ++i) {
+      robot_points_forward(*robot_points, controls->row(i).transpose(), data);
+      out[i] = data.a;
+    }
+    return out;
+  }
   for (int i = 0; i < spec.steps; ++i) out[i] = anchors_at((i + 1) * spec.time_step);
   return out;
+}
+
+MatX scene_controls(const Scene& scene, const std::string& csv_override, bool& held) {
+  const int n = scene.spec.steps, nc = scene.robot->num_controlled();
+  const std::string csv = csv_override.empty() ? scene.spec.controls_csv : csv_override;
+  MatX U(n, nc);
+  held = csv.empty();
+  if (held) {
+    for (int i = 0; i < n; ++i) U.row(i) = scene.initial_controls.transpose();
+    return U;
+  }
+  const JointTrajectory traj = read_joint_trajectory_csv(csv);
+  const std::vector<std::string> names = controlled_names(*scene.robot);
+  std::vector<int> column(nc, -1);
+  for (size_t c = 0; c < traj.joint_names.size(); ++c) {
+    const auto it = std::find(names.begin(), names.end(), traj.joint_names[c]);
+    FLING_CHECK(it != names.end(), csv, "header", traj.joint_names[c], "not a controlled joint of the scene's robot");
+    column[it - names.begin()] = static_cast<int>(c);
+  }
+  for (int i = 0; i < nc; ++i)
+    FLING_CHECK(column[i] >= 0, csv, "header", "", "no column for the controlled joint ", names[i]);
+  std::vector<double> times(n);
+  for (int i = 0; i < n; ++i) times[i] = (i + 1) * scene.spec.time_step;
+  const MatX samples = sample_joint_trajectory(traj, times);
+  for (int i = 0; i < nc; ++i) U.col(i) = samples.col(column[i]);
+  if (std::abs(traj.times.front()) <= 1e-12) {  // a sample at t = 0 must be the initial configuration
+    for (int i = 0; i < nc; ++i)
+      FLING_CHECK(std::abs(traj.positions(0, column[i]) - scene.initial_controls[i]) <= 1e-9, csv, names[i] + " at t = 0",
+                  std::to_string(traj.positions(0, column[i])), "differs from the scene's initial configuration ",
+                  scene.initial_controls[i]);
+  }
+  return U;
 }
 
 std::vector<Eigen::Isometry3d> Scene::handle_frames(double t) const {
@@ -110,7 +208,34 @@ Scene build_scene(const SceneSpec& spec) {
 
   // Anchor points: each attached node's point coincides with the node at t = 0 (its rest position).
   std::vector<Eigen::Isometry3d> frames0;
-  for (const auto& h : spec.handles) frames0.push_back(handle_pose(h, 0.0));
+  std::vector<int> handle_links;
+  std::shared_ptr<RobotModel> robot;
+  RobotData robot_data;
+  if (spec.robot) {
+    robot = std::make_shared<RobotModel>();
+    scene.initial_controls = setup_robot(spec, *robot);
+    robot_data = RobotData(*robot);
+    forward_kinematics(*robot, scene.initial_controls, robot_data);
+  }
+  for (const auto& h : spec.handles) {
+    if (h.link.empty()) {
+      FLING_CHECK(!robot, spec.file, h.where, h.name,
+                  "in a robot scene every handle is a robot link (\"link\"); prescribed paths and robot links "
+                  "cannot be mixed yet");
+      frames0.push_back(handle_pose(h, 0.0));
+      handle_links.push_back(-1);
+    } else {
+      FLING_CHECK(robot, spec.file, h.where + "/link", h.link, "a robot-link handle needs a \"robot\"");
+      int link = -1;
+      try {
+        link = link_id(*robot, h.link);
+      } catch (const InputError& e) {
+        throw InputError(spec.file, h.where + "/link", h.link, e.what());
+      }
+      frames0.push_back(link_frame(robot_data, link));
+      handle_links.push_back(link);
+    }
+  }
   std::vector<Coupling> couplings;
   for (const AttachmentSpec& a : spec.attachments) {
     const int h = find_handle(spec, a.handle, a.where);
@@ -133,6 +258,12 @@ Scene build_scene(const SceneSpec& spec) {
   }
   if (!cables.empty()) system.terms.push_back(std::make_shared<CableEnergy>(cables));
   system.num_anchors = static_cast<int>(scene.anchor_points.size());
+  if (robot) {
+    std::vector<RobotPoint> points;
+    for (const AnchorPoint& p : scene.anchor_points) points.push_back({handle_links[p.handle], p.local});
+    scene.robot = robot;
+    scene.robot_points = std::make_shared<const RobotPoints>(robot, points);
+  }
 
   try {
     scene.model = std::make_shared<const StepModel>(std::move(system), spec.scheme, spec.time_step, spec.newton);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fling/mesh/tet_mesh.hpp"
+#include "fling/robot/robot_points.hpp"
 #include "fling/scene/scene_spec.hpp"
 #include "fling/sim/rollout.hpp"
 
@@ -16,7 +17,7 @@ namespace fling {
 /// One anchor point: a point fixed in a handle's frame (the point l of Eq. 3).
 struct AnchorPoint {
   int handle;
-  Vec3 local;  ///< in the handle's frame, m
+  Vec3 local;  ///< in the handle's frame (for a robot handle: its link's frame), m
 };
 
 struct Scene {
@@ -28,13 +29,27 @@ struct Scene {
   History initial_history;      ///< x_0 at rest (at static equilibrium when the scene asks for it)
   int equilibrium_iterations = 0;
 
-  /// Stacked anchor positions at time t (#anchors·3).
+  /// With a robot: every anchor point is carried by it (the anchors are a(u), Eq. 3), in anchor order.
+  std::shared_ptr<const RobotModel> robot;
+  std::shared_ptr<const RobotPoints> robot_points;
+  VecX initial_controls;  ///< u before t = 0 (n_c), rad or m
+
+  bool has_robot() const { return robot != nullptr; }
+  /// Stacked anchor positions (#anchors·3) of prescribed handles at time t; with a robot, at u_{−1}.
   VecX anchors_at(double t) const;
-  /// anchors[i] = anchors_at((i + 1)h): what step i → i+1 reads, for all spec.steps steps.
-  std::vector<VecX> step_anchors() const;
-  /// Handle frames at time t (one per spec.handles).
+  /// Stacked anchor positions a(u) of a robot scene. Requires has_robot().
+  VecX anchors_for(const VecX& u) const;
+  /// What step i → i+1 reads, for every step: the paths at t_{i+1} = (i + 1)h or, with a robot, a(u_i) for
+  /// the rows u_i of `controls` (#steps × n_c).
+  std::vector<VecX> step_anchors(const MatX* controls = nullptr) const;
+  /// Handle frames at time t (one per spec.handles), for prescribed handles.
   std::vector<Eigen::Isometry3d> handle_frames(double t) const;
 };
+
+/// The controls of a robot scene for every step (#steps × n_c; row i is u_i, the configuration at
+/// t_{i+1}): sampled from the scene's (or `csv_override`'s) joint trajectory, or the initial configuration
+/// held when there is none (`held` reports it). Errors name the CSV file.
+MatX scene_controls(const Scene& scene, const std::string& csv_override, bool& held);
 
 /// Builds the scene. Throws InputError (naming spec.file and the field) for inconsistent input — unknown
 /// handle or node set, empty selection, a bad mesh — and when the initial static equilibrium fails.

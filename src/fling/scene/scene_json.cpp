@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // JSON → SceneSpec. The only place (with apps/) that sees JSON.
+#include <algorithm>
 #include <filesystem>
 
 #include "fling/scene/json_reader.hpp"
@@ -84,8 +85,11 @@ void read_object(const JsonObject& o, ObjectSpec& spec) {
 
 HandleSpec read_handle(const JsonObject& o) {
   HandleSpec h;
+  h.where = o.pointer();
   h.name = o.string("name");
-  if (o.has("position")) {  // a handle that does not move
+  if (o.has("link")) {  // carried by the robot
+    h.link = o.string("link");
+  } else if (o.has("position")) {  // a handle that does not move
     Keyframe k;
     k.position = o.vec3("position");
     k.rotation_rpy = o.vec3("rotation_rpy", Vec3::Zero());
@@ -110,6 +114,74 @@ HandleSpec read_handle(const JsonObject& o) {
   }
   o.finish();
   return h;
+}
+
+std::string resolve(const std::string& folder, const std::string& file) {
+  std::filesystem::path p(file);
+  if (p.is_relative()) p = std::filesystem::path(folder) / p;
+  return p.lexically_normal().string();
+}
+
+/// "arms": names resolved through arms.json beside the URDF (arm name → joint names, in control order).
+std::vector<std::string> read_arms(const JsonObject& r, const std::string& urdf) {
+  const std::string arms_file = (std::filesystem::path(urdf).parent_path() / "arms.json").string();
+  if (!std::filesystem::exists(arms_file))
+    throw r.error("arms", "needs " + arms_file + " (arm name -> joint names); or give \"controlled_joints\"");
+  const json doc = scene_detail::parse_json_file(arms_file);
+  const JsonObject arms(doc, arms_file, "");
+  std::vector<std::string> joints;
+  for (const std::string& arm : r.strings("arms")) {
+    if (!arms.has(arm)) {
+      std::string known;
+      for (const auto& [name, v] : doc.items()) known += (known.empty() ? "" : ", ") + name;
+      throw InputError(r.file(), r.field("arms"), arm, "no such arm in " + arms_file + " (known: " + known + ")");
+    }
+    for (const std::string& j : arms.strings(arm)) joints.push_back(j);
+  }
+  return joints;
+}
+
+RobotSpec read_robot(const JsonObject& r, const std::string& folder) {
+  RobotSpec spec;
+  spec.where = r.pointer();
+  spec.urdf = resolve(folder, r.string("urdf"));
+  if (r.has("arms") == r.has("controlled_joints"))
+    throw InputError(r.file(), r.pointer(), "", "give exactly one of \"arms\" and \"controlled_joints\"");
+  spec.controlled_joints = r.has("arms") ? read_arms(r, spec.urdf) : r.strings("controlled_joints");
+  // initial_configuration: {joint: value} and/or {arm: [values in the arm's order]}.
+  const JsonObject init = r.object("initial_configuration");
+  std::vector<std::string> arm_names = r.has("arms") ? r.strings("arms") : std::vector<std::string>{};
+  size_t offset = 0;
+  std::vector<size_t> arm_offsets;
+  if (!arm_names.empty()) {
+    const std::string arms_file = (std::filesystem::path(spec.urdf).parent_path() / "arms.json").string();
+    const json doc = scene_detail::parse_json_file(arms_file);
+    for (const auto& arm : arm_names) {
+      arm_offsets.push_back(offset);
+      offset += doc.at(arm).size();
+    }
+  }
+  for (const auto& [key, v] : init.value().items()) {
+    const auto arm = std::find(arm_names.begin(), arm_names.end(), key);
+    if (arm != arm_names.end()) {
+      const size_t a = static_cast<size_t>(arm - arm_names.begin());
+      const size_t begin = arm_offsets[a];
+      const size_t end = a + 1 < arm_offsets.size() ? arm_offsets[a + 1] : spec.controlled_joints.size();
+      const std::vector<double> values = init.numbers(key);
+      if (values.size() != end - begin)
+        throw init.error(key, "arm \"" + key + "\" has " + std::to_string(end - begin) + " joints, got " +
+                                  std::to_string(values.size()) + " values");
+      for (size_t j = begin; j < end; ++j) spec.initial.emplace_back(spec.controlled_joints[j], values[j - begin]);
+    } else {
+      spec.initial.emplace_back(key, init.number(key));
+    }
+  }
+  if (r.has("fixed_joints")) {
+    const JsonObject fixed = r.object("fixed_joints");
+    for (const auto& [key, v] : fixed.value().items()) spec.fixed.emplace_back(key, fixed.number(key));
+  }
+  r.finish();
+  return spec;
 }
 
 SceneSpec read_scene_unlocated(const std::string& path) {
@@ -137,6 +209,13 @@ SceneSpec read_scene_unlocated(const std::string& path) {
       c.finish();
       s.contacts.push_back(spec);
     }
+  }
+  if (root.has("robot")) s.robot = read_robot(root.object("robot"), s.folder);
+  if (root.has("controls")) {
+    const JsonObject c = root.object("controls");
+    s.controls_csv = resolve(s.folder, c.string("csv"));
+    c.finish();
+    if (!s.robot) throw root.error("controls", "joint-angle controls need a \"robot\"");
   }
   if (root.has("handles"))
     for (const JsonObject& h : root.array_of_objects("handles")) s.handles.push_back(read_handle(h));

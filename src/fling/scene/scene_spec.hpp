@@ -40,11 +40,22 @@ struct Keyframe {
   Vec3 rotation_rpy = Vec3::Zero(); ///< roll, pitch, yaw (URDF convention R = Rz·Ry·Rx), rad
 };
 
-/// A rigid frame that holds the object (a gripper, before robots): moved along a prescribed path.
+/// A rigid frame that holds the object: a robot link (a gripper), or a frame moved along a prescribed path.
 struct HandleSpec {
   std::string name;
+  std::string link;                 ///< robot link carrying the handle; empty for a prescribed path
   std::vector<Keyframe> keyframes;  ///< times strictly increasing; the pose is held after the last one
   bool smooth = true;               ///< ease in/out between keyframes (zero velocity at each) vs linear
+  std::string where;
+};
+
+/// The robot: its URDF, which joints are the controls u (in order), and the initial configuration.
+struct RobotSpec {
+  std::string urdf;  ///< resolved path
+  std::vector<std::string> controlled_joints;
+  std::vector<std::pair<std::string, double>> initial;  ///< controlled joint → value (rad or m)
+  std::vector<std::pair<std::string, double>> fixed;    ///< other movable joints → value (default 0)
+  std::string where;
 };
 
 struct AttachmentSpec {
@@ -79,6 +90,8 @@ struct SceneSpec {
   ObjectSpec object;
   Vec3 gravity = Vec3(0, 0, -9.81);
   std::vector<ContactSpec> contacts;
+  std::optional<RobotSpec> robot;
+  std::string controls_csv;  ///< joint trajectory (time + one column per controlled joint), resolved path
   std::vector<HandleSpec> handles;
   std::vector<AttachmentSpec> attachments;
   std::vector<CableSpec> cables;
