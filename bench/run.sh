@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Runs the benchmarks and writes bench/results/<stamp>-<mode>.csv (one row per benchmark and aggregate),
+# a side file <stamp>-<mode>.machine.txt (CPU, cores, build type, date, commit, load), and prints a short
+# table. Not part of `make test`.
+#
+#   bash bench/run.sh BUILD_DIR          quick (~3.5 min on 2 cores): every physics benchmark, steps and
+#                                        rollouts up to 1k nodes, factorizations at 5k nodes
+#   bash bench/run.sh BUILD_DIR --full   everything, up to the 10k-node rollouts of every backend and
+#                                        scheme (about 1.5 h on 2 cores with the reference BLAS)
+#
+# Environment: REPS (repetitions of the fast benchmarks, default 3; medians are reported),
+# OMP_NUM_THREADS (default: all cores), OMP_WAIT_POLICY (default passive: on a shared machine, libgomp's
+# spinning idle workers otherwise steal the core the factorization runs on; see docs/benchmarks.md).
+set -euo pipefail
+
+usage() { echo "usage: bash bench/run.sh BUILD_DIR [--full]" >&2; exit 2; }
+[[ $# -ge 1 ]] || usage
+build=$1
+mode=quick
+[[ ${2:-} == --full ]] && mode=full
+[[ $# -le 2 && ( -z ${2:-} || ${2:-} == --full ) ]] || usage
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+for b in bench_physics bench_linear_solver bench_step; do
+  [[ -x $build/bench/$b ]] || { echo "missing $build/bench/$b: cmake --build $build --target $b" >&2; exit 1; }
+done
+
+reps=${REPS:-3}
+export OMP_NUM_THREADS=${OMP_NUM_THREADS:-$(nproc)}
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+stamp=$(date +%Y%m%d-%H%M%S)
+out=$here/results
+mkdir -p "$out"
+base=$out/$stamp-$mode
+tmp=$out/$stamp-$mode  # raw JSON goes to $tmp.*.json.tmp (git-ignored)
+
+{
+  echo "date: $(date -Iseconds)"
+  echo "mode: $mode"
+  echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
+  echo "nproc: $(nproc)"
+  echo "omp_num_threads: $OMP_NUM_THREADS"
+  echo "omp_wait_policy: $OMP_WAIT_POLICY"
+  echo "blas: $(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3 2>/dev/null || echo unknown)"
+  echo "build_type: $(grep -m1 '^CMAKE_BUILD_TYPE:' "$build/CMakeCache.txt" | cut -d= -f2)"
+  echo "compiler: $(grep -m1 '^CMAKE_CXX_COMPILER:' "$build/CMakeCache.txt" | cut -d= -f2)"
+  echo "commit: $(git -C "$here/.." rev-parse --short HEAD 2>/dev/null || echo unknown)$(git -C "$here/.." diff --quiet 2>/dev/null || echo ' (dirty)')"
+  echo "loadavg_start: $(cut -d' ' -f1-3 /proc/loadavg)"
+  echo "repetitions: $reps (medians reported for repeated benchmarks)"
+} > "$base.machine.txt"
+
+# run BINARY NAME REPS FILTER [extra args]: one benchmark invocation, JSON to $tmp.NAME.json.tmp.
+runs=()
+run() {
+  local bin=$1 name=$2 n=$3 filter=$4
+  shift 4
+  echo "== $bin $name (repetitions $n)" >&2
+  "$build/bench/$bin" --benchmark_filter="$filter" --benchmark_repetitions="$n" \
+    --benchmark_report_aggregates_only="$([[ $n -gt 1 ]] && echo true || echo false)" \
+    --benchmark_out="$tmp.$name.json.tmp" --benchmark_out_format=json "$@" >&2
+  runs+=("$tmp.$name.json.tmp")
+}
+
+small='/(17x2x2|41x5x5)/'
+run bench_physics physics "$reps" '.' --benchmark_min_time=0.1
+run bench_linear_solver solver_small "$reps" "$small"
+run bench_step step_small "$reps" "$small"
+if [[ $mode == quick ]]; then
+  run bench_linear_solver solver_5k 1 '/51x10x10/'
+else
+  run bench_linear_solver solver_large 1 '/(51x10x10|101x10x10)/'
+  run bench_step step_large 1 '/(51x10x10|101x10x10)/'
+fi
+[[ -x $build/bench/bench_fk ]] && run bench_fk fk "$reps" '.' --benchmark_min_time=0.1
+
+echo "loadavg_end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$base.machine.txt"
+python3 "$here/summarize.py" "$base.csv" "${runs[@]}"
+echo "wrote $base.csv and $base.machine.txt"
