@@ -79,7 +79,8 @@ bool factorize_descent_matrix(const IncrementalPotential& U, const VecX& x, Hess
   return false;
 }
 
-StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool factor_at_solution) {
+/// Minimizes U from data.x, whose value U(data.x) the caller has already evaluated (`value`).
+StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool factor_at_solution, double value) {
   const NewtonOptions& opt = U.model.options();
   const double tolerance = opt.tolerance * U.model.force_scale();
   data.iterations = 0;
@@ -87,7 +88,6 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
   data.factor_valid = false;
   data.factor_exact_at_x = false;
 
-  double value = U.value(data.x);
   if (!std::isfinite(value)) return data.status = StepStatus::invalid_start;
   U.gradient(data.x, data.g);
   data.residual_norm = data.g.norm();
@@ -168,15 +168,19 @@ StepStatus solve_step(const StepModel& model, std::span<const VecX* const> histo
   } else {
     data.x = 2.0 * *history[0] - *history[1];
   }
-  if (!std::isfinite(U.value(data.x))) data.x = *history[0];
-  return newton_minimize(U, data, factor_at_solution);
+  double value = U.value(data.x);
+  if (!std::isfinite(value)) {
+    data.x = *history[0];
+    value = U.value(data.x);
+  }
+  return newton_minimize(U, data, factor_at_solution, value);
 }
 
 StepStatus solve_static_equilibrium(const StepModel& model, const VecX& guess, const VecX& anchors, StepData& data) {
   data.target.setZero(model.system().num_dofs());
   const IncrementalPotential U{model, 0.0, data.target, anchors};
   data.x = guess;
-  return newton_minimize(U, data, false);
+  return newton_minimize(U, data, false, U.value(data.x));
 }
 
 }  // namespace fling
