@@ -170,8 +170,11 @@ class Cholmod final : public SpdFactorization {
 }  // namespace
 
 std::unique_ptr<SpdFactorization> make_factorization(LinearSolverKind kind, const SpMat& pattern) {
+  // Measured on bars (docs/benchmarks.md): Eigen's LDLᵀ is fastest up to ~8k dofs and ties with CHOLMOD
+  // supernodal up to ~10k; above, supernodal wins (1.8× at 15k dofs, 2× at 30k, with reference BLAS).
+  constexpr Eigen::Index kSupernodalDofs = 10000;
   if (kind == LinearSolverKind::automatic)
-    kind = pattern.rows() <= 6000 ? LinearSolverKind::eigen_ldlt : LinearSolverKind::cholmod_supernodal;
+    kind = pattern.rows() <= kSupernodalDofs ? LinearSolverKind::eigen_ldlt : LinearSolverKind::cholmod_supernodal;
   switch (kind) {
     case LinearSolverKind::eigen_ldlt: return std::make_unique<EigenLdlt>(std::make_shared<const SpMat>(pattern));
     case LinearSolverKind::cholmod_simplicial:
