@@ -2,12 +2,17 @@
 // fling: the command line. One file per subcommand; this one only wires them up and reports errors.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 #include "commands.hpp"
 #include "fling/core/error.hpp"
 
 int main(int argc, char** argv) {
+  // libgomp's idle workers otherwise spin after each parallel region and steal the core the sparse
+  // factorization needs (docs/benchmarks.md: 1k-node rollout 3.5-5.5 s spinning vs 2.1 s passive).
+  // Must precede the first parallel region; a user's own setting wins.
+  setenv("OMP_WAIT_POLICY", "passive", 0);
   CLI::App app{"fling: plans dynamic robot manipulation of deformable objects (implicit FEM, trajectory optimization)"};
   app.require_subcommand(1);
   fling::cli::add_simulate(app);
