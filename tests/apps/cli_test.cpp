@@ -72,3 +72,35 @@ TEST(Cli, ExplicitEulerBlowsUpWithNonZeroExit) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, RobotSceneWritesRobotFramesAndTheControlsUsed) {
+  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_yumi";
+  std::filesystem::remove_all(dir);
+  const CliRun r = run("simulate " + kScenes + "yumi_rod_wave.json --steps 4 -q --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (const char* f : {"robot.pvd", "robot_0004.vtp", "robot_frames.csv", "controls.csv", "mesh.pvd"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  // controls.csv: u before t = 0 and u_0 … u_3, equal to the scene's CSV at those times (it has a row every h).
+  std::ifstream used(dir / "controls.csv"), given(kScenes + "yumi_rod_wave.csv");
+  std::string a, b;
+  std::getline(given, b);  // the comment line
+  std::getline(used, a);
+  std::getline(given, b);
+  EXPECT_EQ(a, b);  // same header
+  for (int k = 0; k <= 4; ++k) {
+    ASSERT_TRUE(std::getline(used, a) && std::getline(given, b));
+    const double ua = std::stod(a.substr(a.find(',') + 1)), ub = std::stod(b.substr(b.find(',') + 1));
+    EXPECT_NEAR(ua, ub, 1e-12) << "row " << k;
+  }
+  EXPECT_FALSE(std::getline(used, a)) << "one row per frame";
+}
+
+TEST(Cli, ControlsWithoutARobotAreAnError) {
+  const CliRun r = run("simulate " + kScenes + "default.json --controls " + kScenes + "yumi_rod_wave.csv -q");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--controls"), std::string::npos) << r.output;
+}
+
+}  // namespace
