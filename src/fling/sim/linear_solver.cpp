@@ -167,14 +167,31 @@ class Cholmod final : public SpdFactorization {
   cholmod_dense* e_ = nullptr;
 };
 
+
+/// Whether the supernodal factorization pays: decided from the symbolic analysis' flop count (fill-in, not
+/// size). Measured on bars (docs/benchmarks.md): below ~1e8 flops Eigen's simplicial LDLᵀ is fastest (13 ms
+/// vs 19 ms at 2.6e7 flops, 3k dofs); from ~1e8 on CHOLMOD supernodal ties and then wins (4× at 1.75e9
+/// flops, 15k dofs, with OpenBLAS). CHOLMOD's own switch (flops per nonzero of L ≥ 40) goes supernodal too
+/// early for these meshes.
+bool supernodal_pays(const SpMat& pattern) {
+  constexpr double kSupernodalFlops = 1e8;
+  cholmod_common c{};
+  cholmod_start(&c);
+  c.supernodal = CHOLMOD_SIMPLICIAL;
+  c.print = 0;
+  cholmod_sparse A = view(pattern);
+  cholmod_factor* L = cholmod_analyze(&A, &c);
+  const bool pays = L && c.fl >= kSupernodalFlops;
+  cholmod_free_factor(&L, &c);
+  cholmod_finish(&c);
+  return pays;
+}
+
 }  // namespace
 
 std::unique_ptr<SpdFactorization> make_factorization(LinearSolverKind kind, const SpMat& pattern) {
-  // Measured on bars (docs/benchmarks.md): Eigen's LDLᵀ is fastest up to ~8k dofs and ties with CHOLMOD
-  // supernodal up to ~10k; above, supernodal wins (1.8× at 15k dofs, 2× at 30k, with reference BLAS).
-  constexpr Eigen::Index kSupernodalDofs = 10000;
   if (kind == LinearSolverKind::automatic)
-    kind = pattern.rows() <= kSupernodalDofs ? LinearSolverKind::eigen_ldlt : LinearSolverKind::cholmod_supernodal;
+    kind = supernodal_pays(pattern) ? LinearSolverKind::cholmod_supernodal : LinearSolverKind::eigen_ldlt;
   switch (kind) {
     case LinearSolverKind::eigen_ldlt: return std::make_unique<EigenLdlt>(std::make_shared<const SpMat>(pattern));
     case LinearSolverKind::cholmod_simplicial:
