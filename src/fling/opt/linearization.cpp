@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/linearization.hpp"
+
+#include "fling/core/error.hpp"
+#include "fling/sim/control_derivatives.hpp"
+
+namespace fling {
+namespace {
+
+void require_factors(const Trajectory& traj, int n) {
+  FLING_CHECK(traj.ok() && static_cast<int>(traj.data.size()) == n, "", "trajectory", "",
+              "derivatives need a complete rollout that kept its step data");
+  for (const StepData& d : traj.data)
+    FLING_CHECK(d.factor_exact_at_x, "", "trajectory", "", "a step lacks its exact factorization");
+}
+
+}  // namespace
+
+VecX lag_block_diagonal(const Problem& problem, int lag) {
+  const double h = problem.time_step();
+  return (problem.model->scheme().c[lag] / (h * h)) * problem.model->mass_diagonal();
+}
+
+TrajectoryLinearization linearize(const Problem& problem, const Trajectory& traj, const MatX& U) {
+  const int n = problem.num_steps;
+  require_factors(traj, n);
+  TrajectoryLinearization lin;
+  lin.dg_du.resize(n);
+  RobotPointsData points_data(*problem.points);
+  ControlDerivativesData data(*problem.model, *problem.points);
+  for (int i = 0; i < n; ++i) {
+    robot_points_forward(*problem.points, U.row(i).transpose(), points_data);
+    robot_points_jacobian(*problem.points, points_data);
+    control_jacobian(*problem.model, traj.states[i + 1], points_data, data);
+    lin.dg_du[i] = data.dg_du;
+  }
+  return lin;
+}
+
+VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
+                      const VecX& dO_dX, const VecX& dO_dU) {
+  const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
+  const int k = problem.model->scheme().history_size();
+  std::vector<VecX> lags(k + 1);
+  for (int l = 1; l <= k; ++l) lags[l] = lag_block_diagonal(problem, l);
+  std::vector<VecX> lambda(n);
+  VecX rhs(nx);
+  for (int j = n - 1; j >= 0; --j) {
+    // x_{j+1} enters g_j (as the unknown) and g_{j+l} (as lag l).
+    rhs = -dO_dX.segment(static_cast<Eigen::Index>(j) * nx, nx);
+    for (int l = 1; l <= k && j + l < n; ++l) rhs -= lags[l].cwiseProduct(lambda[j + l]);
+    traj.data[j].factor->solve(rhs, lambda[j]);  // ∂g_j/∂x_{j+1} is symmetric
+  }
+  VecX grad = dO_dU;
+  for (int i = 0; i < n; ++i) grad.segment(static_cast<Eigen::Index>(i) * nc, nc) += lin.dg_du[i].transpose() * lambda[i];
+  return grad;
+}
+
+MatX sensitivity_matrix(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin) {
+  const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
+  const int k = problem.model->scheme().history_size();
+  std::vector<VecX> lags(k + 1);
+  for (int l = 1; l <= k; ++l) lags[l] = lag_block_diagonal(problem, l);
+  MatX S = MatX::Zero(static_cast<Eigen::Index>(n) * nx, static_cast<Eigen::Index>(n) * nc);
+  MatX rhs(nx, nc), block(nx, nc);
+  // Block (j, i) = dx_{j+1}/du_i: A_j S_{j,i} = −δ_{ji} ∂g_j/∂u_j − Σ_l B_l S_{j−l,i}.
+  for (int j = 0; j < n; ++j) {
+    // All columns i ≤ j of block row j at once: one multi right-hand-side solve.
+    const Eigen::Index cols = static_cast<Eigen::Index>(j + 1) * nc;
+    rhs.setZero(nx, cols);
+    rhs.rightCols(nc) = -lin.dg_du[j];
+    for (int l = 1; l <= k && j - l >= 0; ++l)
+      rhs.leftCols(static_cast<Eigen::Index>(j - l + 1) * nc) -=
+          lags[l].asDiagonal() * S.block(static_cast<Eigen::Index>(j - l) * nx, 0, nx, static_cast<Eigen::Index>(j - l + 1) * nc);
+    traj.data[j].factor->solve(rhs, block);
+    S.block(static_cast<Eigen::Index>(j) * nx, 0, nx, cols) = block;
+  }
+  return S;
+}
+
+}  // namespace fling

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The per-step blocks of the dynamics constraints g_i(x_{i+1}, x_i, …, x_{i+1−k}, u_i) = 0 along one
+/// rollout, which every solver consumes (Newton's sensitivities here, DDP's f_x, f_u later):
+///   ∂g_i/∂x_{i+1}      the step's own factorization of the exact matrix at its solution (kept by the
+///                       rollout, never refactored: Trajectory::data[i].factor);
+///   ∂g_i/∂x_{i+1−l}    = (c_l/h²) M, diagonal and constant (l = 1…k; from the model);
+///   ∂g_i/∂u_i          dense #x × n_c, through the coupling and the kinematics.
+#include <vector>
+
+#include "fling/opt/problem.hpp"
+
+namespace fling {
+
+struct TrajectoryLinearization {
+  std::vector<MatX> dg_du;  ///< per step i = 0…n−1: ∂g_i/∂u_i, #x × n_c
+};
+
+/// Requires a rollout made with keep_step_data (every step's exact factor at its solution).
+TrajectoryLinearization linearize(const Problem& problem, const Trajectory& traj, const MatX& U);
+
+/// The diagonal of ∂g_i/∂x_{i+1−l} = (c_l/h²) M, l = 1…k.
+VecX lag_block_diagonal(const Problem& problem, int lag);
+
+/// dO/dU (Eq. 8) by the adjoint (backward) pass: A_j λ_j = −∂O/∂x_{j+1} − Σ_l B_l λ_{j+l} for
+/// j = n−1…0, then dO/du_i = ∂O/∂u_i + (∂g_i/∂u_i)ᵀ λ_i. n·n_c.
+VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
+                      const VecX& dO_dX, const VecX& dO_dU);
+
+/// The sensitivity matrix S = dX/dU = −(∂g/∂X)⁻¹ ∂g/∂U (Eq. 9), dense n·#x × n·n_c, block lower
+/// triangular, by forward substitution over the steps with each step's kept factor.
+MatX sensitivity_matrix(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin);
+
+}  // namespace fling

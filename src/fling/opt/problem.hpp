@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// A trajectory-optimization problem (Section III): the step model, the robot points that carry the
+/// anchors (a_i = a(u_i), Eq. 3), the fixed start (history and u_{−1}), the horizon, and the objective terms.
+/// The decision variables are the joint values U (row i = u_i, n × n_c); every iterate is a rollout.
+#include <memory>
+#include <vector>
+
+#include "fling/opt/objective_term.hpp"
+#include "fling/robot/robot_points.hpp"
+#include "fling/sim/rollout.hpp"
+
+namespace fling {
+
+struct Problem {
+  std::shared_ptr<const StepModel> model;
+  std::shared_ptr<const RobotPoints> points;
+  History initial_history;  ///< x_0, x_{−1}, …
+  VecX initial_controls;    ///< u_{−1}, n_c
+  int num_steps = 0;        ///< n
+  std::vector<std::shared_ptr<const ObjectiveTerm>> terms;
+
+  int num_controls() const { return points->num_controls(); }
+  int num_dofs() const { return model->system().num_dofs(); }
+  double time_step() const { return model->time_step(); }
+};
+
+/// The anchors a(u_i) of every step (n entries).
+std::vector<VecX> control_anchors(const Problem& problem, const MatX& U);
+
+/// The rollout for controls U; with `keep_step_data`, each step keeps its factorization of the exact
+/// ∂g/∂x_{i+1} at its solution, for the derivatives.
+Trajectory simulate(const Problem& problem, const MatX& U, bool keep_step_data);
+
+/// What objective terms read of (trajectory, U). Valid while `traj` and `U` live.
+TrajectoryRef trajectory_ref(const Problem& problem, const Trajectory& traj, const MatX& U);
+
+/// Σ of the terms' values, and each term's value in `per_term` if given.
+double objective_value(const Problem& problem, const TrajectoryRef& t, std::vector<double>* per_term = nullptr);
+
+}  // namespace fling
