@@ -61,7 +61,7 @@ Problem make_problem(const GradientCase& c, int steps) {
   p.terms.push_back(test_node_term(0, 2, c.carried.x0.head<3>() + Vec3(0, 0.03, 0), 50, 0));
   p.terms.push_back(test_velocity_term(last_node, steps, Vec3(0, 0.6, -0.8), 0.5));
   p.terms.push_back(test_velocity_term(0, 1, Vec3(1, 0, 0), 0.3));
-  for (int k = 0; k < steps; ++k) p.terms.push_back(test_control_term(k, last_node, 2.0));
+  for (int k = 0; k < steps; ++k) p.terms.push_back(test_control_term(k, last_node, 2.0, 2.0));
   return p;
 }
 

@@ -61,7 +61,7 @@ class VelocityTerm final : public ObjectiveTerm {
 
 class ControlTerm final : public ObjectiveTerm {
  public:
-  ControlTerm(int step, int node, double w) : step_(step), node_(node), w_(w) {}
+  ControlTerm(int step, int node, double w, double m) : step_(step), node_(node), w_(w), m_(m) {}
   std::string_view name() const override { return "test_control"; }
   Stencil stencil() const override {
     Stencil s{{step_ + 1}, {}};
@@ -70,7 +70,7 @@ class ControlTerm final : public ObjectiveTerm {
     return s;
   }
   double value(const TrajectoryRef& t) const override {
-    return 0.5 * w_ * (t.u(step_) - t.u(step_ - 1)).squaredNorm() + 0.5 * w_ * t.u(step_)[0] * t.x(step_ + 1)[3 * node_];
+    return 0.5 * w_ * (t.u(step_) - t.u(step_ - 1)).squaredNorm() + 0.5 * m_ * t.u(step_)[0] * t.x(step_ + 1)[3 * node_];
   }
   void gradient(const TrajectoryRef& t, VecX& g) const override {
     const Eigen::Index nx = t.x(0).size(), nc = t.num_controls();
@@ -80,8 +80,8 @@ class ControlTerm final : public ObjectiveTerm {
     const Eigen::Index uk = nx + (prev ? nc : 0);
     g.segment(uk, nc) = w_ * du;
     if (prev) g.segment(nx, nc) = -w_ * du;
-    g[uk] += 0.5 * w_ * t.x(step_ + 1)[3 * node_];
-    g[3 * node_] += 0.5 * w_ * t.u(step_)[0];
+    g[uk] += 0.5 * m_ * t.x(step_ + 1)[3 * node_];
+    g[3 * node_] += 0.5 * m_ * t.u(step_)[0];
   }
   void hessian(const TrajectoryRef& t, Triplets& H) const override {
     const int nx = static_cast<int>(t.x(0).size()), nc = t.num_controls();
@@ -95,13 +95,13 @@ class ControlTerm final : public ObjectiveTerm {
         H.emplace_back(nx + j, uk + j, -w_);
       }
     }
-    H.emplace_back(uk, 3 * node_, 0.5 * w_);
-    H.emplace_back(3 * node_, uk, 0.5 * w_);
+    H.emplace_back(uk, 3 * node_, 0.5 * m_);
+    H.emplace_back(3 * node_, uk, 0.5 * m_);
   }
 
  private:
   int step_, node_;
-  double w_;
+  double w_, m_;
 };
 
 }  // namespace
@@ -112,8 +112,8 @@ std::shared_ptr<const ObjectiveTerm> test_node_term(int node, int step, const Ve
 std::shared_ptr<const ObjectiveTerm> test_velocity_term(int node, int step, const Vec3& d, double w) {
   return std::make_shared<VelocityTerm>(node, step, d, w);
 }
-std::shared_ptr<const ObjectiveTerm> test_control_term(int step, int node, double w) {
-  return std::make_shared<ControlTerm>(step, node, w);
+std::shared_ptr<const ObjectiveTerm> test_control_term(int step, int node, double w, double m) {
+  return std::make_shared<ControlTerm>(step, node, w, m);
 }
 
 }  // namespace fling::testing

@@ -14,7 +14,7 @@ namespace fling::testing {
 std::shared_ptr<const ObjectiveTerm> test_node_term(int node, int step, const Vec3& p, double w, double c);
 /// w · d · (x_k[node] − x_{k−1}[node]) / h.
 std::shared_ptr<const ObjectiveTerm> test_velocity_term(int node, int step, const Vec3& d, double w);
-/// w/2 ‖u_k − u_{k−1}‖² + w/2 · u_k[0] · x_{k+1}[node]_x (a mixed state–control term).
-std::shared_ptr<const ObjectiveTerm> test_control_term(int step, int node, double w);
+/// w/2 ‖u_k − u_{k−1}‖² + m/2 · u_k[0] · x_{k+1}[node]_x (m: a mixed state–control term, indefinite).
+std::shared_ptr<const ObjectiveTerm> test_control_term(int step, int node, double w, double m);
 
 }  // namespace fling::testing

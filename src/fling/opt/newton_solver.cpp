@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/newton_solver.hpp"
+
+#include <Eigen/Cholesky>
+#include <chrono>
+#include <cmath>
+
+#include "fling/core/error.hpp"
+#include "fling/opt/gauss_newton.hpp"
+#include "fling/opt/linearization.hpp"
+
+namespace fling {
+
+void NewtonSolverOptions::validate(const std::string& where) const {
+  FLING_CHECK(max_iterations >= 0, "", where + "/max_iterations", std::to_string(max_iterations), "must be >= 0");
+  FLING_CHECK(relative_decrease >= 0, "", where + "/relative_decrease", std::to_string(relative_decrease),
+              "must be >= 0");
+  FLING_CHECK(gradient_tolerance >= 0, "", where + "/gradient_tolerance", std::to_string(gradient_tolerance),
+              "must be >= 0");
+  FLING_CHECK(max_line_search >= 1, "", where + "/max_line_search", std::to_string(max_line_search), "must be >= 1");
+  FLING_CHECK(armijo > 0 && armijo < 0.5, "", where + "/armijo", std::to_string(armijo), "must lie in (0, 0.5)");
+  FLING_CHECK(lambda_min > 0, "", where + "/lambda_min", std::to_string(lambda_min), "must be positive");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// U as one vector, row by row (u_0, u_1, …), the ordering of dO/dU.
+VecX flatten(const MatX& U) {
+  VecX v(U.size());
+  for (Eigen::Index i = 0; i < U.rows(); ++i) v.segment(i * U.cols(), U.cols()) = U.row(i).transpose();
+  return v;
+}
+MatX unflatten(const VecX& v, Eigen::Index rows, Eigen::Index cols) {
+  MatX U(rows, cols);
+  for (Eigen::Index i = 0; i < rows; ++i) U.row(i) = v.segment(i * cols, cols).transpose();
+  return U;
+}
+
+}  // namespace
+
+SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSolverOptions& options,
+                         const std::function<void(const IterationLog&)>& on_iteration) {
+  options.validate();
+  FLING_CHECK(U0.rows() == problem.num_steps && U0.cols() == problem.num_controls(), "", "controls",
+              std::to_string(U0.rows()) + "x" + std::to_string(U0.cols()), "expected ", problem.num_steps, " × ",
+              problem.num_controls());
+  const auto start = Clock::now();
+  SolveResult result;
+  result.controls = U0;
+  auto t0 = Clock::now();
+  result.trajectory = simulate(problem, U0, true);
+  IterationLog log;
+  log.rollouts = 1;
+  log.rollout_seconds = since(t0);
+  if (!result.trajectory.ok()) {
+    result.status = SolveStatus::initial_rollout_failed;
+    log.seconds = since(start);
+    result.log.push_back(log);
+    return result;
+  }
+  result.objective = objective_value(problem, trajectory_ref(problem, result.trajectory, U0), &result.term_values);
+
+  double lambda = 0.0;
+  for (int iteration = 0;; ++iteration) {
+    // Derivatives at the current (best) iterate.
+    t0 = Clock::now();
+    const TrajectoryRef t = trajectory_ref(problem, result.trajectory, result.controls);
+    const ObjectiveDerivatives d = objective_derivatives(problem, t, true);
+    const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
+    const VecX gradient = adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU);
+    const MatX S = sensitivity_matrix(problem, result.trajectory, lin);
+    MatX H = gauss_newton_hessian(S, d);
+    log.derivative_seconds = since(t0);
+    log.iteration = iteration;
+    log.objective = result.objective;
+    log.gradient_norm = gradient.norm();
+    log.seconds = since(start);
+    if (iteration > 0 || result.log.empty()) {
+      result.log.push_back(log);
+      if (on_iteration) on_iteration(log);
+    }
+    if (log.gradient_norm <= options.gradient_tolerance) {
+      result.status = SolveStatus::converged_gradient;
+      return result;
+    }
+    if (iteration == options.max_iterations) {
+      result.status = SolveStatus::max_iterations;
+      return result;
+    }
+
+    // Direction: (H + λI) d = −∇, λ from the schedule.
+    t0 = Clock::now();
+    const double scale = std::max(H.diagonal().cwiseAbs().mean(), 1e-300);
+    lambda = lambda / 10.0 < options.lambda_min * scale ? 0.0 : lambda / 10.0;
+    Eigen::LLT<MatX> llt;
+    for (;;) {
+      MatX Hl = H;
+      Hl.diagonal().array() += lambda;
+      llt.compute(Hl);
+      if (llt.info() == Eigen::Success) break;
+      lambda = std::max(options.lambda_min * scale, 10.0 * lambda);
+    }
+    const VecX direction = llt.solve(-gradient);
+    const double slope = gradient.dot(direction);
+    const double solve_seconds = since(t0);
+
+    // Backtracking line search: every candidate is a rollout; a failed rollout is a rejected candidate.
+    t0 = Clock::now();
+    const VecX u = flatten(result.controls);
+    double alpha = 1.0;
+    int rollouts = 0;
+    bool accepted = false;
+    for (int halving = 0; halving < options.max_line_search; ++halving, alpha *= 0.5) {
+      const MatX candidate = unflatten(u + alpha * direction, result.controls.rows(), result.controls.cols());
+      Trajectory traj = simulate(problem, candidate, true);
+      ++rollouts;
+      if (!traj.ok()) continue;
+      std::vector<double> terms;
+      const double value = objective_value(problem, trajectory_ref(problem, traj, candidate), &terms);
+      if (value <= result.objective + options.armijo * alpha * slope) {
+        const double previous = result.objective;
+        result.controls = candidate;
+        result.trajectory = std::move(traj);
+        result.objective = value;
+        result.term_values = std::move(terms);
+        accepted = true;
+        log = IterationLog{};
+        log.lambda = lambda;
+        log.alpha = alpha;
+        log.rollouts = rollouts;
+        log.solve_seconds = solve_seconds;
+        log.rollout_seconds = since(t0);
+        if (previous - value <= options.relative_decrease * std::abs(previous)) {
+          // Record the final iterate, then stop.
+          log.iteration = iteration + 1;
+          log.objective = value;
+          const TrajectoryRef tf = trajectory_ref(problem, result.trajectory, result.controls);
+          const ObjectiveDerivatives df = objective_derivatives(problem, tf, false);
+          const TrajectoryLinearization lf = linearize(problem, result.trajectory, result.controls);
+          log.gradient_norm = adjoint_gradient(problem, result.trajectory, lf, df.dO_dX, df.dO_dU).norm();
+          log.seconds = since(start);
+          result.log.push_back(log);
+          if (on_iteration) on_iteration(log);
+          result.status = SolveStatus::converged_objective;
+          return result;
+        }
+        break;
+      }
+    }
+    if (!accepted) {
+      result.status = SolveStatus::line_search_failed;
+      return result;
+    }
+  }
+}
+
+}  // namespace fling

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The batch Newton method with implicit integration (Algorithm 1): Gauss–Newton Hessian through the
+/// sensitivity matrix, λI regularization, backtracking line search on α with a rollout per candidate.
+#include <functional>
+#include <string>
+
+#include "fling/opt/problem.hpp"
+#include "fling/opt/solve_result.hpp"
+
+namespace fling {
+
+struct NewtonSolverOptions {
+  int max_iterations = 100;
+  /// Converged when the accepted step decreased O by less than this, relative: (O_prev − O) ≤ tol·|O_prev|.
+  double relative_decrease = 1e-9;
+  /// Converged when ‖dO/dU‖₂ ≤ this.
+  double gradient_tolerance = 1e-9;
+  int max_line_search = 30;  ///< halvings of α
+  double armijo = 1e-4;      ///< sufficient decrease: O(α) ≤ O + armijo·α·∇ᵀd
+  /// λ schedule: each iteration first tries λ = λ_prev/10 (0 once below lambda_min); while the Cholesky
+  /// of H + λI fails, λ ← max(lambda_min·s, 10λ), with s the mean |diagonal| of H.
+  double lambda_min = 1e-8;
+  /// Throws InputError naming the offending field.
+  void validate(const std::string& where = "solver") const;
+};
+
+/// Minimizes the problem's objective over U from U0 (n × n_c). Every iterate is a converged rollout; a
+/// candidate whose rollout fails is rejected like one that does not decrease O. The best iterate is
+/// always returned. on_iteration is called after every iteration (and for the initial guess).
+SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSolverOptions& options = {},
+                         const std::function<void(const IterationLog&)>& on_iteration = {});
+
+}  // namespace fling

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// What every trajectory-optimization solver returns (Ceres-style summary): a status, the best iterate
+/// (always kept, also when stopped early), and a per-iteration log.
+#include <string_view>
+#include <vector>
+
+#include "fling/sim/rollout.hpp"
+
+namespace fling {
+
+enum class SolveStatus {
+  converged_objective,  ///< relative objective decrease below tolerance
+  converged_gradient,   ///< gradient norm below tolerance
+  max_iterations,
+  line_search_failed,   ///< no candidate along the direction decreased the objective
+  initial_rollout_failed,
+};
+std::string_view to_string(SolveStatus status);
+bool is_converged(SolveStatus status);
+
+struct IterationLog {
+  int iteration = 0;
+  double objective = 0;
+  double gradient_norm = 0;  ///< ‖dO/dU‖₂ at the iterate
+  double lambda = 0;         ///< regularization added to the Hessian (or Q_uu) this iteration
+  double alpha = 0;          ///< accepted step length
+  int rollouts = 0;          ///< forward simulations this iteration (line-search candidates)
+  double seconds = 0;        ///< since the solve started
+  double rollout_seconds = 0, derivative_seconds = 0, solve_seconds = 0;  ///< this iteration's split
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::max_iterations;
+  MatX controls;          ///< the best U found (n × n_c)
+  Trajectory trajectory;  ///< its rollout
+  double objective = 0;
+  std::vector<double> term_values;  ///< per objective term, at the best U
+  std::vector<IterationLog> log;    ///< iteration 0 is the initial guess
+  int iterations() const { return log.empty() ? 0 : log.back().iteration; }
+};
+
+}  // namespace fling

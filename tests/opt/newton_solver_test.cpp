@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+// The Gauss–Newton Hessian (Eq. 11) and the batch Newton solver (Algorithm 1).
+#include "fling/opt/newton_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include "fling/core/finite_diff.hpp"
+#include "fling/opt/gauss_newton.hpp"
+#include "fling/opt/linearization.hpp"
+#include "support/random.hpp"
+#include "support/robot_systems.hpp"
+#include "support/test_objective_terms.hpp"
+
+namespace fling::testing {
+namespace {
+
+Problem pendulum_problem(int steps, const Vec3& target_offset, double smoothing, std::vector<VecX>* reference = nullptr) {
+  const CarriedSystem c = yumi_tcp_pendulum();
+  Problem p;
+  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf2(), 0.02);
+  p.points = c.points;
+  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf2());
+  p.initial_controls = c.u0;
+  p.num_steps = steps;
+  // Where the bob is at the end when the arm holds still, plus the offset: a target the arm can reach.
+  MatX hold(steps, p.num_controls());
+  for (int k = 0; k < steps; ++k) hold.row(k) = c.u0.transpose();
+  const Trajectory still = simulate(p, hold, false);
+  if (reference) *reference = still.states;
+  p.terms.push_back(test_node_term(0, steps, still.states.back().head<3>() + target_offset, 1e3, 0.0));
+  for (int k = 0; k < steps; ++k) p.terms.push_back(test_control_term(k, 0, smoothing, 0.0));
+  return p;
+}
+
+MatX hold(const Problem& p) {
+  MatX U(p.num_steps, p.num_controls());
+  for (int k = 0; k < p.num_steps; ++k) U.row(k) = p.initial_controls.transpose();
+  return U;
+}
+
+TEST(GaussNewton, IsTheExactHessianWhereTheAdjointVanishes) {
+  // Targets placed at the rollout's own states: ∂O/∂X = 0 there, so λ = 0, the tensor terms of Eq. 10
+  // vanish and Gauss–Newton is the exact Hessian of O(U).
+  const CarriedSystem c = yumi_gripped_bar();
+  const int steps = 3;
+  Problem p;
+  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf1(), 0.01);
+  p.points = c.points;
+  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf1());
+  p.initial_controls = c.u0;
+  p.num_steps = steps;
+  MatX U(steps, p.num_controls());
+  for (int k = 0; k < steps; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.02, 0.02)).transpose();
+  const Trajectory base = simulate(p, U, false);
+  ASSERT_TRUE(base.ok());
+  const int last = c.system.num_nodes() - 1;
+  p.terms.push_back(test_node_term(last, steps, base.states[steps].segment<3>(3 * last), 100, 0));
+  p.terms.push_back(test_node_term(0, 1, base.states[1].head<3>(), 40, 0));
+
+  Trajectory traj = simulate(p, U, true);
+  const ObjectiveDerivatives d = objective_derivatives(p, trajectory_ref(p, traj, U), true);
+  const TrajectoryLinearization lin = linearize(p, traj, U);
+  const MatX H = gauss_newton_hessian(sensitivity_matrix(p, traj, lin), d);
+
+  const int nc = p.num_controls();
+  auto gradient = [&](const VecX& u) -> VecX {
+    MatX Uu(steps, nc);
+    for (int k = 0; k < steps; ++k) Uu.row(k) = u.segment(k * nc, nc).transpose();
+    Trajectory tr = simulate(p, Uu, true);
+    const ObjectiveDerivatives dd = objective_derivatives(p, trajectory_ref(p, tr, Uu), false);
+    return adjoint_gradient(p, tr, linearize(p, tr, Uu), dd.dO_dX, dd.dO_dU);
+  };
+  VecX u(steps * nc);
+  for (int k = 0; k < steps; ++k) u.segment(k * nc, nc) = U.row(k).transpose();
+  const FdReport r = check_jacobian(gradient, u, H, {.step = 1e-6});
+  EXPECT_TRUE(r.passes(1e-5)) << r.summary();
+}
+
+TEST(NewtonSolver, PendulumReachesItsTargetMonotonicallyAndFast) {
+  std::vector<VecX> still;
+  const Problem p = pendulum_problem(25, Vec3(0.06, -0.04, 0.03), 1e-7, &still);
+  std::vector<IterationLog> seen;
+  const SolveResult r = solve_newton(p, hold(p), {}, [&](const IterationLog& l) { seen.push_back(l); });
+  ASSERT_TRUE(is_converged(r.status)) << to_string(r.status);
+  ASSERT_EQ(seen.size(), r.log.size());
+  for (size_t k = 1; k < r.log.size(); ++k) EXPECT_LE(r.log[k].objective, r.log[k - 1].objective) << "iteration " << k;
+  const Vec3 target = still.back().head<3>() + Vec3(0.06, -0.04, 0.03);
+  const double distance = (r.trajectory.states.back().head<3>() - target).norm();
+  std::printf("[newton] pendulum: %d iterations, objective %.3e -> %.3e, target distance %.2e m, status %s\n",
+              r.iterations(), r.log.front().objective, r.objective, distance, std::string(to_string(r.status)).c_str());
+  EXPECT_LT(distance, 2e-3);
+  // Fast convergence: while the target term dominates, every iteration cuts the objective by 50× or more
+  // (a Gauss–Newton step on a nearly zero-residual problem). The tail, where only the tiny smoothing term
+  // is left to decide the remaining directions, is linear (factor ≈ 4): Gauss–Newton drops the tensor terms.
+  ASSERT_GE(r.log.size(), 5u);
+  for (int k = 1; k <= 4; ++k)
+    EXPECT_LT(r.log[k].objective, r.log[k - 1].objective / 50) << "iteration " << k;
+}
+
+TEST(NewtonSolver, KeepsTheBestIterateWhenStoppedEarly) {
+  const Problem p = pendulum_problem(15, Vec3(0.05, 0.0, 0.0), 1e-3);
+  NewtonSolverOptions options;
+  options.max_iterations = 1;
+  const SolveResult r = solve_newton(p, hold(p), options);
+  EXPECT_EQ(r.status, SolveStatus::max_iterations);
+  EXPECT_LT(r.objective, r.log.front().objective);
+  Trajectory again = simulate(p, r.controls, false);
+  EXPECT_NEAR(objective_value(p, trajectory_ref(p, again, r.controls)), r.objective, 1e-12 * r.objective);
+}
+
+}  // namespace
+}  // namespace fling::testing
