@@ -8,14 +8,10 @@
 #include <string>
 
 #include "commands.hpp"
-#include "fling/io/csv.hpp"
-#include "fling/io/robot_frames_csv.hpp"
-#include "fling/io/vtk_robot_series.hpp"
-#include "fling/io/vtk_series.hpp"
+#include "results.hpp"
 #include "fling/scene/scene.hpp"
 #include "fling/sim/explicit_euler.hpp"
 #include "fling/core/error.hpp"
-#include "fling/robot/kinematics.hpp"
 
 namespace fling::cli {
 namespace {
@@ -89,37 +85,9 @@ void run_simulate(const SimulateArgs& args) {
   }
   const double seconds = std::chrono::duration<double>(clock::now() - start).count();
 
-  std::filesystem::create_directories(args.out);
-  const std::string pvd = write_vtk_series(args.out, "mesh", scene.mesh, states, h);
-  write_states_csv(args.out + "/states.csv", states, h);
-  if (scene.has_robot()) {
-    // The robot's link frames per frame (u before t = 0, then u_i at t_{i+1}), and the controls used.
-    const RobotModel& robot = *scene.robot;
-    RobotData data(robot);
-    std::vector<std::vector<Eigen::Isometry3d>> frames;
-    JointTrajectory used;
-    used.joint_names = controlled_names(robot);
-    used.positions.resize(static_cast<Eigen::Index>(states.size()), robot.num_controlled());
-    for (size_t k = 0; k < states.size(); ++k) {
-      const VecX u = k == 0 ? scene.initial_controls : VecX(controls.row(static_cast<Eigen::Index>(k) - 1).transpose());
-      forward_kinematics(robot, u, data);
-      frames.push_back(data.link_frames);
-      used.times.push_back(k * h);
-      used.positions.row(static_cast<Eigen::Index>(k)) = u.transpose();
-    }
-    write_robot_series(args.out, "robot", frames, parent_links(robot), h);
-    write_link_frames_csv(args.out + "/robot_frames.csv", robot.links, frames, h);
-    write_joint_trajectory_csv(args.out + "/controls.csv", used);
+  write_results(args.out, scene, states, controls, summary);
+  if (scene.has_robot())
     summary["controls"] = held ? "held at the initial configuration" : (args.controls.empty() ? spec.controls_csv : args.controls);
-    summary["robot"] = robot.source_file;
-  } else if (!spec.handles.empty()) {
-    std::vector<std::vector<Eigen::Isometry3d>> frames;
-    std::vector<std::string> names;
-    for (const auto& hnd : spec.handles) names.push_back(hnd.name);
-    for (size_t i = 0; i < states.size(); ++i) frames.push_back(scene.handle_frames(i * h));
-    write_link_frames_csv(args.out + "/handles.csv", names, frames, h);
-  }
-
   summary["scene"] = spec.name;
   summary["scene_file"] = args.scene;
   summary["integrator"] = args.explicit_euler ? "explicit_euler" : spec.scheme.name;
@@ -134,11 +102,11 @@ void run_simulate(const SimulateArgs& args) {
   summary["equilibrium_iterations"] = scene.equilibrium_iterations;
   std::ofstream(args.out + "/summary.json") << summary.dump(2) << "\n";
 
-  std::printf("%s: %s, %d/%d steps in %.3f s (%.2f ms/step); wrote %s, %s/states.csv, %s/summary.json\n",
+  std::printf("%s: %s, %d/%d steps in %.3f s (%.2f ms/step); results in %s/ (mesh.pvd%s, states.csv, summary.json)\n",
               spec.name.c_str(), ok ? "ok" : summary.value("failure", std::string("blew up")).c_str(),
               static_cast<int>(states.size()) - 1, spec.steps, seconds,
-              states.size() > 1 ? 1e3 * seconds / (states.size() - 1) : 0.0, pvd.c_str(), args.out.c_str(),
-              args.out.c_str());
+              states.size() > 1 ? 1e3 * seconds / (states.size() - 1) : 0.0, args.out.c_str(),
+              scene.has_robot() ? ", robot.pvd, controls.csv" : "");
   if (!ok) set_exit_code(1);
 }
 
