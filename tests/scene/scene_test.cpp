@@ -91,6 +91,8 @@ struct BadScene {
   std::string name, text, expected_field, expected_words;
 };
 
+void PrintTo(const BadScene& c, std::ostream* os) { *os << c.name; }
+
 class SceneErrors : public ::testing::TestWithParam<BadScene> {};
 
 TEST_P(SceneErrors, NameTheFileTheFieldAndTheValue) {

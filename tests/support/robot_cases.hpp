@@ -3,6 +3,7 @@
 /// The robots and links every kinematics test runs over (a factory, as for the energy terms): registering a
 /// case here is all it takes to get its derivatives checked.
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,8 @@ struct KinematicsCase {
   std::string link;
 };
 
+inline void PrintTo(const KinematicsCase& c, std::ostream* os) { *os << c.name; }
+
 std::vector<KinematicsCase> all_kinematics_cases();
 
 /// A set of points carried by a robot (RobotPoints) to test, likewise a factory.
@@ -36,6 +39,8 @@ struct RobotPointsCase {
   std::string name;  ///< valid as a GoogleTest name
   std::shared_ptr<const RobotPoints> points;
 };
+
+inline void PrintTo(const RobotPointsCase& c, std::ostream* os) { *os << c.name; }
 
 /// The YuMi's left arm (7 joints) carrying its TCP, points around it, a finger point, a point on an inner link
 /// and one on the body (which does not move); planar3 carrying points on its tool and on link_2.

@@ -4,6 +4,7 @@
 /// anchors (a_i = a(u_i), Eq. 3), the fixed start (history and u_{−1}), the horizon, and the objective terms.
 /// The decision variables are the joint values U (row i = u_i, n × n_c); every iterate is a rollout.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "fling/opt/objective_term.hpp"
@@ -19,6 +20,7 @@ struct Problem {
   VecX initial_controls;    ///< u_{−1}, n_c
   int num_steps = 0;        ///< n
   std::vector<std::shared_ptr<const ObjectiveTerm>> terms;
+  std::vector<std::string> term_names;  ///< optional, parallel to `terms`, for reports
 
   int num_controls() const { return points->num_controls(); }
   int num_dofs() const { return model->system().num_dofs(); }
