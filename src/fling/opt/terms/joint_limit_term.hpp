@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Soft joint limits at one control step: a one-sided quadratic penalty (C¹) keeps each controlled joint
+/// inside [lower + margin, upper − margin] and, optionally, its velocity inside the URDF velocity limit.
+#include <string_view>
+
+#include "fling/opt/objective_term.hpp"
+#include "fling/robot/robot_model.hpp"
+
+namespace fling {
+
+/// value = w/2 Σ_c e_c² + w/2 Σ_c f_c², with e_c = max(0, u_c − (upper_c − margin)) + max(0, (lower_c + margin) − u_c)
+/// the excess of u_k over its bounds (rad or m) and, when enabled, f_c = max(0, |v_c| − vmax_c) the excess
+/// of v = (u_k − u_{k−1})/h over the velocity limit (rad/s or m/s; no margin). Infinite bounds (continuous
+/// joints, no velocity limit) contribute nothing. The Hessian lists the same entries whether a bound is
+/// active or not (its pattern is fixed); it is discontinuous at a bound (the value is C¹ only).
+/// Use one instance per step k = 0…n−1.
+class JointLimitTerm : public ObjectiveTerm {
+ public:
+  /// @param limits    bounds of the controlled joints in the order of u (controlled_limits), each n_c
+  /// @param margin    rad or m, ≥ 0; requires lower + margin ≤ upper − margin for every bounded joint
+  /// @param step      k ∈ [0, n−1]
+  /// @param weight    w, (objective unit)/rad² (the same w for velocities, per (rad/s)²)
+  /// @param velocity  also penalize the velocity limit (reads u_{k−1}; u_{−1} is fixed)
+  JointLimitTerm(const ControlLimits& limits, double margin, int step, double weight, bool velocity);
+
+  std::string_view name() const override { return "joint_limit"; }
+  Stencil stencil() const override;
+  double value(const TrajectoryRef& t) const override;
+  void gradient(const TrajectoryRef& t, VecX& g) const override;
+  void hessian(const TrajectoryRef& t, Triplets& H) const override;
+
+  int step() const { return step_; }
+
+ private:
+  /// Signed excess over the position bounds (n_c): > 0 above, < 0 below, 0 inside.
+  VecX position_excess(const VecX& u) const;
+  /// Signed excess of v over ±vmax (n_c).
+  VecX velocity_excess(const VecX& v) const;
+
+  VecX lower_, upper_;  ///< with the margin applied
+  VecX velocity_limit_;
+  int step_;
+  double weight_;
+  bool velocity_;
+};
+
+}  // namespace fling
