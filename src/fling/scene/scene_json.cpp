@@ -4,16 +4,12 @@
 #include <filesystem>
 
 #include "fling/scene/json_reader.hpp"
+#include "fling/scene/scene_readers.hpp"
 #include "fling/scene/scene_spec.hpp"
 
 namespace fling {
-namespace {
 
-using scene_detail::json;
-using scene_detail::JsonObject;
-using scene_detail::show;
-
-NodeSelector read_selector(const JsonObject& parent, const std::string& key) {
+NodeSelector scene_detail::read_selector(const JsonObject& parent, const std::string& key) {
   const json& v = parent.raw(key);
   if (v.is_string()) return NodeSetName{v.get<std::string>()};
   if (v.is_array()) {
@@ -42,6 +38,13 @@ NodeSelector read_selector(const JsonObject& parent, const std::string& key) {
   o.finish();
   return sel;
 }
+
+namespace {
+
+using scene_detail::json;
+using scene_detail::JsonObject;
+using scene_detail::read_selector;
+using scene_detail::show;
 
 void read_object(const JsonObject& o, ObjectSpec& spec) {
   if (o.has("point_mass")) {
@@ -267,6 +270,7 @@ SceneSpec read_scene_unlocated(const std::string& path) {
       throw e.located(path);
     }
   }
+  if (root.has("objective")) s.objective = scene_detail::read_objective(root.object("objective"));
   const std::string init = root.string("initial_state", "equilibrium");
   if (init != "equilibrium" && init != "rest") throw root.error("initial_state", "expected \"equilibrium\" or \"rest\"");
   s.initial_state = init == "equilibrium" ? InitialState::equilibrium : InitialState::rest;

@@ -10,6 +10,7 @@
 #include "fling/mesh/node_set.hpp"
 #include "fling/physics/energy_term.hpp"
 #include "fling/physics/plane_contact_energy.hpp"
+#include "fling/scene/objective_spec.hpp"
 #include "fling/sim/bdf.hpp"
 #include "fling/sim/newton_options.hpp"
 
@@ -100,6 +101,7 @@ struct SceneSpec {
   int steps = 40;
   NewtonOptions newton;
   InitialState initial_state = InitialState::equilibrium;
+  std::optional<ObjectiveSpec> objective;  ///< the "objective" section (build it with build_objective)
 };
 
 /// Reads and validates a scene file; every error names the file, the JSON pointer and the value.

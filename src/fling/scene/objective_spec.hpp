@@ -1,0 +1,94 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The scene's "objective" section as typed structs (docs/scenes.md, `objective`), and build_objective,
+/// which turns it into an Objective on a built scene. No JSON type appears here.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fling/mesh/node_set.hpp"
+#include "fling/opt/objective.hpp"
+
+namespace fling {
+
+struct Scene;
+
+/// When a state term applies: a step index k (state x_k, t = k·h), a time t (a multiple of h), or the
+/// final step n. Resolved by build_objective against the scene's integrator.
+struct StepSpec {
+  enum class Kind { step, time, final };
+  Kind kind = Kind::final;
+  int step = 0;     ///< for Kind::step
+  double time = 0;  ///< for Kind::time, s
+  std::string where;  ///< JSON pointer of the "step" or "time" field, for errors
+};
+
+/// A node set's mean to one point: w/2 ‖mean − p‖².
+struct TargetSpec {
+  std::string name = "target";  ///< name in the objective's report
+  NodeSelector nodes;
+  StepSpec when;
+  Vec3 position = Vec3::Zero();  ///< m
+  double weight = 1.0;           ///< w, 1/m²
+  std::string where;
+};
+
+/// Each node of a set to its own point: w/2 Σ_j ‖x_j − p_j‖² (the cloth's end laid on the table).
+struct PlacementSpec {
+  std::string name = "placement";
+  NodeSelector nodes;
+  StepSpec when;
+  std::vector<Vec3> positions;  ///< one per selected node, in ascending node index order, m
+  double weight = 1.0;          ///< w, 1/m²
+  std::string where;
+};
+
+/// The velocity of a node set's mean (backward difference): towards `target` (w/2 ‖v − v*‖²) or
+/// maximized along `maximize_along` (−w d·v, d normalized); exactly one of the two.
+struct VelocitySpec {
+  std::string name = "velocity";
+  NodeSelector nodes;
+  StepSpec when;
+  std::optional<Vec3> target;          ///< v*, m/s
+  std::optional<Vec3> maximize_along;  ///< d, non-zero
+  double weight = 1.0;
+  std::string where;
+};
+
+/// A weight for a per-step joint regularizer (acceleration or velocity, one term per control step).
+struct JointRegularizerSpec {
+  double weight = 0.0;  ///< ≥ 0; 0 adds no terms
+  std::string where;
+};
+
+/// Soft joint limits on every control step (robot scenes only).
+struct JointLimitSpec {
+  double weight = 1e3;   ///< w, per rad² (and per (rad/s)² for velocities)
+  double margin = 0.0;   ///< kept from each URDF position bound, rad or m
+  bool velocity = false; ///< also the URDF velocity limits
+  std::string where;
+};
+
+struct ObjectiveSpec {
+  std::vector<TargetSpec> targets;
+  std::vector<PlacementSpec> placements;
+  std::vector<VelocitySpec> velocities;
+  std::optional<JointRegularizerSpec> joint_acceleration;
+  std::optional<JointRegularizerSpec> joint_velocity;
+  std::optional<JointLimitSpec> joint_limits;
+  std::string where = "/objective";
+};
+
+/// Builds the objective on `scene` (its mesh, node sets, robot, time step h and step count n). Terms are
+/// named as in the spec; joint terms are named "joint_acceleration", "joint_velocity", "joint_limits", one
+/// per control step k = 0…n−1.
+/// @throws InputError naming scene.spec.file, the field and the value: a time not on the step grid
+///         (within 1e-9 relative), a step outside [1, n], an empty or unknown node selection, a positions
+///         count different from the node count, a joint term without a robot, a margin of at least half a
+///         joint's range.
+Objective build_objective(const ObjectiveSpec& spec, const Scene& scene);
+
+/// The state step k ∈ [1, n] of `when` for time step h and n steps; throws InputError (naming `file`).
+int resolve_step(const StepSpec& when, double time_step, int num_steps, const std::string& file);
+
+}  // namespace fling
