@@ -5,6 +5,9 @@
 
 #include "commands.hpp"
 #include "fling/scene/scene.hpp"
+#include "fling/scene/scene_problem.hpp"
+#include <algorithm>
+#include <vector>
 
 namespace fling::cli {
 
@@ -43,6 +46,15 @@ void add_check(CLI::App& app) {
     std::printf("  integrator: %s, h = %g s, %d steps (%g s); linear solver %s\n", scene.spec.scheme.name.c_str(),
                 scene.spec.time_step, scene.spec.steps, scene.spec.steps * scene.spec.time_step,
                 std::string(model.linear_solver_name()).c_str());
+    if (scene.spec.objective) {
+      const Objective objective = scene_objective(scene);  // builds it: objective errors surface here too
+      std::printf("  objective: %d terms:", objective.size());
+      std::vector<std::string> names;
+      for (const auto& e : objective.terms())
+        if (std::find(names.begin(), names.end(), e.name) == names.end()) names.push_back(e.name);
+      for (const auto& n : names) std::printf(" %s", n.c_str());
+      std::printf("\n");
+    }
     if (scene.spec.initial_state == InitialState::equilibrium)
       std::printf("  initial state: static equilibrium (%d Newton iterations)\n", scene.equilibrium_iterations);
     else

@@ -6,6 +6,10 @@ namespace fling::cli {
 
 /// `fling simulate SCENE --out DIR`: forward simulation, ParaView series, states CSV, summary.json.
 void add_simulate(CLI::App& app);
+/// `fling solve SCENE --solver newton --out DIR`: trajectory optimization; controls, states, convergence log.
+void add_solve(CLI::App& app);
+/// `fling evaluate SCENE --controls FILE [--gradient]`: the objective, each term, and optionally dO/dU.
+void add_evaluate(CLI::App& app);
 /// `fling check SCENE`: validates and builds a scene, prints what it holds, runs nothing.
 void add_check(CLI::App& app);
 

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   fling::cli::add_simulate(app);
   fling::cli::add_check(app);
+  fling::cli::add_solve(app);
+  fling::cli::add_evaluate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

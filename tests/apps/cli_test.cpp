@@ -104,3 +104,40 @@ TEST(Cli, ControlsWithoutARobotAreAnError) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, SolvePendulumHitsItsTargetAndOutputsAgree) {
+  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_solve";
+  std::filesystem::remove_all(dir);
+  const CliRun r = run("solve " + kScenes + "pendulum_hit_1.json -q --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  EXPECT_TRUE(s["converged"].get<bool>()) << s.dump(2);
+  EXPECT_LT(s["task"][0]["distance"].get<double>(), 1e-3);
+  EXPECT_LT(s["objective"].get<double>(), s["initial_objective"].get<double>());
+  // convergence.csv: one row per logged iteration, the last objective = summary's.
+  std::ifstream csv(dir / "convergence.csv");
+  std::string line, last;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows, last = line;
+  EXPECT_EQ(rows, s["iterations"].get<int>() + 1);
+  const double last_objective = std::stod(last.substr(last.find(',') + 1));
+  EXPECT_NEAR(last_objective, s["objective"].get<double>(), 1e-12 * std::abs(last_objective));
+  for (const char* f : {"controls.csv", "mesh.pvd", "robot.pvd", "states.csv"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  // The solved controls re-evaluate to the same objective.
+  const CliRun e = run("evaluate " + kScenes + "pendulum_hit_1.json --controls " + (dir / "controls.csv").string());
+  ASSERT_EQ(e.code, 0) << e.output;
+  const double evaluated = std::stod(e.output.substr(e.output.find("objective,") + 10));
+  EXPECT_NEAR(evaluated, s["objective"].get<double>(), 1e-9 * std::abs(evaluated));
+}
+
+TEST(Cli, EvaluatePrintsTermsAndTheGradient) {
+  const CliRun e = run("evaluate " + kScenes + "pendulum_hit_1.json --gradient");
+  ASSERT_EQ(e.code, 0) << e.output;
+  EXPECT_NE(e.output.find("term,hit,"), std::string::npos) << e.output;
+  EXPECT_NE(e.output.find("step,time,joint,dO_du"), std::string::npos);
+  EXPECT_EQ(std::count(e.output.begin(), e.output.end(), '\n'), 1 + 3 + 1 + 60 * 7) << e.output.substr(0, 400);
+}
+
+}  // namespace

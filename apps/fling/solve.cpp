@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "commands.hpp"
+#include "fling/core/error.hpp"
+#include "fling/opt/newton_solver.hpp"
+#include "fling/scene/scene_problem.hpp"
+#include "results.hpp"
+
+namespace fling::cli {
+namespace {
+
+struct SolveArgs {
+  std::string scene;
+  std::string out = "out/solve";
+  std::string solver = "newton";
+  std::string initial;
+  int max_iterations = -1;
+  bool quiet = false;
+};
+
+void write_convergence_csv(const std::string& path, const std::vector<IterationLog>& log) {
+  std::ofstream f(path);
+  if (!f) throw InputError(path, "", "", "cannot write the convergence log");
+  f << "iteration,objective,gradient_norm,lambda,alpha,rollouts,seconds,rollout_seconds,derivative_seconds,solve_seconds\n";
+  f.precision(17);
+  for (const IterationLog& l : log)
+    f << l.iteration << ',' << l.objective << ',' << l.gradient_norm << ',' << l.lambda << ',' << l.alpha << ','
+      << l.rollouts << ',' << l.seconds << ',' << l.rollout_seconds << ',' << l.derivative_seconds << ','
+      << l.solve_seconds << '\n';
+}
+
+void run_solve(const SolveArgs& args) {
+  const Scene scene = load_scene(args.scene);
+  const Objective objective = scene_objective(scene);
+  const Problem problem = build_problem(scene, objective);
+  FLING_CHECK(args.solver == "newton", args.scene, "--solver", args.solver, "unknown solver (newton)");
+  bool held = false;
+  const MatX U0 = scene_controls(scene, args.initial, held);  // the initial guess: the scene's controls, or hold
+  NewtonSolverOptions options;
+  if (args.max_iterations >= 0) options.max_iterations = args.max_iterations;
+  if (!args.quiet)
+    std::fprintf(stderr, "fling solve: %s — %s, %d steps × %d joints = %d variables, %d nodes; initial guess: %s\n",
+                 scene.spec.name.c_str(), args.solver.c_str(), problem.num_steps, problem.num_controls(),
+                 problem.num_steps * problem.num_controls(), scene.mesh.num_nodes(),
+                 held ? "hold the initial configuration" : "the scene's controls");
+  const SolveResult r = solve_newton(problem, U0, options, [&](const IterationLog& l) {
+    if (args.quiet) return;
+    const double per = l.iteration > 0 ? l.seconds / l.iteration : 0.0;
+    std::fprintf(stderr, "  iter %3d  O = %.6e  |dO/dU| = %.3e  lambda = %.1e  alpha = %.3g  rollouts %2d  %.2f s",
+                 l.iteration, l.objective, l.gradient_norm, l.lambda, l.alpha, l.rollouts, l.seconds);
+    if (l.iteration > 0) std::fprintf(stderr, "  (%.2f s/iter, at most %.0f s more)", per, per * (options.max_iterations - l.iteration));
+    std::fprintf(stderr, "\n");
+  });
+
+  nlohmann::json summary;
+  summary["scene"] = scene.spec.name;
+  summary["scene_file"] = args.scene;
+  summary["solver"] = args.solver;
+  summary["status"] = std::string(to_string(r.status));
+  summary["converged"] = is_converged(r.status);
+  summary["objective"] = r.objective;
+  summary["initial_objective"] = r.log.empty() ? 0.0 : r.log.front().objective;
+  summary["iterations"] = r.iterations();
+  const double seconds = r.log.empty() ? 0.0 : r.log.back().seconds;
+  summary["seconds"] = seconds;
+  double rollout = 0, derivatives = 0, linear = 0;
+  int rollouts = 0;
+  for (const IterationLog& l : r.log) {
+    rollout += l.rollout_seconds;
+    derivatives += l.derivative_seconds;
+    linear += l.solve_seconds;
+    rollouts += l.rollouts;
+  }
+  const int iters = std::max(1, r.iterations());
+  summary["seconds_per_iteration"] = {{"total", seconds / iters}, {"rollout", rollout / iters},
+                                      {"derivatives", derivatives / iters}, {"linear_solve", linear / iters}};
+  summary["rollouts"] = rollouts;
+  nlohmann::json terms = nlohmann::json::object();
+  for (size_t i = 0; i < r.term_values.size() && i < problem.term_names.size(); ++i) {
+    const std::string& name = problem.term_names[i];
+    terms[name] = terms.value(name, 0.0) + r.term_values[i];
+  }
+  summary["terms"] = terms;
+  nlohmann::json metrics = nlohmann::json::array();
+  for (const TaskMetric& m : task_metrics(scene, r.trajectory.states)) {
+    nlohmann::json j = {{"name", m.name}, {"kind", m.kind}, {"step", m.step}, {"time", m.time}};
+    if (m.kind == "target") j["distance"] = m.distance;
+    if (m.kind == "placement") j["mean_distance"] = m.distance, j["max_distance"] = m.max_distance;
+    if (m.kind == "velocity") j["speed"] = m.speed, j["speed_along"] = m.speed_along;
+    metrics.push_back(j);
+  }
+  summary["task"] = metrics;
+  write_results(args.out, scene, r.trajectory.states, r.controls, summary);
+  write_convergence_csv(args.out + "/convergence.csv", r.log);
+  summary["files"]["convergence"] = args.out + "/convergence.csv";
+  std::ofstream(args.out + "/summary.json") << summary.dump(2) << "\n";
+  std::printf("%s: %s after %d iterations (%.2f s), objective %.6e (from %.6e); results in %s/\n",
+              scene.spec.name.c_str(), std::string(to_string(r.status)).c_str(), r.iterations(), seconds, r.objective,
+              summary["initial_objective"].get<double>(), args.out.c_str());
+  for (const TaskMetric& m : task_metrics(scene, r.trajectory.states)) {
+    if (m.kind == "target") std::printf("  %s at t = %.3f s: distance %.3e m\n", m.name.c_str(), m.time, m.distance);
+    if (m.kind == "velocity") std::printf("  %s at t = %.3f s: speed %.3f m/s\n", m.name.c_str(), m.time, m.speed);
+    if (m.kind == "placement")
+      std::printf("  %s at t = %.3f s: mean distance %.4f m, max %.4f m\n", m.name.c_str(), m.time, m.distance, m.max_distance);
+  }
+  if (!is_converged(r.status)) set_exit_code(1);
+}
+
+}  // namespace
+
+void add_solve(CLI::App& app) {
+  auto args = std::make_shared<SolveArgs>();
+  CLI::App* cmd = app.add_subcommand("solve", "Optimize the robot's joint trajectory for the scene's objective");
+  cmd->add_option("scene", args->scene, "scene file (.json) with a robot and an objective")->required();
+  cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
+  cmd->add_option("--solver", args->solver, "newton")->capture_default_str();
+  cmd->add_option("--initial", args->initial, "initial guess: a joint trajectory CSV (default: the scene's controls, or hold)");
+  cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
+  cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
+  cmd->callback([args] { run_solve(*args); });
+}
+
+}  // namespace fling::cli

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+#include "fling/scene/scene_problem.hpp"
+
+#include "fling/core/error.hpp"
+
+namespace fling {
+namespace {
+
+Vec3 mean_of(const VecX& x, const std::vector<int>& nodes) {
+  Vec3 m = Vec3::Zero();
+  for (int i : nodes) m += x.segment<3>(3 * i);
+  return m / static_cast<double>(nodes.size());
+}
+
+std::vector<int> nodes_of(const Scene& scene, const NodeSelector& sel, const std::string& where) {
+  try {
+    return select_nodes(scene.mesh, sel, scene.node_sets, where);
+  } catch (const InputError& e) {
+    throw e.located(scene.spec.file);
+  }
+}
+
+}  // namespace
+
+Objective scene_objective(const Scene& scene) {
+  FLING_CHECK(scene.spec.objective.has_value(), scene.spec.file, "/objective", "",
+              "the scene has no objective to optimize (see docs/scenes.md)");
+  return build_objective(*scene.spec.objective, scene);
+}
+
+Problem build_problem(const Scene& scene, const Objective& objective) {
+  FLING_CHECK(scene.has_robot(), scene.spec.file, "/robot", "", "trajectory optimization needs a robot: its joint angles are the controls");
+  FLING_CHECK(!objective.empty(), scene.spec.file, "/objective", "", "the objective has no terms");
+  Problem p;
+  p.model = scene.model;
+  p.points = scene.robot_points;
+  p.initial_history = scene.initial_history;
+  p.initial_controls = scene.initial_controls;
+  p.num_steps = scene.spec.steps;
+  for (const auto& entry : objective.terms()) {
+    p.terms.push_back(entry.term);
+    p.term_names.push_back(entry.name);
+  }
+  return p;
+}
+
+std::vector<TaskMetric> task_metrics(const Scene& scene, const std::vector<VecX>& states) {
+  std::vector<TaskMetric> out;
+  if (!scene.spec.objective) return out;
+  const ObjectiveSpec& o = *scene.spec.objective;
+  const double h = scene.spec.time_step;
+  const int n = static_cast<int>(states.size()) - 1;
+  auto step_of = [&](const StepSpec& when) { return resolve_step(when, h, scene.spec.steps, scene.spec.file); };
+  for (const TargetSpec& t : o.targets) {
+    const int k = step_of(t.when);
+    if (k > n) continue;
+    TaskMetric m{t.name, "target", k, k * h};
+    m.distance = (mean_of(states[k], nodes_of(scene, t.nodes, t.where)) - t.position).norm();
+    out.push_back(m);
+  }
+  for (const VelocitySpec& v : o.velocities) {
+    const int k = step_of(v.when);
+    if (k > n) continue;
+    const std::vector<int> nodes = nodes_of(scene, v.nodes, v.where);
+    const Vec3 velocity = (mean_of(states[k], nodes) - mean_of(states[k - 1], nodes)) / h;
+    TaskMetric m{v.name, "velocity", k, k * h};
+    m.speed = velocity.norm();
+    if (v.maximize_along) m.speed_along = v.maximize_along->normalized().dot(velocity);
+    out.push_back(m);
+  }
+  for (const PlacementSpec& p : o.placements) {
+    const int k = step_of(p.when);
+    if (k > n) continue;
+    const std::vector<int> nodes = nodes_of(scene, p.nodes, p.where);
+    TaskMetric m{p.name, "placement", k, k * h};
+    for (size_t j = 0; j < nodes.size() && j < p.positions.size(); ++j) {
+      const double d = (states[k].segment<3>(3 * nodes[j]) - p.positions[j]).norm();
+      m.distance += d / static_cast<double>(nodes.size());
+      m.max_distance = std::max(m.max_distance, d);
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+}  // namespace fling
