@@ -17,7 +17,8 @@ build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	./$(BUILD)/fling simulate scenes/default.json --out $(DEMO_OUT)
+	./$(BUILD)/fling simulate scenes/default.json --out $(DEMO_OUT)/simulate
+	./$(BUILD)/fling solve scenes/whip_1.json --out $(DEMO_OUT)/whip_1
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
