@@ -110,3 +110,39 @@ TEST(NewtonSolver, KeepsTheBestIterateWhenStoppedEarly) {
 
 }  // namespace
 }  // namespace fling::testing
+
+namespace fling::testing {
+namespace {
+
+TEST(GaussNewton, FromTheRowsOfSEqualsTheFullProduct) {
+  const CarriedSystem c = yumi_gripped_bar();
+  const int steps = 4;
+  for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+    Problem p;
+    p.model = std::make_shared<const StepModel>(c.system, scheme, 0.01);
+    p.points = c.points;
+    p.initial_history = history_at_rest(c.x0, scheme);
+    p.initial_controls = c.u0;
+    p.num_steps = steps;
+    const int last = c.system.num_nodes() - 1;
+    p.terms.push_back(test_node_term(last, steps, c.x0.segment<3>(3 * last) + Vec3(0.02, 0, 0), 100, 20));
+    p.terms.push_back(test_node_term(1, 2, c.x0.segment<3>(3) + Vec3(0, 0.01, 0), 10, 0));
+    for (int k = 0; k < steps; ++k) p.terms.push_back(test_control_term(k, last, 1.0, 0.5));
+    MatX U(steps, p.num_controls());
+    for (int k = 0; k < steps; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.02, 0.02)).transpose();
+    Trajectory traj = simulate(p, U, true);
+    const ObjectiveDerivatives d = objective_derivatives(p, trajectory_ref(p, traj, U), true);
+    const TrajectoryLinearization lin = linearize(p, traj, U);
+    const MatX S = sensitivity_matrix(p, traj, lin);
+    const std::vector<int> rows = hessian_state_rows(d);
+    EXPECT_LT(rows.size(), 20u);  // the two nodes' coordinates (and the mixed term's node)
+    const MatX S_rows = sensitivity_rows(p, traj, lin, rows);
+    for (size_t i = 0; i < rows.size(); ++i)
+      EXPECT_LT((S_rows.row(i) - S.row(rows[i])).norm(), 1e-10 * (1 + S.row(rows[i]).norm())) << scheme.name;
+    const MatX full = gauss_newton_hessian(S, d), reduced = gauss_newton_hessian(S_rows, rows, d);
+    EXPECT_LT((full - reduced).norm(), 1e-10 * full.norm()) << scheme.name;
+  }
+}
+
+}  // namespace
+}  // namespace fling::testing

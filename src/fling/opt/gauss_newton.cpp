@@ -12,4 +12,35 @@ MatX gauss_newton_hessian(const MatX& S, const ObjectiveDerivatives& d) {
   return 0.5 * (H + H.transpose());  // exact symmetry for the Cholesky
 }
 
+std::vector<int> hessian_state_rows(const ObjectiveDerivatives& d) {
+  std::vector<char> used(static_cast<size_t>(d.d2O_dX2.rows()), 0);
+  for (int c = 0; c < d.d2O_dX2.outerSize(); ++c)
+    for (SpMat::InnerIterator it(d.d2O_dX2, c); it; ++it) used[it.row()] = used[it.col()] = 1;
+  for (int c = 0; c < d.d2O_dXdU.outerSize(); ++c)
+    for (SpMat::InnerIterator it(d.d2O_dXdU, c); it; ++it) used[it.row()] = 1;
+  std::vector<int> rows;
+  for (size_t r = 0; r < used.size(); ++r)
+    if (used[r]) rows.push_back(static_cast<int>(r));
+  return rows;
+}
+
+MatX gauss_newton_hessian(const MatX& S_rows, const std::vector<int>& rows, const ObjectiveDerivatives& d) {
+  // Restrict ∂²O/∂X² and ∂²O/∂X∂U to the rows (and columns) that S_rows holds.
+  const Eigen::Index m = static_cast<Eigen::Index>(rows.size());
+  std::vector<int> position(static_cast<size_t>(d.d2O_dX2.rows()), -1);
+  for (Eigen::Index i = 0; i < m; ++i) position[rows[i]] = static_cast<int>(i);
+  MatX Oxx = MatX::Zero(m, m);
+  for (int c = 0; c < d.d2O_dX2.outerSize(); ++c)
+    for (SpMat::InnerIterator it(d.d2O_dX2, c); it; ++it) Oxx(position[it.row()], position[it.col()]) += it.value();
+  MatX Oxu = MatX::Zero(m, d.d2O_dXdU.cols());
+  for (int c = 0; c < d.d2O_dXdU.outerSize(); ++c)
+    for (SpMat::InnerIterator it(d.d2O_dXdU, c); it; ++it) Oxu(position[it.row()], c) += it.value();
+  const MatX OS = Oxx * S_rows;
+  MatX H = S_rows.transpose() * OS;
+  const MatX XUtS = Oxu.transpose() * S_rows;
+  H += XUtS + XUtS.transpose();
+  H += d.d2O_dU2;
+  return 0.5 * (H + H.transpose());
+}
+
 }  // namespace fling

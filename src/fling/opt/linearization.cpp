@@ -56,6 +56,29 @@ VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const Trajectory
   return grad;
 }
 
+MatX sensitivity_rows(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
+                      const std::vector<int>& rows) {
+  const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
+  const int k = problem.model->scheme().history_size();
+  const Eigen::Index m = static_cast<Eigen::Index>(rows.size());
+  MatX out = MatX::Zero(m, static_cast<Eigen::Index>(n) * nc);
+  if (m == 0) return out;
+  std::vector<VecX> lags(k + 1);
+  for (int l = 1; l <= k; ++l) lags[l] = lag_block_diagonal(problem, l);
+  // The adjoint pass of adjoint_gradient with ∂O/∂X = e_r for every row at once (columns of Λ_j).
+  std::vector<MatX> Lambda(n);
+  MatX rhs(nx, m);
+  for (int j = n - 1; j >= 0; --j) {
+    rhs.setZero();
+    for (Eigen::Index c = 0; c < m; ++c)
+      if (rows[c] / nx == j) rhs(rows[c] % nx, c) = -1.0;
+    for (int l = 1; l <= k && j + l < n; ++l) rhs -= lags[l].asDiagonal() * Lambda[j + l];
+    traj.data[j].factor->solve(rhs, Lambda[j]);
+  }
+  for (int i = 0; i < n; ++i) out.middleCols(static_cast<Eigen::Index>(i) * nc, nc) = Lambda[i].transpose() * lin.dg_du[i];
+  return out;
+}
+
 MatX sensitivity_matrix(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin) {
   const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
   const int k = problem.model->scheme().history_size();

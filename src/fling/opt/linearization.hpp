@@ -27,6 +27,13 @@ VecX lag_block_diagonal(const Problem& problem, int lag);
 VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
                       const VecX& dO_dX, const VecX& dO_dU);
 
+/// Rows of S for the given global state rows (each row r: x_{k}'s coordinate, r = (k−1)·#x + c), by one
+/// multi right-hand-side adjoint pass: row r of S is the adjoint gradient of O = x_r. When the objective's
+/// state Hessian touches few rows (targets at a few steps), this is all Gauss–Newton needs, at a fraction
+/// of the cost of the whole S. |rows| × n·n_c.
+MatX sensitivity_rows(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
+                      const std::vector<int>& rows);
+
 /// The sensitivity matrix S = dX/dU = −(∂g/∂X)⁻¹ ∂g/∂U (Eq. 9), dense n·#x × n·n_c, block lower
 /// triangular, by forward substitution over the steps with each step's kept factor.
 MatX sensitivity_matrix(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin);

@@ -71,8 +71,9 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     const ObjectiveDerivatives d = objective_derivatives(problem, t, true);
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
     const VecX gradient = adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU);
-    const MatX S = sensitivity_matrix(problem, result.trajectory, lin);
-    MatX H = gauss_newton_hessian(S, d);
+    // Only the rows of S the objective's curvature touches (a few targets' nodes at a few steps).
+    const std::vector<int> rows = hessian_state_rows(d);
+    const MatX H = gauss_newton_hessian(sensitivity_rows(problem, result.trajectory, lin, rows), rows, d);
     log.derivative_seconds = since(t0);
     log.iteration = iteration;
     log.objective = result.objective;
