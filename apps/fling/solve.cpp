@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "fling/core/error.hpp"
+#include "fling/opt/ddp_solver.hpp"
 #include "fling/opt/newton_solver.hpp"
 #include "fling/scene/scene_problem.hpp"
 #include "results.hpp"
@@ -39,24 +40,28 @@ void run_solve(const SolveArgs& args) {
   const Scene scene = load_scene(args.scene);
   const Objective objective = scene_objective(scene);
   const Problem problem = build_problem(scene, objective);
-  FLING_CHECK(args.solver == "newton", args.scene, "--solver", args.solver, "unknown solver (newton)");
+  FLING_CHECK(args.solver == "newton" || args.solver == "ilqr", args.scene, "--solver", args.solver,
+              "unknown solver (newton, ilqr; ddp with the tensor terms is not implemented yet)");
   bool held = false;
   const MatX U0 = scene_controls(scene, args.initial, held);  // the initial guess: the scene's controls, or hold
   NewtonSolverOptions options;
-  if (args.max_iterations >= 0) options.max_iterations = args.max_iterations;
+  IlqrOptions ilqr;
+  if (args.max_iterations >= 0) options.max_iterations = ilqr.max_iterations = args.max_iterations;
   if (!args.quiet)
     std::fprintf(stderr, "fling solve: %s — %s, %d steps × %d joints = %d variables, %d nodes; initial guess: %s\n",
                  scene.spec.name.c_str(), args.solver.c_str(), problem.num_steps, problem.num_controls(),
                  problem.num_steps * problem.num_controls(), scene.mesh.num_nodes(),
                  held ? "hold the initial configuration" : "the scene's controls");
-  const SolveResult r = solve_newton(problem, U0, options, [&](const IterationLog& l) {
+  const auto progress = [&](const IterationLog& l) {
     if (args.quiet) return;
     const double per = l.iteration > 0 ? l.seconds / l.iteration : 0.0;
     std::fprintf(stderr, "  iter %3d  O = %.6e  |dO/dU| = %.3e  lambda = %.1e  alpha = %.3g  rollouts %2d  %.2f s",
                  l.iteration, l.objective, l.gradient_norm, l.lambda, l.alpha, l.rollouts, l.seconds);
     if (l.iteration > 0) std::fprintf(stderr, "  (%.2f s/iter, at most %.0f s more)", per, per * (options.max_iterations - l.iteration));
     std::fprintf(stderr, "\n");
-  });
+  };
+  const SolveResult r = args.solver == "newton" ? solve_newton(problem, U0, options, progress)
+                                                : solve_ilqr(problem, U0, ilqr, progress);
 
   nlohmann::json summary;
   summary["scene"] = scene.spec.name;
@@ -78,8 +83,11 @@ void run_solve(const SolveArgs& args) {
     rollouts += l.rollouts;
   }
   const int iters = std::max(1, r.iterations());
+  // Newton: derivatives = S and the Gauss–Newton Hessian, linear_solve = the dense Cholesky; iLQR:
+  // derivatives = the linearization, backward_pass = f_x/f_u (Eq. 30) and the Riccati sweep.
   summary["seconds_per_iteration"] = {{"total", seconds / iters}, {"rollout", rollout / iters},
-                                      {"derivatives", derivatives / iters}, {"linear_solve", linear / iters}};
+                                      {"derivatives", derivatives / iters},
+                                      {args.solver == "newton" ? "linear_solve" : "backward_pass", linear / iters}};
   summary["rollouts"] = rollouts;
   nlohmann::json terms = nlohmann::json::object();
   for (size_t i = 0; i < r.term_values.size() && i < problem.term_names.size(); ++i) {
@@ -98,6 +106,20 @@ void run_solve(const SolveArgs& args) {
   summary["task"] = metrics;
   write_results(args.out, scene, r.trajectory.states, r.controls, summary);
   write_convergence_csv(args.out + "/convergence.csv", r.log);
+  if (!r.feedback_gains.empty()) {
+    // K_i: n_c × #z per step (z the augmented state of Eq. 28), one row per (step, controlled joint).
+    std::ofstream f(args.out + "/feedback_gains.csv");
+    f.precision(17);
+    const std::vector<std::string> joints = controlled_names(*scene.robot);
+    f << "step,joint,K...\n";
+    for (size_t i = 0; i < r.feedback_gains.size(); ++i)
+      for (Eigen::Index j = 0; j < r.feedback_gains[i].rows(); ++j) {
+        f << i << ',' << joints[j];
+        for (Eigen::Index c = 0; c < r.feedback_gains[i].cols(); ++c) f << ',' << r.feedback_gains[i](j, c);
+        f << '\n';
+      }
+    summary["files"]["feedback_gains"] = args.out + "/feedback_gains.csv";
+  }
   summary["files"]["convergence"] = args.out + "/convergence.csv";
   std::ofstream(args.out + "/summary.json") << summary.dump(2) << "\n";
   std::printf("%s: %s after %d iterations (%.2f s), objective %.6e (from %.6e); results in %s/\n",
@@ -119,7 +141,7 @@ void add_solve(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("solve", "Optimize the robot's joint trajectory for the scene's objective");
   cmd->add_option("scene", args->scene, "scene file (.json) with a robot and an objective")->required();
   cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
-  cmd->add_option("--solver", args->solver, "newton")->capture_default_str();
+  cmd->add_option("--solver", args->solver, "newton or ilqr")->capture_default_str();
   cmd->add_option("--initial", args->initial, "initial guess: a joint trajectory CSV (default: the scene's controls, or hold)");
   cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");

@@ -37,6 +37,9 @@ struct SolveResult {
   double objective = 0;
   std::vector<double> term_values;  ///< per objective term, at the best U
   std::vector<IterationLog> log;    ///< iteration 0 is the initial guess
+  /// DDP/iLQR only: the feedback gains K_i (n_c × #z, z the augmented state of Eq. 28) of the last backward
+  /// pass — a local feedback controller around the returned trajectory, ū_i = u_i + K_i (z̄_i − z_i).
+  std::vector<MatX> feedback_gains;
   int iterations() const { return log.empty() ? 0 : log.back().iteration; }
 };
 

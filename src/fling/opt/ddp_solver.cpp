@@ -1,0 +1,284 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/ddp_solver.hpp"
+
+#include <Eigen/Cholesky>
+#include <chrono>
+#include <cmath>
+
+#include "fling/core/error.hpp"
+#include "fling/opt/linearization.hpp"
+#include "fling/opt/objective_derivatives.hpp"
+#include "fling/opt/stage_layout.hpp"
+
+namespace fling {
+
+void IlqrOptions::validate(const std::string& where) const {
+  FLING_CHECK(max_iterations >= 0, "", where + "/max_iterations", std::to_string(max_iterations), "must be >= 0");
+  FLING_CHECK(max_line_search >= 1, "", where + "/max_line_search", std::to_string(max_line_search), "must be >= 1");
+  FLING_CHECK(armijo > 0 && armijo < 1, "", where + "/armijo", std::to_string(armijo), "must lie in (0, 1)");
+  FLING_CHECK(lambda >= 0, "", where + "/lambda", std::to_string(lambda), "must be >= 0");
+  FLING_CHECK(lambda_factor > 1, "", where + "/lambda_factor", std::to_string(lambda_factor), "must be > 1");
+  FLING_CHECK(lambda_min > 0 && lambda_max > lambda_min, "", where + "/lambda_min", std::to_string(lambda_min),
+              "needs 0 < lambda_min < lambda_max");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// z_i of a trajectory (Eq. 28): x_i … x_{i−p+1}, u_{i−1} … u_{i−q} (earlier than 0: the fixed start).
+VecX stage_state(const StageLayout& L, const Trajectory& traj, const MatX& U, const VecX& u_initial, int i) {
+  VecX z(L.size());
+  for (int l = 0; l < L.state_blocks; ++l) {
+    const int k = i - l;
+    const VecX& x = k >= 0 ? traj.states[k] : traj.initial_history[std::min<size_t>(-k, traj.initial_history.size() - 1)];
+    z.segment(L.state_offset(l), L.num_dofs) = x;
+  }
+  for (int m = 0; m < L.control_blocks; ++m) {
+    const int j = i - 1 - m;
+    z.segment(L.control_offset(m), L.num_controls) = j >= 0 ? VecX(U.row(j).transpose()) : u_initial;
+  }
+  return z;
+}
+
+/// Gradient and Hessian of stage i's cost over w = (z_i, u_i).
+void stage_cost_derivatives(const Problem& p, const StageLayout& L, const TrajectoryRef& t, int i, VecX& g, MatX& H) {
+  const int nw = L.size() + L.num_controls;
+  g.setZero(nw);
+  H.setZero(nw, nw);
+  VecX gl;
+  Triplets hl;
+  for (int term : L.stage_terms[i]) {
+    const Stencil s = p.terms[term]->stencil();
+    const std::vector<int> offsets = stage_offsets(L, s, i);
+    std::vector<int> sizes(s.states.size(), L.num_dofs);
+    sizes.insert(sizes.end(), s.controls.size(), L.num_controls);
+    std::vector<int> local_start(offsets.size());
+    for (size_t b = 1; b < offsets.size(); ++b) local_start[b] = local_start[b - 1] + sizes[b - 1];
+    auto to_stage = [&](int local) {
+      size_t b = 0;
+      while (b + 1 < offsets.size() && local >= local_start[b + 1]) ++b;
+      return offsets[b] + (local - local_start[b]);
+    };
+    p.terms[term]->gradient(t, gl);
+    for (size_t b = 0; b < offsets.size(); ++b) g.segment(offsets[b], sizes[b]) += gl.segment(local_start[b], sizes[b]);
+    hl.clear();
+    p.terms[term]->hessian(t, hl);
+    for (const Triplet& e : hl) H(to_stage(e.row()), to_stage(e.col())) += e.value();
+  }
+}
+
+struct BackwardPass {
+  std::vector<VecX> k;
+  std::vector<MatX> K;
+  double dV1 = 0, dV2 = 0;  ///< expected change: α dV1 + α² dV2
+};
+
+/// Eqs. 19 and 22 without tensor terms. False when some Q_uu + λI is not positive definite.
+bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U,
+                   const TrajectoryLinearization& lin, double lambda, BackwardPass& out) {
+  const int n = p.num_steps, nx = L.num_dofs, nc = L.num_controls, nz = L.size();
+  const int hist = p.model->scheme().history_size();
+  const TrajectoryRef t = trajectory_ref(p, traj, U);
+  VecX g;
+  MatX H;
+  stage_cost_derivatives(p, L, t, n, g, H);
+  VecX Vz = g.head(nz);
+  MatX Vzz = H.topLeftCorner(nz, nz);
+  out.k.assign(n, VecX());
+  out.K.assign(n, MatX());
+  out.dV1 = out.dV2 = 0;
+  const double h = p.time_step();
+  const VecX mass_over_h2 = p.model->mass_diagonal() / (h * h);
+  MatX Fz(nz, nz), Fu(nz, nc), AinvM(nx, nx), Ainv_gu(nx, nc);
+  for (int i = n - 1; i >= 0; --i) {
+    // Transition derivatives (Eq. 30) from step i's factor of ∂g/∂x_{i+1}.
+    traj.data[i].factor->solve(MatX(mass_over_h2.asDiagonal()), AinvM);
+    traj.data[i].factor->solve(lin.dg_du[i], Ainv_gu);
+    Fz.setZero();
+    Fu.setZero();
+    for (int l = 1; l <= hist; ++l) Fz.block(0, L.state_offset(l - 1), nx, nx) = -p.model->scheme().c[l] * AinvM;
+    Fu.topRows(nx) = -Ainv_gu;
+    for (int l = 1; l < L.state_blocks; ++l) Fz.block(L.state_offset(l), L.state_offset(l - 1), nx, nx).setIdentity();
+    if (L.control_blocks > 0) Fu.block(L.control_offset(0), 0, nc, nc).setIdentity();
+    for (int m = 1; m < L.control_blocks; ++m)
+      Fz.block(L.control_offset(m), L.control_offset(m - 1), nc, nc).setIdentity();
+
+    stage_cost_derivatives(p, L, t, i, g, H);
+    const MatX VzzFz = Vzz * Fz;
+    const MatX VzzFu = Vzz * Fu;
+    const VecX Qz = g.head(nz) + Fz.transpose() * Vz;
+    const VecX Qu = g.tail(nc) + Fu.transpose() * Vz;
+    const MatX Qzz = H.topLeftCorner(nz, nz) + Fz.transpose() * VzzFz;
+    const MatX Quu = H.bottomRightCorner(nc, nc) + Fu.transpose() * VzzFu;
+    const MatX Quz = H.bottomLeftCorner(nc, nz) + Fu.transpose() * VzzFz;
+    MatX Quu_reg = Quu;
+    Quu_reg.diagonal().array() += lambda;
+    const Eigen::LLT<MatX> llt(Quu_reg);
+    if (llt.info() != Eigen::Success) return false;
+    out.k[i] = -llt.solve(Qu);
+    out.K[i] = -llt.solve(Quz);
+    const VecX& k = out.k[i];
+    const MatX& K = out.K[i];
+    out.dV1 += k.dot(Qu);
+    out.dV2 += 0.5 * k.dot(Quu * k);
+    Vz = Qz + K.transpose() * (Quu * k) + K.transpose() * Qu + Quz.transpose() * k;
+    const MatX KtQuz = K.transpose() * Quz;
+    Vzz = Qzz + K.transpose() * Quu * K + KtQuz + KtQuz.transpose();
+    Vzz = (0.5 * (Vzz + Vzz.transpose())).eval();
+  }
+  return true;
+}
+
+/// The forward pass of Eq. 32: ū_i = u_i + α k_i + K_i (z̄_i − z_i), each step simulated with ū_i.
+/// Returns false when a step fails (the candidate is rejected).
+bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj, const MatX& U, const BackwardPass& bp,
+                  double alpha, Trajectory& new_traj, MatX& new_U) {
+  const int n = p.num_steps, hist = p.model->scheme().history_size();
+  new_U = U;
+  new_traj = Trajectory{};
+  new_traj.initial_history = traj.initial_history;
+  new_traj.states.reserve(n + 1);
+  new_traj.states.push_back(traj.states[0]);
+  RobotPointsData points(*p.points);
+  std::vector<const VecX*> history(hist);
+  for (int i = 0; i < n; ++i) {
+    const VecX dz = stage_state(L, new_traj, new_U, p.initial_controls, i) - stage_state(L, traj, U, p.initial_controls, i);
+    new_U.row(i) = (U.row(i).transpose() + alpha * bp.k[i] + bp.K[i] * dz).transpose();
+    robot_points_forward(*p.points, new_U.row(i).transpose(), points);
+    for (int j = 0; j < hist; ++j) history[j] = &new_traj.state(i - j);
+    new_traj.data.emplace_back(*p.model);
+    StepData& data = new_traj.data.back();
+    // Warm start from the nominal state: with the controls unchanged the step then reproduces it exactly,
+    // so the feedback K_i (z̄_i − z_i) sees the change of the controls, not the step solver's tolerance.
+    solve_step(*p.model, history, points.a, data, true, &traj.states[i + 1]);
+    new_traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status});
+    if (data.status != StepStatus::converged) {
+      new_traj.failed_step = i;
+      return false;
+    }
+    new_traj.states.push_back(data.x);
+  }
+  return true;
+}
+
+double gradient_norm(const Problem& p, Trajectory& traj, const MatX& U, const TrajectoryLinearization& lin) {
+  const ObjectiveDerivatives d = objective_derivatives(p, trajectory_ref(p, traj, U), false);
+  return adjoint_gradient(p, traj, lin, d.dO_dX, d.dO_dU).norm();
+}
+
+}  // namespace
+
+SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions& options,
+                       const std::function<void(const IterationLog&)>& on_iteration) {
+  options.validate();
+  FLING_CHECK(U0.rows() == problem.num_steps && U0.cols() == problem.num_controls(), "", "controls",
+              std::to_string(U0.rows()) + "x" + std::to_string(U0.cols()), "expected ", problem.num_steps, " × ",
+              problem.num_controls());
+  const StageLayout layout = make_stage_layout(problem);
+  const auto start = Clock::now();
+  SolveResult result;
+  result.controls = U0;
+  auto t0 = Clock::now();
+  result.trajectory = simulate(problem, U0, true);
+  IterationLog log;
+  log.rollouts = 1;
+  log.rollout_seconds = since(t0);
+  if (!result.trajectory.ok()) {
+    result.status = SolveStatus::initial_rollout_failed;
+    result.log.push_back(log);
+    return result;
+  }
+  result.objective = objective_value(problem, trajectory_ref(problem, result.trajectory, U0), &result.term_values);
+  double lambda = options.lambda;
+
+  for (int iteration = 0;; ++iteration) {
+    t0 = Clock::now();
+    const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
+    log.iteration = iteration;
+    log.objective = result.objective;
+    log.gradient_norm = gradient_norm(problem, result.trajectory, result.controls, lin);
+    log.derivative_seconds = since(t0);
+    log.seconds = since(start);
+    result.log.push_back(log);
+    if (on_iteration) on_iteration(log);
+    if (log.gradient_norm <= options.gradient_tolerance) {
+      result.status = SolveStatus::converged_gradient;
+      return result;
+    }
+    if (iteration == options.max_iterations) {
+      result.status = SolveStatus::max_iterations;
+      return result;
+    }
+
+    BackwardPass bp;
+    t0 = Clock::now();
+    while (!backward_pass(problem, layout, result.trajectory, result.controls, lin, lambda, bp)) {
+      lambda = std::max(lambda * options.lambda_factor, options.lambda_min);
+      if (lambda > options.lambda_max) {
+        result.status = SolveStatus::line_search_failed;
+        return result;
+      }
+    }
+    result.feedback_gains = bp.K;
+    const double backward_seconds = since(t0);
+
+    t0 = Clock::now();
+    double alpha = 1.0;
+    int rollouts = 0;
+    bool accepted = false;
+    Trajectory candidate;
+    MatX candidate_U;
+    for (int halving = 0; halving < options.max_line_search; ++halving, alpha *= 0.5) {
+      ++rollouts;
+      if (!forward_pass(problem, layout, result.trajectory, result.controls, bp, alpha, candidate, candidate_U)) continue;
+      std::vector<double> terms;
+      const double value = objective_value(problem, trajectory_ref(problem, candidate, candidate_U), &terms);
+      const double expected = -(alpha * bp.dV1 + alpha * alpha * bp.dV2);
+      const double actual = result.objective - value;
+      if (actual > 0 && actual >= options.armijo * expected) {
+        const double previous = result.objective;
+        result.controls = candidate_U;
+        result.trajectory = std::move(candidate);
+        result.objective = value;
+        result.term_values = std::move(terms);
+        accepted = true;
+        if (options.adaptive) lambda = std::max(lambda / options.lambda_factor, options.lambda_min);
+        log = IterationLog{};
+        log.lambda = lambda;
+        log.alpha = alpha;
+        log.rollouts = rollouts;
+        log.solve_seconds = backward_seconds;
+        log.rollout_seconds = since(t0);
+        if (previous - value <= options.relative_decrease * std::abs(previous)) {
+          const TrajectoryLinearization lf = linearize(problem, result.trajectory, result.controls);
+          log.iteration = iteration + 1;
+          log.objective = value;
+          log.gradient_norm = gradient_norm(problem, result.trajectory, result.controls, lf);
+          log.seconds = since(start);
+          result.log.push_back(log);
+          if (on_iteration) on_iteration(log);
+          result.status = SolveStatus::converged_objective;
+          return result;
+        }
+        break;
+      }
+    }
+    if (!accepted) {
+      if (!options.adaptive || lambda * options.lambda_factor > options.lambda_max) {
+        result.status = SolveStatus::line_search_failed;
+        return result;
+      }
+      lambda *= options.lambda_factor;  // retry from the same iterate with a more conservative step
+      log = IterationLog{};
+      log.lambda = lambda;
+      log.rollouts = rollouts;
+      log.rollout_seconds = since(t0);
+      --iteration;  // a rejected iteration is not counted
+      result.log.pop_back();
+    }
+  }
+}
+
+}  // namespace fling

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Stagewise trajectory optimization (Section IV, Algorithm 2) for implicit, higher-order dynamics: the
+/// augmented state of Eq. 28 (stage_layout.hpp), transition derivatives by the implicit function theorem
+/// (Eq. 30, from each step's kept factorization: f_u = −(∂g/∂x')⁻¹ ∂g/∂u, ∂x'/∂x_{i+1−l} = −(∂g/∂x')⁻¹ B_l),
+/// the backward pass of Eqs. 19 and 22, and the forward pass with feedback (Eq. 32) and backtracking on α.
+/// This is iLQR: the tensor terms V'_x·f_xx, f_ux, f_uu of Eq. 19 are dropped (Gauss–Newton in stages).
+#include <functional>
+#include <string>
+
+#include "fling/opt/problem.hpp"
+#include "fling/opt/solve_result.hpp"
+
+namespace fling {
+
+struct IlqrOptions {
+  int max_iterations = 100;
+  double relative_decrease = 1e-9;   ///< converged when an accepted step decreased O by ≤ this·|O|
+  double gradient_tolerance = 1e-9;  ///< converged when ‖dO/dU‖₂ ≤ this (adjoint gradient, as Newton's)
+  int max_line_search = 30;          ///< halvings of α
+  double armijo = 1e-4;              ///< accept when the actual decrease ≥ armijo × the expected one
+  /// λ added to Q_uu. Fixed (the paper's; Fig. 5 sweeps it) or adaptive (Levenberg–Marquardt style, as in
+  /// the DDP literature): ÷ lambda_factor after an accepted step, × lambda_factor when Q_uu is not positive
+  /// definite or the line search fails, within [lambda_min, lambda_max].
+  double lambda = 1e-6;
+  bool adaptive = true;
+  double lambda_factor = 10.0;
+  double lambda_min = 1e-9;
+  double lambda_max = 1e10;
+  void validate(const std::string& where = "solver") const;
+};
+
+SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions& options = {},
+                       const std::function<void(const IterationLog&)>& on_iteration = {});
+
+}  // namespace fling

@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: MIT
+// iLQR for implicit, higher-order dynamics (Section IV): the linear-quadratic case in one iteration, and
+// agreement with Newton's method on the pendulum and on a short gripped-bar problem.
+#include "fling/opt/ddp_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "fling/opt/newton_solver.hpp"
+#include "fling/opt/stage_layout.hpp"
+#include "fling/physics/coupling_energy.hpp"
+#include "fling/physics/gravity_energy.hpp"
+#include "fling/robot/urdf_loader.hpp"
+#include "support/random.hpp"
+#include "support/robot_systems.hpp"
+#include "support/test_objective_terms.hpp"
+
+namespace fling::testing {
+namespace {
+
+MatX hold(const Problem& p) {
+  MatX U(p.num_steps, p.num_controls());
+  for (int k = 0; k < p.num_steps; ++k) U.row(k) = p.initial_controls.transpose();
+  return U;
+}
+
+/// A point mass on a spring (Eq. 3) to a gantry robot's tool: linear dynamics in x and u.
+Problem linear_quadratic_problem(const BdfScheme& scheme) {
+  auto robot = std::make_shared<RobotModel>(load_urdf(std::string(FLING_SOURCE_DIR) + "/tests/robot/data/cartesian3.urdf"));
+  set_controlled_joints(*robot, {"x", "y", "z"});
+  auto points = std::make_shared<const RobotPoints>(robot, std::vector<RobotPoint>{{link_id(*robot, "tool"), Vec3::Zero()}});
+  MechanicalSystem s;
+  s.node_mass = VecX::Constant(1, 0.2);
+  s.num_anchors = 1;
+  s.terms.push_back(std::make_shared<GravityEnergy>(s.node_mass, Vec3(0, 0, -9.81)));
+  s.terms.push_back(std::make_shared<CouplingEnergy>(std::vector<Coupling>{{0, 0, 20.0}}));
+  Problem p;
+  p.model = std::make_shared<const StepModel>(s, scheme, 0.05);
+  p.points = points;
+  p.initial_controls = VecX::Zero(3);
+  // Start in equilibrium below the tool: the spring carries the weight.
+  const VecX x0 = Vec3(0, 0, 0.5 - 0.2 * 9.81 / 40.0);
+  p.initial_history = history_at_rest(x0, scheme);
+  p.num_steps = 12;
+  p.terms.push_back(test_node_term(0, 12, Vec3(0.3, -0.2, 0.4), 100, 0.0));
+  p.terms.push_back(test_node_term(0, 6, Vec3(0.1, 0.1, 0.45), 10, 0.0));
+  for (int k = 0; k < p.num_steps; ++k) p.terms.push_back(test_control_term(k, 0, 0.05, 0.0));
+  return p;
+}
+
+TEST(StageLayout, IsDerivedFromTheSchemeAndTheStencils) {
+  const Problem p1 = linear_quadratic_problem(BdfScheme::bdf1());
+  const StageLayout l1 = make_stage_layout(p1);
+  EXPECT_EQ(l1.state_blocks, 2);    // BDF1 reads x_i, x_{i−1}
+  EXPECT_EQ(l1.control_blocks, 2);  // the control term reads x_{k+1} (stage k+1) and u_{k−1}
+  const Problem p2 = linear_quadratic_problem(BdfScheme::bdf2());
+  EXPECT_EQ(make_stage_layout(p2).state_blocks, 3);  // BDF2 reads x_i, x_{i−1}, x_{i−2}
+}
+
+TEST(Ilqr, SolvesTheLinearQuadraticCaseInOneIteration) {
+  for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+    const Problem p = linear_quadratic_problem(scheme);
+    IlqrOptions options;
+    options.lambda = 0.0;
+    options.adaptive = false;
+    options.max_iterations = 1;
+    const SolveResult r = solve_ilqr(p, hold(p), options);
+    ASSERT_EQ(r.log.size(), 2u) << scheme.name;
+    EXPECT_EQ(r.log[1].alpha, 1.0) << scheme.name << ": the full step";
+    EXPECT_LT(r.log[1].gradient_norm, 1e-8 * r.log[0].gradient_norm) << scheme.name << ": at the optimum";
+    EXPECT_EQ(r.feedback_gains.size(), static_cast<size_t>(p.num_steps));
+  }
+}
+
+Problem pendulum_problem() {
+  const CarriedSystem c = yumi_tcp_pendulum();
+  Problem p;
+  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf2(), 0.02);
+  p.points = c.points;
+  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf2());
+  p.initial_controls = c.u0;
+  p.num_steps = 20;
+  const Trajectory still = simulate(p, hold(p), false);
+  p.terms.push_back(test_node_term(0, 20, still.states.back().head<3>() + Vec3(0.05, -0.03, 0.02), 1e3, 0.0));
+  for (int k = 0; k < p.num_steps; ++k) p.terms.push_back(test_control_term(k, 0, 1e-2, 0.0));
+  return p;
+}
+
+Problem bar_problem() {
+  const CarriedSystem c = yumi_gripped_bar();
+  Problem p;
+  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf2(), 0.02);
+  p.points = c.points;
+  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf2());
+  p.initial_controls = c.u0;
+  p.num_steps = 6;
+  const int last = c.system.num_nodes() - 1;
+  p.terms.push_back(test_node_term(last, 6, c.x0.segment<3>(3 * last) + Vec3(0.02, 0.01, 0.01), 100, 0.0));
+  for (int k = 0; k < p.num_steps; ++k) p.terms.push_back(test_control_term(k, last, 1e-1, 0.0));
+  return p;
+}
+
+/// iLQR and Newton from the same initial guess reach the same optimum: objective within `objective_tol`
+/// (relative) and controls within `control_tol` (rad). Both drop the tensor terms (Gauss–Newton, iLQR), so
+/// where the optimum leaves directions that only a tiny smoothing term decides (the pendulum: 140
+/// controls for one target), both converge linearly in the tail and stop at slightly different points.
+void expect_near_newton(const Problem& p, const std::string& name, double objective_tol, double control_tol) {
+  const SolveResult a = solve_newton(p, hold(p));
+  IlqrOptions options;
+  options.max_iterations = 40;
+  const SolveResult b = solve_ilqr(p, hold(p), options);
+  ASSERT_TRUE(is_converged(a.status)) << name << " newton: " << to_string(a.status);
+  std::printf("[ilqr vs newton] %s: objective %.8e (Newton, %d its, %s) vs %.8e (iLQR, %d its, %s); max |dU| %.2e rad\n",
+              name.c_str(), a.objective, a.iterations(), std::string(to_string(a.status)).c_str(), b.objective,
+              b.iterations(), std::string(to_string(b.status)).c_str(), (a.controls - b.controls).cwiseAbs().maxCoeff());
+  for (size_t k = 1; k < b.log.size(); ++k) EXPECT_LE(b.log[k].objective, b.log[k - 1].objective) << name;
+  ASSERT_TRUE(is_converged(b.status)) << name << " ilqr: " << to_string(b.status);
+  EXPECT_NEAR(b.objective, a.objective, objective_tol * a.objective) << name;
+  EXPECT_LT((a.controls - b.controls).cwiseAbs().maxCoeff(), control_tol) << name;
+}
+
+TEST(Ilqr, ReachesNewtonsOptimumOnAGrippedBar) { expect_near_newton(bar_problem(), "gripped_bar", 1e-6, 1e-6); }
+TEST(Ilqr, GetsNearNewtonsOptimumOnThePendulum) { expect_near_newton(pendulum_problem(), "pendulum", 1e-2, 2e-3); }
+
+}  // namespace
+}  // namespace fling::testing
