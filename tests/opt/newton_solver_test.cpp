@@ -7,36 +7,13 @@
 #include "fling/core/finite_diff.hpp"
 #include "fling/opt/gauss_newton.hpp"
 #include "fling/opt/linearization.hpp"
+#include "support/pendulum_problem.hpp"
 #include "support/random.hpp"
 #include "support/robot_systems.hpp"
 #include "support/test_objective_terms.hpp"
 
 namespace fling::testing {
 namespace {
-
-Problem pendulum_problem(int steps, const Vec3& target_offset, double smoothing, std::vector<VecX>* reference = nullptr) {
-  const CarriedSystem c = yumi_tcp_pendulum();
-  Problem p;
-  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf2(), 0.02);
-  p.points = c.points;
-  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf2());
-  p.initial_controls = c.u0;
-  p.num_steps = steps;
-  // Where the bob is at the end when the arm holds still, plus the offset: a target the arm can reach.
-  MatX hold(steps, p.num_controls());
-  for (int k = 0; k < steps; ++k) hold.row(k) = c.u0.transpose();
-  const Trajectory still = simulate(p, hold, false);
-  if (reference) *reference = still.states;
-  p.terms.push_back(test_node_term(0, steps, still.states.back().head<3>() + target_offset, 1e3, 0.0));
-  for (int k = 0; k < steps; ++k) p.terms.push_back(test_control_term(k, 0, smoothing, 0.0));
-  return p;
-}
-
-MatX hold(const Problem& p) {
-  MatX U(p.num_steps, p.num_controls());
-  for (int k = 0; k < p.num_steps; ++k) U.row(k) = p.initial_controls.transpose();
-  return U;
-}
 
 TEST(GaussNewton, IsTheExactHessianWhereTheAdjointVanishes) {
   // Targets placed at the rollout's own states: ∂O/∂X = 0 there, so λ = 0, the tensor terms of Eq. 10
@@ -80,7 +57,7 @@ TEST(NewtonSolver, PendulumReachesItsTargetMonotonicallyAndFast) {
   std::vector<VecX> still;
   const Problem p = pendulum_problem(25, Vec3(0.06, -0.04, 0.03), 1e-7, &still);
   std::vector<IterationLog> seen;
-  const SolveResult r = solve_newton(p, hold(p), {}, [&](const IterationLog& l) { seen.push_back(l); });
+  const SolveResult r = solve_newton(p, hold_controls(p), {}, [&](const IterationLog& l) { seen.push_back(l); });
   ASSERT_TRUE(is_converged(r.status)) << to_string(r.status);
   ASSERT_EQ(seen.size(), r.log.size());
   for (size_t k = 1; k < r.log.size(); ++k) EXPECT_LE(r.log[k].objective, r.log[k - 1].objective) << "iteration " << k;
@@ -101,7 +78,7 @@ TEST(NewtonSolver, KeepsTheBestIterateWhenStoppedEarly) {
   const Problem p = pendulum_problem(15, Vec3(0.05, 0.0, 0.0), 1e-3);
   NewtonSolverOptions options;
   options.max_iterations = 1;
-  const SolveResult r = solve_newton(p, hold(p), options);
+  const SolveResult r = solve_newton(p, hold_controls(p), options);
   EXPECT_EQ(r.status, SolveStatus::max_iterations);
   EXPECT_LT(r.objective, r.log.front().objective);
   Trajectory again = simulate(p, r.controls, false);

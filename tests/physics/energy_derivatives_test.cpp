@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Every energy term, every case of the factory: gradient, Hessian, anchor Jacobian and the anchor
-// contractions of the third derivative against central differences; the projected Hessian is PSD and the
+// Every energy term, every case of the factory: gradient, Hessian, the Hessian's directional derivative,
+// anchor Jacobian and the anchor contractions of the third derivative against central differences; the projected Hessian is PSD and the
 // pattern protocol is respected.
 #include <gtest/gtest.h>
 
@@ -73,6 +73,25 @@ TEST_P(EnergyDerivatives, AnchorSecondContractionsMatchFiniteDifferences) {
       check_jacobian([&](const VecX& x) { return mu(x, c.anchors); }, c.x, d2_xa.transpose(), {.step = c.fd_step});
   EXPECT_TRUE(r_xa.passes(1e-6)) << c.name << ", d2_xa: " << r_xa.summary();
   EXPECT_LT((d2_aa - d2_aa.transpose()).norm(), 1e-10 * (1.0 + d2_aa.norm())) << c.name << ": d2_aa not symmetric";
+}
+
+TEST_P(EnergyDerivatives, HessianDirectionalMatchesFiniteDifferences) {
+  // d/dε ∇²E(x + εv): central differences in ε of the (separately tested) assembled Hessian, random v. The
+  // values must come in the Hessian's pattern order (dense_hessian_directional places them by that pattern).
+  const EnergyCase& c = GetParam();
+  const VecX v = uniform_vector(static_cast<int>(c.x.size()), -1.0, 1.0);
+  const Eigen::Index n = c.x.size();
+  auto H = [&](const VecX& e) -> VecX {
+    const MatX h = dense_hessian(*c.term, c.x + e[0] * v, c.anchors, HessianMode::exact);
+    return Eigen::Map<const VecX>(h.data(), n * n);
+  };
+  const MatX T = dense_hessian_directional(*c.term, c.x, c.anchors, v);
+  const FdReport r = check_jacobian(H, VecX::Zero(1), Eigen::Map<const VecX>(T.data(), n * n), {.step = c.fd_step});
+  EXPECT_TRUE(r.passes(1e-6)) << c.name << ": " << r.summary();
+  EXPECT_LT((T - T.transpose()).norm(), 1e-10 * (1.0 + T.norm())) << c.name << ": not symmetric";
+  // Linear in v.
+  const MatX T2 = dense_hessian_directional(*c.term, c.x, c.anchors, -2.5 * v);
+  EXPECT_LT((T2 + 2.5 * T).norm(), 1e-12 * (1.0 + T.norm())) << c.name << ": not linear in v";
 }
 
 TEST_P(EnergyDerivatives, ProjectedHessianIsPositiveSemiDefinite) {

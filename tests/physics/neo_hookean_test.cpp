@@ -53,6 +53,23 @@ TEST(NeoHookean, StressAndHessianMatchFiniteDifferences) {
   }
 }
 
+TEST(NeoHookean, HessianDirectionalMatchesFiniteDifferences) {
+  // d/dε ∂²Ψ/∂F²(F + ε dF): central differences of the (separately tested) 9×9 Hessian along dF.
+  for (double stretch : {0.6, 1.0, 1.4}) {
+    const Mat3 F = random_deformation(stretch);
+    const Mat3 dF = Mat3::Random();
+    ASSERT_GT(F.determinant(), 0);
+    auto H = [&](const VecX& e) -> VecX {
+      const Mat9 h = neo_hookean_hessian(F + e[0] * dF, kMu, kKappa);
+      return Eigen::Map<const VecX>(h.data(), 81);
+    };
+    const Mat9 dH = neo_hookean_hessian_directional(F, dF, kMu, kKappa);
+    const FdReport r = check_jacobian(H, VecX::Zero(1), Eigen::Map<const VecX>(dH.data(), 81));
+    EXPECT_TRUE(r.passes(1e-7)) << r.summary();
+    EXPECT_LT((dH - dH.transpose()).norm(), 1e-10 * dH.norm());
+  }
+}
+
 TEST(NeoHookean, SmallStrainLimitIsLinearElasticityWithLameLambdaKappa) {
   // Ψ ≈ μ ε:ε + κ/2 (tr ε)² for F = I + ε, ε symmetric and small: κ acts as Lamé's λ.
   Mat3 eps = 1e-5 * Mat3::Random();
@@ -74,6 +91,14 @@ TEST(NeoHookean, TetKernelsMatchFiniteDifferences) {
   EXPECT_TRUE(g.passes(1e-7)) << g.summary();
   const FdReport h = check_jacobian(G, x0, tet_hessian(X, rest, kMu, kKappa, false));
   EXPECT_TRUE(h.passes(1e-7)) << h.summary();
+  const Eigen::Matrix<double, 3, 4> dX = 0.01 * Eigen::Matrix<double, 3, 4>::Random();
+  auto K = [&](const VecX& e) -> VecX {
+    const Mat12 k = tet_hessian(X + e[0] * dX, rest, kMu, kKappa, false);
+    return Eigen::Map<const VecX>(k.data(), 144);
+  };
+  const Mat12 dK = tet_hessian_directional(X, dX, rest, kMu, kKappa);
+  const FdReport d = check_jacobian(K, VecX::Zero(1), Eigen::Map<const VecX>(dK.data(), 144));
+  EXPECT_TRUE(d.passes(1e-7)) << d.summary();
 }
 
 }  // namespace

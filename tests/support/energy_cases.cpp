@@ -122,6 +122,16 @@ MatX dense_hessian(const EnergyTerm& term, const VecX& x, const VecX& anchors, H
   return H;
 }
 
+MatX dense_hessian_directional(const EnergyTerm& term, const VecX& x, const VecX& anchors, const VecX& v) {
+  std::vector<SparseEntry> pattern;
+  term.hessian_pattern(pattern);
+  std::vector<double> values(pattern.size());
+  term.hessian_directional_values(x, anchors, v, values.data());
+  MatX T = MatX::Zero(x.size(), x.size());
+  for (size_t e = 0; e < pattern.size(); ++e) T(pattern[e].row, pattern[e].col) += values[e];
+  return T;
+}
+
 MatX dense_anchor_jacobian(const EnergyTerm& term, const VecX& x, const VecX& anchors) {
   std::vector<SparseEntry> pattern;
   term.anchor_jacobian_pattern(pattern);

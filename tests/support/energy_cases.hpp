@@ -27,6 +27,8 @@ std::vector<EnergyCase> all_energy_cases();
 
 /// The term's Hessian as a dense matrix, from its pattern and values.
 MatX dense_hessian(const EnergyTerm& term, const VecX& x, const VecX& anchors, HessianMode mode);
+/// The term's d/dε ∇²E(x + εv) as a dense matrix, placed by the Hessian's pattern.
+MatX dense_hessian_directional(const EnergyTerm& term, const VecX& x, const VecX& anchors, const VecX& v);
 /// The term's ∂(∇ₓE)/∂a as a dense (#x × #a) matrix.
 MatX dense_anchor_jacobian(const EnergyTerm& term, const VecX& x, const VecX& anchors);
 

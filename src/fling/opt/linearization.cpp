@@ -38,7 +38,7 @@ TrajectoryLinearization linearize(const Problem& problem, const Trajectory& traj
 }
 
 VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
-                      const VecX& dO_dX, const VecX& dO_dU) {
+                      const VecX& dO_dX, const VecX& dO_dU, std::vector<VecX>* lambdas) {
   const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
   const int k = problem.model->scheme().history_size();
   std::vector<VecX> lags(k + 1);
@@ -53,6 +53,7 @@ VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const Trajectory
   }
   VecX grad = dO_dU;
   for (int i = 0; i < n; ++i) grad.segment(static_cast<Eigen::Index>(i) * nc, nc) += lin.dg_du[i].transpose() * lambda[i];
+  if (lambdas) *lambdas = std::move(lambda);
   return grad;
 }
 

@@ -23,9 +23,11 @@ TrajectoryLinearization linearize(const Problem& problem, const Trajectory& traj
 VecX lag_block_diagonal(const Problem& problem, int lag);
 
 /// dO/dU (Eq. 8) by the adjoint (backward) pass: A_j λ_j = −∂O/∂x_{j+1} − Σ_l B_l λ_{j+l} for
-/// j = n−1…0, then dO/du_i = ∂O/∂u_i + (∂g_i/∂u_i)ᵀ λ_i. n·n_c.
+/// j = n−1…0, then dO/du_i = ∂O/∂u_i + (∂g_i/∂u_i)ᵀ λ_i. n·n_c. The λ_j are the multipliers of
+/// L = O + Σ_j λ_jᵀ g_j that make ∂L/∂X = 0; with `lambdas`, they are returned there (n vectors of #x),
+/// for the exact Hessian's tensor terms (full_newton_hessian.hpp).
 VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
-                      const VecX& dO_dX, const VecX& dO_dU);
+                      const VecX& dO_dX, const VecX& dO_dU, std::vector<VecX>* lambdas = nullptr);
 
 /// The sensitivity matrix S = dX/dU = −(∂g/∂X)⁻¹ ∂g/∂U (Eq. 9), dense n·#x × n·n_c, block lower
 /// triangular, by forward substitution over the steps with each step's kept factor.

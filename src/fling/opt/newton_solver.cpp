@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fling/core/error.hpp"
+#include "fling/opt/full_newton_hessian.hpp"
 #include "fling/opt/gauss_newton.hpp"
 #include "fling/opt/linearization.hpp"
 
@@ -19,6 +20,8 @@ void NewtonSolverOptions::validate(const std::string& where) const {
               "must be >= 0");
   FLING_CHECK(max_line_search >= 1, "", where + "/max_line_search", std::to_string(max_line_search), "must be >= 1");
   FLING_CHECK(armijo > 0 && armijo < 0.5, "", where + "/armijo", std::to_string(armijo), "must lie in (0, 0.5)");
+  FLING_CHECK(hessian == NewtonHessian::gauss_newton || hessian == NewtonHessian::full, "", where + "/hessian",
+              std::to_string(static_cast<int>(hessian)), "must be gauss_newton or full");
   FLING_CHECK(lambda_min > 0, "", where + "/lambda_min", std::to_string(lambda_min), "must be positive");
 }
 
@@ -70,9 +73,12 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     const TrajectoryRef t = trajectory_ref(problem, result.trajectory, result.controls);
     const ObjectiveDerivatives d = objective_derivatives(problem, t, true);
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
-    const VecX gradient = adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU);
+    const bool full = options.hessian == NewtonHessian::full;
+    std::vector<VecX> lambdas;
+    const VecX gradient = adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU, full ? &lambdas : nullptr);
     const MatX S = sensitivity_matrix(problem, result.trajectory, lin);
-    MatX H = gauss_newton_hessian(S, d);
+    MatX H = full ? full_newton_hessian(problem, result.trajectory, result.controls, S, d, lambdas)
+                  : gauss_newton_hessian(S, d);
     log.derivative_seconds = since(t0);
     log.iteration = iteration;
     log.objective = result.objective;

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// The batch Newton method with implicit integration (Algorithm 1): Gauss–Newton Hessian through the
-/// sensitivity matrix, λI regularization, backtracking line search on α with a rollout per candidate.
+/// The batch Newton method with implicit integration (Algorithm 1): Gauss–Newton (Eq. 11) or exact (Eq. 10)
+/// Hessian through the sensitivity matrix, λI regularization, backtracking line search on α with a rollout
+/// per candidate.
 #include <functional>
 #include <string>
 
@@ -10,8 +11,15 @@
 
 namespace fling {
 
+/// Which Hessian of O(U) the Newton step uses.
+enum class NewtonHessian {
+  gauss_newton,  ///< Eq. 11: drops the adjoint-weighted tensor terms; PSD when ∂²O is
+  full,          ///< Eq. 10: the exact Hessian (full_newton_hessian.hpp); may be indefinite, which the λ schedule handles
+};
+
 struct NewtonSolverOptions {
   int max_iterations = 100;
+  NewtonHessian hessian = NewtonHessian::gauss_newton;
   /// Converged when the accepted step decreased O by less than this, relative: (O_prev − O) ≤ tol·|O_prev|.
   double relative_decrease = 1e-9;
   /// Converged when ‖dO/dU‖₂ ≤ this.

@@ -71,6 +71,22 @@ void assemble_hessian(const MechanicalSystem& system, const SystemPattern& patte
   }
 }
 
+void assemble_hessian_directional(const MechanicalSystem& system, const SystemPattern& pattern, const VecX& x,
+                                  const VecX& anchors, const VecX& v, SpMat& T, AssemblyScratch& scratch) {
+  assert(T.nonZeros() == pattern.hessian_structure().nonZeros());
+  assert(v.size() == x.size());
+  double* values = T.valuePtr();
+  std::fill(values, values + T.nonZeros(), 0.0);
+  scratch.values.resize(pattern.max_term_entries());
+  for (size_t k = 0; k < system.terms.size(); ++k) {
+    const std::vector<int>& slots = pattern.hessian_slots(k);
+    if (slots.empty()) continue;
+    system.terms[k]->hessian_directional_values(x, anchors, v, scratch.values.data());
+    const double* w = scratch.values.data();
+    for (size_t e = 0; e < slots.size(); ++e) values[slots[e]] += w[e];
+  }
+}
+
 void assemble_anchor_jacobian(const MechanicalSystem& system, const SystemPattern& pattern, const VecX& x,
                               const VecX& anchors, SpMat& A, AssemblyScratch& scratch) {
   assert(A.nonZeros() == pattern.anchor_jacobian_structure().nonZeros());

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Fixed-pattern sparse assembly of ∇²W (n×n, plus the whole diagonal so inertia and shifts fit) and of
-/// ∂(∇W)/∂a (n × #anchors·3). The patterns and the slot of every term entry are computed once per system
+/// Fixed-pattern sparse assembly of ∇²W (n×n, plus the whole diagonal so inertia and shifts fit), of its
+/// directional derivative along a vector (same pattern), and of ∂(∇W)/∂a (n × #anchors·3). The patterns and the slot of every term entry are computed once per system
 /// (the model); assembling then writes values straight into the matrices' value arrays, no triplets.
 #include <vector>
 
@@ -39,6 +39,12 @@ struct AssemblyScratch {
 /// H ← ∇²W(x, a). H must have `pattern.hessian_structure()`'s structure.
 void assemble_hessian(const MechanicalSystem& system, const SystemPattern& pattern, const VecX& x, const VecX& anchors,
                       HessianMode mode, SpMat& H, AssemblyScratch& scratch);
+
+/// T ← d/dε ∇²W(x + εv, a) at ε = 0 (EnergyTerm::hessian_directional_values summed over the terms), in the
+/// Hessian's fixed pattern (the diagonal-only slots stay zero: the inertia does not depend on x). With v = λ,
+/// T = ∂²(λᵀ∇W)/∂x². T must have `pattern.hessian_structure()`'s structure. @param v #nodes·3
+void assemble_hessian_directional(const MechanicalSystem& system, const SystemPattern& pattern, const VecX& x,
+                                  const VecX& anchors, const VecX& v, SpMat& T, AssemblyScratch& scratch);
 
 /// A ← ∂(∇W)/∂a at (x, a). A must have `pattern.anchor_jacobian_structure()`'s structure.
 void assemble_anchor_jacobian(const MechanicalSystem& system, const SystemPattern& pattern, const VecX& x,

@@ -54,6 +54,31 @@ void CableEnergy::hessian_values(const VecX& x, const VecX& a, HessianMode /*mod
   }
 }
 
+namespace {
+
+/// ∂/∂r of the taut cable's Hessian k[(1 − L/d) I + L r rᵀ/d³], contracted with w: the third derivative of
+/// E(r) is fully symmetric, so this is also ∂²(wᵀ∂E/∂x)/∂r².
+Mat3 cable_third_contraction(const Cable& c, const Vec3& r, double d, const Vec3& w) {
+  const Vec3 n = r / d;
+  const double wn = w.dot(n);
+  return (c.stiffness * c.rest_length / (d * d)) *
+         (w * n.transpose() + n * w.transpose() + wn * (Mat3::Identity() - 3.0 * n * n.transpose()));
+}
+
+}  // namespace
+
+void CableEnergy::hessian_directional_values(const VecX& x, const VecX& a, const VecX& v, double* out) const {
+  for (const auto& c : cables_) {
+    const Vec3 r = x.segment<3>(3 * c.node) - a.segment<3>(3 * c.anchor);
+    const double d = r.norm();
+    if (d - c.rest_length <= 0)
+      Eigen::Map<Mat3>{out}.setZero();
+    else
+      Eigen::Map<Mat3>{out} = cable_third_contraction(c, r, d, v.segment<3>(3 * c.node));
+    out += 9;
+  }
+}
+
 void CableEnergy::anchor_jacobian_pattern(std::vector<SparseEntry>& entries) const {
   for (const auto& c : cables_)
     for (int j = 0; j < 3; ++j)
@@ -73,12 +98,8 @@ void CableEnergy::add_anchor_second_contractions(const VecX& x, const VecX& a, c
     const Vec3 r = x.segment<3>(3 * c.node) - a.segment<3>(3 * c.anchor);
     const double d = r.norm();
     if (d - c.rest_length <= 0) continue;
-    const Vec3 n = r / d;
-    const Vec3 l = lambda.segment<3>(3 * c.node);
-    const double ln = l.dot(n);
     // ∂f_i/∂r_j = k[(1 − L/d) δ_ij + L r_i r_j / d³] (f = ∂E/∂x); one more derivative, contracted with λ on i.
-    const Mat3 T = (c.stiffness * c.rest_length / (d * d)) *
-                   (l * n.transpose() + n * l.transpose() + ln * (Mat3::Identity() - 3.0 * n * n.transpose()));
+    const Mat3 T = cable_third_contraction(c, r, d, lambda.segment<3>(3 * c.node));
     d2_aa.block<3, 3>(3 * c.anchor, 3 * c.anchor) += T;
     d2_xa.block<3, 3>(3 * c.node, 3 * c.anchor) -= T;
   }

@@ -26,6 +26,9 @@ class CableEnergy final : public EnergyTerm {
   void add_gradient(const VecX& x, const VecX& anchors, VecX& g) const override;
   void hessian_pattern(std::vector<SparseEntry>& entries) const override;
   void hessian_values(const VecX& x, const VecX& anchors, HessianMode mode, double* out) const override;
+  /// With r = x − a, d = ‖r‖, n = r/d and w = v_node, a taut cable's block is
+  /// (k L / d²) [(w·n) I + w nᵀ + n wᵀ − 3 (w·n) n nᵀ] (the same tensor as below, contracted with w); slack: 0.
+  void hessian_directional_values(const VecX& x, const VecX& anchors, const VecX& v, double* out) const override;
   void anchor_jacobian_pattern(std::vector<SparseEntry>& entries) const override;
   void anchor_jacobian_values(const VecX& x, const VecX& anchors, double* out) const override;
   /// With r = x − a, d = ‖r‖, n = r/d and φ = λ_nodeᵀ ∂E/∂x, taut cables add

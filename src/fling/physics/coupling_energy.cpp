@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fling/physics/coupling_energy.hpp"
 
+#include <algorithm>
+
 #include "fling/core/error.hpp"
 
 namespace fling {
@@ -29,6 +31,10 @@ void CouplingEnergy::hessian_pattern(std::vector<SparseEntry>& entries) const {
 void CouplingEnergy::hessian_values(const VecX&, const VecX&, HessianMode, double* out) const {
   for (const auto& c : couplings_)
     for (int d = 0; d < 3; ++d) *out++ = 2.0 * c.weight;
+}
+
+void CouplingEnergy::hessian_directional_values(const VecX&, const VecX&, const VecX&, double* out) const {
+  std::fill(out, out + 3 * couplings_.size(), 0.0);
 }
 
 void CouplingEnergy::anchor_jacobian_pattern(std::vector<SparseEntry>& entries) const {

@@ -23,6 +23,8 @@ class CouplingEnergy final : public EnergyTerm {
   void add_gradient(const VecX& x, const VecX& anchors, VecX& g) const override;
   void hessian_pattern(std::vector<SparseEntry>& entries) const override;
   void hessian_values(const VecX& x, const VecX& anchors, HessianMode mode, double* out) const override;
+  /// Quadratic: the Hessian is constant, so this writes zeros.
+  void hessian_directional_values(const VecX& x, const VecX& anchors, const VecX& v, double* out) const override;
   void anchor_jacobian_pattern(std::vector<SparseEntry>& entries) const override;
   void anchor_jacobian_values(const VecX& x, const VecX& anchors, double* out) const override;
   /// ∇ₓE is linear in (x, a), so both contractions of its third derivative vanish: adds nothing.

@@ -71,4 +71,12 @@ void ElasticEnergy::hessian_values(const VecX& x, const VecX& /*anchors*/, Hessi
   }
 }
 
+void ElasticEnergy::hessian_directional_values(const VecX& x, const VecX& /*anchors*/, const VecX& v, double* out) const {
+#pragma omp parallel for schedule(static) if (rest_.size() > 200)
+  for (int t = 0; t < num_tets(); ++t) {
+    const Mat12 dK = tet_hessian_directional(corners(x, t), corners(v, t), rest_[t], mu_, kappa_);
+    Eigen::Map<Mat12>(out + 144 * static_cast<size_t>(t)) = dK;
+  }
+}
+
 }  // namespace fling

@@ -21,6 +21,8 @@ class ElasticEnergy final : public EnergyTerm {
   void add_gradient(const VecX& x, const VecX& anchors, VecX& g) const override;
   void hessian_pattern(std::vector<SparseEntry>& entries) const override;
   void hessian_values(const VecX& x, const VecX& anchors, HessianMode mode, double* out) const override;
+  /// Per tet, tet_hessian_directional with dX the corners of v (analytic third derivative of Eq. 1).
+  void hessian_directional_values(const VecX& x, const VecX& anchors, const VecX& v, double* out) const override;
 
   int num_tets() const { return static_cast<int>(rest_.size()); }
   double mu() const { return mu_; }

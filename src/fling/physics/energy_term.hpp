@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// One potential-energy term W_k(x, a) of the mechanical system: value, gradient and sparse Hessian, and the
-/// mixed block ∂(∇ₓW_k)/∂a for terms that depend on kinematic anchors (the points the robot moves), and
-/// one contraction of the third derivative with a vector, for the second-order control derivatives.
+/// mixed block ∂(∇ₓW_k)/∂a for terms that depend on kinematic anchors (the points the robot moves), and the
+/// contractions of the third derivative with a vector that the exact second-order derivatives need: along x
+/// (`hessian_directional_values`, same pattern as the Hessian) and the anchor blocks
+/// (`add_anchor_second_contractions`).
 ///
 /// x is the stacked #nodes·3 vector of node positions (m); a is the stacked #anchors·3 vector of anchor
 /// points (m). Sparse outputs follow a fixed-pattern protocol: a term declares its (row, col) entries once
@@ -34,6 +36,14 @@ class EnergyTerm {
   virtual void hessian_pattern(std::vector<SparseEntry>& entries) const = 0;
   /// Writes the values of the entries declared by `hessian_pattern`, in order, to `out`.
   virtual void hessian_values(const VecX& x, const VecX& anchors, HessianMode mode, double* out) const = 0;
+
+  /// Writes, in the order of `hessian_pattern`, the values of d/dε ∇ₓ²W_k(x + εv, a) at ε = 0: the third
+  /// derivative contracted with v on one x index, T_jk = Σ_l ∂³W_k/∂x_j∂x_k∂x_l v_l (symmetric). With v = λ
+  /// this is ∂²(λᵀ∇ₓW_k)/∂x², the x–x block of the exact Newton Hessian's tensor terms (Eq. 10,
+  /// opt/full_newton_hessian.hpp). Always exact, never projected. A term whose Hessian does not depend on x
+  /// writes zeros (its pattern stays the pattern).
+  /// @param v #nodes·3 (any unit; the values have the unit of v·N/m²)
+  virtual void hessian_directional_values(const VecX& x, const VecX& anchors, const VecX& v, double* out) const = 0;
 
   /// Appends the entries of ∂(∂W_k/∂x)/∂a (rows index x, columns index a). Default: no anchors.
   virtual void anchor_jacobian_pattern(std::vector<SparseEntry>& /*entries*/) const {}

@@ -15,6 +15,7 @@ class GravityEnergy final : public EnergyTerm {
   void add_gradient(const VecX& x, const VecX& anchors, VecX& g) const override;
   void hessian_pattern(std::vector<SparseEntry>&) const override {}
   void hessian_values(const VecX&, const VecX&, HessianMode, double*) const override {}
+  void hessian_directional_values(const VecX&, const VecX&, const VecX&, double*) const override {}
 
  private:
   VecX force_;  ///< m_i γ per coordinate (#nodes·3), N

@@ -15,6 +15,9 @@ double neo_hookean_energy(const Mat3& F, double mu, double kappa);
 Mat3 neo_hookean_stress(const Mat3& F, double mu, double kappa);
 /// ∂²Ψ/∂vec(F)², 9×9, Pa. Requires det F > 0.
 Mat9 neo_hookean_hessian(const Mat3& F, double mu, double kappa);
+/// d/dε ∂²Ψ/∂vec(F)²(F + ε dF) at ε = 0: the third derivative of Ψ contracted with dF, 9×9, symmetric, Pa.
+/// Analytic (see the .cpp); requires det F > 0.
+Mat9 neo_hookean_hessian_directional(const Mat3& F, const Mat3& dF, double mu, double kappa);
 
 /// What a linear tetrahedron keeps from its rest shape.
 struct TetRest {
@@ -34,5 +37,10 @@ double tet_energy(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, dou
 Vec12 tet_gradient(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, double mu, double kappa);
 /// ∂²(V·Ψ)/∂X², 12×12, same ordering; with `project`, ∂²Ψ/∂F² is projected to PSD first (so is the result).
 Mat12 tet_hessian(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, double mu, double kappa, bool project);
+/// d/dε ∂²(V·Ψ)/∂X²(X + ε dX) at ε = 0, 12×12, same ordering: the element's third derivative contracted with
+/// the corner displacements dX (3×4). F is linear in X, so this is the 9×9 directional derivative of
+/// ∂²Ψ/∂F² along dF = dX·G, mapped exactly as tet_hessian maps ∂²Ψ/∂F². Exact (never projected).
+Mat12 tet_hessian_directional(const Eigen::Matrix<double, 3, 4>& X, const Eigen::Matrix<double, 3, 4>& dX,
+                              const TetRest& rest, double mu, double kappa);
 
 }  // namespace fling

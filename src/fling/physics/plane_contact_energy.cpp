@@ -8,10 +8,10 @@
 namespace fling {
 
 PenaltyValue contact_penalty(double p, double k, double delta) {
-  if (p <= 0.0) return {0.0, 0.0, 0.0};
-  if (p <= delta) return {k * p * p * p / (6.0 * delta), k * p * p / (2.0 * delta), k * p / delta};
+  if (p <= 0.0) return {0.0, 0.0, 0.0, 0.0};
+  if (p <= delta) return {k * p * p * p / (6.0 * delta), k * p * p / (2.0 * delta), k * p / delta, k / delta};
   const double q = p - delta;
-  return {k * delta * delta / 6.0 + 0.5 * k * delta * q + 0.5 * k * q * q, k * (0.5 * delta + q), k};
+  return {k * delta * delta / 6.0 + 0.5 * k * delta * q + 0.5 * k * q * q, k * (0.5 * delta + q), k, 0.0};
 }
 
 PlaneContactEnergy::PlaneContactEnergy(const ContactPlane& plane, std::vector<int> nodes)
@@ -46,6 +46,16 @@ void PlaneContactEnergy::hessian_values(const VecX& x, const VecX& /*anchors*/, 
   for (int i : nodes_) {
     const double d2e = contact_penalty(penetration(x, i), plane_.stiffness, plane_.transition).d2e;
     Eigen::Map<Mat3>{out} = d2e * nnT;
+    out += 9;
+  }
+}
+
+void PlaneContactEnergy::hessian_directional_values(const VecX& x, const VecX& /*anchors*/, const VecX& v,
+                                                    double* out) const {
+  const Mat3 nnT = plane_.normal * plane_.normal.transpose();
+  for (int i : nodes_) {
+    const double d3e = contact_penalty(penetration(x, i), plane_.stiffness, plane_.transition).d3e;
+    Eigen::Map<Mat3>{out} = (-d3e * plane_.normal.dot(v.segment<3>(3 * i))) * nnT;
     out += 9;
   }
 }

@@ -21,9 +21,10 @@ struct ContactPlane {
   double transition = 1e-3;     ///< δ, m
 };
 
-/// The penalty e(p) and its first two derivatives w.r.t. p (p ≥ 0).
+/// The penalty e(p) and its first three derivatives w.r.t. p (e''' = k/δ inside the transition, else 0;
+/// it jumps at p = 0 and p = δ, where e is only C²).
 struct PenaltyValue {
-  double e, de, d2e;
+  double e, de, d2e, d3e;
 };
 PenaltyValue contact_penalty(double p, double stiffness, double transition);
 
@@ -37,6 +38,8 @@ class PlaneContactEnergy final : public EnergyTerm {
   void add_gradient(const VecX& x, const VecX& anchors, VecX& g) const override;
   void hessian_pattern(std::vector<SparseEntry>& entries) const override;
   void hessian_values(const VecX& x, const VecX& anchors, HessianMode mode, double* out) const override;
+  /// Per node, e'''(p) (−n·v) n nᵀ (∂p/∂x = −n).
+  void hessian_directional_values(const VecX& x, const VecX& anchors, const VecX& v, double* out) const override;
 
   const ContactPlane& plane() const { return plane_; }
 

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/full_newton_hessian.hpp"
+
+#include "fling/core/error.hpp"
+#include "fling/opt/gauss_newton.hpp"
+#include "fling/sim/control_derivatives.hpp"
+
+namespace fling {
+
+MatX adjoint_tensor_terms(const Problem& problem, const Trajectory& traj, const MatX& U, const MatX& S,
+                          const std::vector<VecX>& lambdas) {
+  const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
+  const Eigen::Index N = static_cast<Eigen::Index>(n) * nc;
+  FLING_CHECK(traj.ok() && traj.num_steps() == n, "", "trajectory", "", "the tensor terms need a complete rollout");
+  FLING_CHECK(U.rows() == n && U.cols() == nc, "", "controls", std::to_string(U.rows()) + "x" + std::to_string(U.cols()),
+              "expected ", n, " × ", nc);
+  FLING_CHECK(S.rows() == static_cast<Eigen::Index>(n) * nx && S.cols() == N, "", "sensitivity", "",
+              "expected an n·#x × n·n_c matrix");
+  FLING_CHECK(static_cast<int>(lambdas.size()) == n, "", "lambdas", std::to_string(lambdas.size()), "expected ", n,
+              " adjoint vectors");
+  const StepModel& model = *problem.model;
+  MatX H = MatX::Zero(N, N);
+  RobotPointsData points_data(*problem.points);
+  ControlDerivativesData data(model, *problem.points);
+  SpMat T = model.pattern().hessian_structure();
+  AssemblyScratch scratch;
+  MatX TS, SD;
+  for (int i = 0; i < n; ++i) {
+    const VecX& x = traj.states[i + 1];
+    robot_points_forward(*problem.points, U.row(i).transpose(), points_data);
+    robot_points_jacobian(*problem.points, points_data);
+    control_jacobian(model, x, points_data, data);
+    control_second_derivatives(model, *problem.points, x, lambdas[i], points_data, data);
+    assemble_hessian_directional(model.system(), model.pattern(), x, points_data.a, lambdas[i], T, scratch);
+    // x_{i+1} depends on u_0 … u_i only: S_i's first (i+1)·n_c columns.
+    const Eigen::Index cols = static_cast<Eigen::Index>(i + 1) * nc;
+    const Eigen::Ref<const MatX> Si = S.block(static_cast<Eigen::Index>(i) * nx, 0, nx, cols);
+    TS.noalias() = T * Si;
+    H.topLeftCorner(cols, cols).noalias() += Si.transpose() * TS;
+    SD.noalias() = Si.transpose() * data.d2g_xu;  // cols × n_c: S_iᵀ D_i^{xu}, the column block of u_i
+    H.block(0, static_cast<Eigen::Index>(i) * nc, cols, nc) += SD;
+    H.block(static_cast<Eigen::Index>(i) * nc, 0, nc, cols) += SD.transpose();
+    H.block(static_cast<Eigen::Index>(i) * nc, static_cast<Eigen::Index>(i) * nc, nc, nc) += data.d2g_uu;
+  }
+  return 0.5 * (H + H.transpose());
+}
+
+MatX full_newton_hessian(const Problem& problem, const Trajectory& traj, const MatX& U, const MatX& S,
+                         const ObjectiveDerivatives& d, const std::vector<VecX>& lambdas) {
+  MatX H = gauss_newton_hessian(S, d);
+  H += adjoint_tensor_terms(problem, traj, U, S, lambdas);
+  return H;
+}
+
+}  // namespace fling

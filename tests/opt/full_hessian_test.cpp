@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: MIT
+// The exact Hessian of the reduced objective (Eq. 10): Gauss–Newton plus the adjoint-weighted tensor terms,
+// against central differences of the adjoint gradient, on the robot-carried systems with both schemes; and
+// the Newton solver with the exact Hessian.
+#include "fling/opt/full_newton_hessian.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "fling/core/finite_diff.hpp"
+#include "fling/opt/gauss_newton.hpp"
+#include "fling/opt/linearization.hpp"
+#include "fling/opt/newton_solver.hpp"
+#include "support/pendulum_problem.hpp"
+#include "support/random.hpp"
+#include "support/robot_systems.hpp"
+#include "support/test_objective_terms.hpp"
+
+namespace fling::testing {
+namespace {
+
+struct FullHessianCase {
+  std::string name;
+  CarriedSystem (*system)();
+  bool bdf2;
+  double time_step;
+};
+void PrintTo(const FullHessianCase& c, std::ostream* os) { *os << c.name; }
+
+class FullHessian : public ::testing::TestWithParam<FullHessianCase> {};
+
+VecX flatten(const MatX& U) {
+  VecX v(U.size());
+  for (Eigen::Index k = 0; k < U.rows(); ++k) v.segment(k * U.cols(), U.cols()) = U.row(k).transpose();
+  return v;
+}
+MatX unflatten(const VecX& v, int rows, int cols) {
+  MatX U(rows, cols);
+  for (int k = 0; k < rows; ++k) U.row(k) = v.segment(k * cols, cols).transpose();
+  return U;
+}
+
+TEST_P(FullHessian, MatchesFiniteDifferencesOfTheAdjointGradientWhereGaussNewtonDoesNot) {
+  const FullHessianCase& fc = GetParam();
+  const CarriedSystem c = fc.system();
+  const BdfScheme scheme = fc.bdf2 ? BdfScheme::bdf2() : BdfScheme::bdf1();
+  const int steps = 4;
+  Problem p;
+  p.model = std::make_shared<const StepModel>(c.system, scheme, fc.time_step);
+  p.points = c.points;
+  p.initial_history = history_at_rest(c.x0, scheme);
+  p.initial_controls = c.u0;
+  p.num_steps = steps;
+  const int nc = p.num_controls();
+  MatX U(steps, nc);
+  for (int k = 0; k < steps; ++k) U.row(k) = (c.u0 + uniform_vector(nc, -0.03, 0.03)).transpose();
+  const Trajectory base = simulate(p, U, false);
+  ASSERT_TRUE(base.ok());
+  // Targets 5 cm away from the rollout (∂O/∂X ≠ 0, so λ ≠ 0), a cubic (non-constant ∂²O/∂X²), a velocity
+  // term over two states and a mixed state–control term.
+  const int last = c.system.num_nodes() - 1;
+  p.terms.push_back(test_node_term(last, steps, base.states[steps].segment<3>(3 * last) + Vec3(0.05, -0.03, 0.04),
+                                   100, 30));
+  p.terms.push_back(test_node_term(0, 2, base.states[2].head<3>() + Vec3(-0.02, 0.05, 0.0), 40, 0));
+  p.terms.push_back(test_velocity_term(last, 3, Vec3(0.3, -1.0, 0.5), 2.0));
+  p.terms.push_back(test_control_term(1, 0, 1e-3, 0.5));
+
+  Trajectory traj = simulate(p, U, true);
+  const ObjectiveDerivatives d = objective_derivatives(p, trajectory_ref(p, traj, U), true);
+  const TrajectoryLinearization lin = linearize(p, traj, U);
+  std::vector<VecX> lambdas;
+  adjoint_gradient(p, traj, lin, d.dO_dX, d.dO_dU, &lambdas);
+  ASSERT_EQ(static_cast<int>(lambdas.size()), steps);
+  const MatX S = sensitivity_matrix(p, traj, lin);
+  const MatX H_gn = gauss_newton_hessian(S, d);
+  const MatX H = full_newton_hessian(p, traj, U, S, d, lambdas);
+  EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
+
+  auto gradient = [&](const VecX& u) -> VecX {
+    const MatX Uu = unflatten(u, steps, nc);
+    Trajectory tr = simulate(p, Uu, true);
+    const ObjectiveDerivatives dd = objective_derivatives(p, trajectory_ref(p, tr, Uu), false);
+    return adjoint_gradient(p, tr, linearize(p, tr, Uu), dd.dO_dX, dd.dO_dU);
+  };
+  const MatX numeric = numeric_jacobian(gradient, flatten(U), {.step = 1e-6});
+  const FdReport full = compare(H, numeric);
+  const FdReport gn = compare(H_gn, numeric);
+  std::printf("[full_hessian] %s: full %.2e, Gauss-Newton %.2e (relative to FD of dO/dU)\n", fc.name.c_str(),
+              full.relative_error, gn.relative_error);
+  EXPECT_TRUE(full.passes(1e-5)) << fc.name << ": " << full.summary();
+  EXPECT_GT(gn.relative_error, 1e-2) << fc.name << ": the tensor terms should matter here";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    CarriedSystems, FullHessian,
+    ::testing::Values(FullHessianCase{"gripped_bar_bdf1", &yumi_gripped_bar, false, 0.01},
+                      FullHessianCase{"gripped_bar_bdf2", &yumi_gripped_bar, true, 0.01},
+                      FullHessianCase{"pendulum_bdf1", &yumi_tcp_pendulum, false, 0.02},
+                      FullHessianCase{"pendulum_bdf2", &yumi_tcp_pendulum, true, 0.02}),
+    [](const ::testing::TestParamInfo<FullHessianCase>& info) { return info.param.name; });
+
+TEST(FullHessian, IsGaussNewtonWhenTheAdjointIsZero) {
+  const CarriedSystem c = yumi_tcp_pendulum();
+  Problem p;
+  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf2(), 0.02);
+  p.points = c.points;
+  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf2());
+  p.initial_controls = c.u0;
+  p.num_steps = 3;
+  p.terms.push_back(test_control_term(1, 0, 1e-2, 0.0));  // no state term: ∂O/∂X = 0, λ = 0
+  const MatX U = hold_controls(p);
+  Trajectory traj = simulate(p, U, true);
+  const ObjectiveDerivatives d = objective_derivatives(p, trajectory_ref(p, traj, U), true);
+  const TrajectoryLinearization lin = linearize(p, traj, U);
+  std::vector<VecX> lambdas;
+  adjoint_gradient(p, traj, lin, d.dO_dX, d.dO_dU, &lambdas);
+  const MatX S = sensitivity_matrix(p, traj, lin);
+  EXPECT_EQ(adjoint_tensor_terms(p, traj, U, S, lambdas).norm(), 0.0);
+}
+
+TEST(NewtonSolver, FullHessianConvergesQuadraticallyOnThePendulum) {
+  std::vector<VecX> still;
+  const Problem p = pendulum_problem(25, Vec3(0.06, -0.04, 0.03), 1e-7, &still);
+  NewtonSolverOptions options;
+  options.hessian = NewtonHessian::full;
+  options.relative_decrease = 0.0;  // stop on the gradient, to watch the tail
+  options.gradient_tolerance = 1e-12;
+  options.max_iterations = 40;
+  const SolveResult r = solve_newton(p, hold_controls(p), options);
+  for (const IterationLog& l : r.log)
+    std::printf("[newton full] iteration %2d: objective %.6e, |dO/dU| %.3e, lambda %.1e, alpha %.3g\n", l.iteration,
+                l.objective, l.gradient_norm, l.lambda, l.alpha);
+  ASSERT_TRUE(is_converged(r.status)) << to_string(r.status);
+  for (size_t k = 1; k < r.log.size(); ++k) EXPECT_LE(r.log[k].objective, r.log[k - 1].objective) << "iteration " << k;
+  const Vec3 target = still.back().head<3>() + Vec3(0.06, -0.04, 0.03);
+  EXPECT_LT((r.trajectory.states.back().head<3>() - target).norm(), 2e-3);
+}
+
+}  // namespace
+}  // namespace fling::testing
