@@ -120,22 +120,59 @@ TEST(FullHessian, IsGaussNewtonWhenTheAdjointIsZero) {
   EXPECT_EQ(adjoint_tensor_terms(p, traj, U, S, lambdas).norm(), 0.0);
 }
 
-TEST(NewtonSolver, FullHessianConvergesQuadraticallyOnThePendulum) {
-  std::vector<VecX> still;
-  const Problem p = pendulum_problem(25, Vec3(0.06, -0.04, 0.03), 1e-7, &still);
-  NewtonSolverOptions options;
-  options.hessian = NewtonHessian::full;
-  options.relative_decrease = 0.0;  // stop on the gradient, to watch the tail
-  options.gradient_tolerance = 1e-12;
-  options.max_iterations = 40;
-  const SolveResult r = solve_newton(p, hold_controls(p), options);
+void print_log(const char* tag, const SolveResult& r) {
   for (const IterationLog& l : r.log)
-    std::printf("[newton full] iteration %2d: objective %.6e, |dO/dU| %.3e, lambda %.1e, alpha %.3g\n", l.iteration,
-                l.objective, l.gradient_norm, l.lambda, l.alpha);
-  ASSERT_TRUE(is_converged(r.status)) << to_string(r.status);
+    std::printf("[%s] iteration %2d: objective %.9e, |dO/dU| %.3e, lambda %.1e, alpha %.3g%s\n", tag, l.iteration,
+                l.objective, l.gradient_norm, l.lambda, l.alpha, l.exact_hessian ? ", exact" : "");
+}
+
+NewtonSolverOptions tail_options(NewtonHessian hessian, int max_iterations) {
+  NewtonSolverOptions o;
+  o.hessian = hessian;
+  o.relative_decrease = 0.0;  // stop on the gradient, to watch the tail
+  o.gradient_tolerance = 1e-10;
+  o.max_iterations = max_iterations;
+  return o;
+}
+
+TEST(NewtonSolver, FullHessianHasAQuadraticTailOnThePendulum) {
+  // Smoothing weight 1: the minimum keeps a residual (the target and the smoothing balance), so λ ≠ 0 there
+  // and Gauss–Newton converges only linearly. Start where three Gauss–Newton iterations have brought the bob
+  // near its target: from the held start the exact Hessian is strongly indefinite (the adjoint is large) and
+  // the λ schedule turns `full` into a gradient-descent crawl (λ ≈ 2e4), which is what `hybrid` is for.
+  const Problem p = pendulum_problem(25, Vec3(0.06, -0.04, 0.03), 1.0);
+  NewtonSolverOptions warm;
+  warm.max_iterations = 3;
+  const MatX U0 = solve_newton(p, hold_controls(p), warm).controls;
+  const SolveResult full = solve_newton(p, U0, tail_options(NewtonHessian::full, 10));
+  print_log("newton full", full);
+  ASSERT_EQ(full.status, SolveStatus::converged_gradient) << to_string(full.status);
+  EXPECT_LE(full.iterations(), 6);
+  for (size_t k = 1; k < full.log.size(); ++k) {
+    EXPECT_LE(full.log[k].objective, full.log[k - 1].objective) << "iteration " << k;
+    EXPECT_TRUE(full.log[k].exact_hessian);
+    // Quadratic: ‖g_{k+1}‖ ≤ C‖g_k‖² (C = 1e3 here, observed 50–300) while above the round-off floor.
+    if (full.log[k - 1].gradient_norm > 1e-8) {
+      EXPECT_LE(full.log[k].gradient_norm, 1e3 * std::pow(full.log[k - 1].gradient_norm, 2)) << "iteration " << k;
+    }
+  }
+  // Gauss–Newton from the same start, the same number of iterations: linear (≈ ×0.5 per iteration).
+  const SolveResult gn = solve_newton(p, U0, tail_options(NewtonHessian::gauss_newton, full.iterations()));
+  print_log("newton gauss-newton", gn);
+  EXPECT_GT(gn.log.back().gradient_norm, 1e3 * full.log.back().gradient_norm);
+  EXPECT_NEAR(gn.objective, full.objective, 1e-6 * full.objective);
+}
+
+TEST(NewtonSolver, HybridHessianConvergesFromTheHeldStart) {
+  // Gauss–Newton while the exact Hessian is indefinite, the exact Hessian once it is positive definite.
+  const Problem p = pendulum_problem(25, Vec3(0.06, -0.04, 0.03), 1.0);
+  const SolveResult r = solve_newton(p, hold_controls(p), tail_options(NewtonHessian::hybrid, 20));
+  print_log("newton hybrid", r);
+  ASSERT_EQ(r.status, SolveStatus::converged_gradient) << to_string(r.status);
+  EXPECT_LE(r.iterations(), 10);
+  EXPECT_FALSE(r.log[1].exact_hessian);
+  EXPECT_TRUE(r.log.back().exact_hessian);
   for (size_t k = 1; k < r.log.size(); ++k) EXPECT_LE(r.log[k].objective, r.log[k - 1].objective) << "iteration " << k;
-  const Vec3 target = still.back().head<3>() + Vec3(0.06, -0.04, 0.03);
-  EXPECT_LT((r.trajectory.states.back().head<3>() - target).norm(), 2e-3);
 }
 
 }  // namespace

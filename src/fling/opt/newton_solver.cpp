@@ -20,8 +20,9 @@ void NewtonSolverOptions::validate(const std::string& where) const {
               "must be >= 0");
   FLING_CHECK(max_line_search >= 1, "", where + "/max_line_search", std::to_string(max_line_search), "must be >= 1");
   FLING_CHECK(armijo > 0 && armijo < 0.5, "", where + "/armijo", std::to_string(armijo), "must lie in (0, 0.5)");
-  FLING_CHECK(hessian == NewtonHessian::gauss_newton || hessian == NewtonHessian::full, "", where + "/hessian",
-              std::to_string(static_cast<int>(hessian)), "must be gauss_newton or full");
+  FLING_CHECK(hessian == NewtonHessian::gauss_newton || hessian == NewtonHessian::full ||
+                  hessian == NewtonHessian::hybrid,
+              "", where + "/hessian", std::to_string(static_cast<int>(hessian)), "must be gauss_newton, full or hybrid");
   FLING_CHECK(lambda_min > 0, "", where + "/lambda_min", std::to_string(lambda_min), "must be positive");
 }
 
@@ -73,12 +74,19 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     const TrajectoryRef t = trajectory_ref(problem, result.trajectory, result.controls);
     const ObjectiveDerivatives d = objective_derivatives(problem, t, true);
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
-    const bool full = options.hessian == NewtonHessian::full;
+    const bool tensor = options.hessian != NewtonHessian::gauss_newton;
     std::vector<VecX> lambdas;
-    const VecX gradient = adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU, full ? &lambdas : nullptr);
+    const VecX gradient =
+        adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU, tensor ? &lambdas : nullptr);
     const MatX S = sensitivity_matrix(problem, result.trajectory, lin);
-    MatX H = full ? full_newton_hessian(problem, result.trajectory, result.controls, S, d, lambdas)
-                  : gauss_newton_hessian(S, d);
+    MatX H = gauss_newton_hessian(S, d);
+    bool exact = false;
+    if (tensor) {
+      MatX H_full = H + adjoint_tensor_terms(problem, result.trajectory, result.controls, S, lambdas);
+      // hybrid: the exact Hessian only where it is positive definite, Gauss–Newton elsewhere.
+      exact = options.hessian == NewtonHessian::full || Eigen::LLT<MatX>(H_full).info() == Eigen::Success;
+      if (exact) H = std::move(H_full);
+    }
     log.derivative_seconds = since(t0);
     log.iteration = iteration;
     log.objective = result.objective;
@@ -136,6 +144,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         log = IterationLog{};
         log.lambda = lambda;
         log.alpha = alpha;
+        log.exact_hessian = exact;
         log.rollouts = rollouts;
         log.solve_seconds = solve_seconds;
         log.rollout_seconds = since(t0);

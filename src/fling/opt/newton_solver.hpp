@@ -14,7 +14,14 @@ namespace fling {
 /// Which Hessian of O(U) the Newton step uses.
 enum class NewtonHessian {
   gauss_newton,  ///< Eq. 11: drops the adjoint-weighted tensor terms; PSD when ∂²O is
-  full,          ///< Eq. 10: the exact Hessian (full_newton_hessian.hpp); may be indefinite, which the λ schedule handles
+  /// Eq. 10: the exact Hessian (full_newton_hessian.hpp), every iteration. It may be indefinite, which the λ
+  /// schedule turns into a descent direction — but far from a minimum (large adjoint) its negative curvature
+  /// can force λ ≫ 1 and a gradient-descent crawl; start it near a minimum, or use `hybrid`.
+  full,
+  /// The exact Hessian when it is positive definite (its unshifted Cholesky succeeds), else Gauss–Newton for
+  /// that iteration: Gauss–Newton's robustness far from the minimum, exact Newton's quadratic tail near it.
+  /// Costs one extra dense Cholesky per iteration.
+  hybrid,
 };
 
 struct NewtonSolverOptions {

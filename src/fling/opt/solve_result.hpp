@@ -25,6 +25,7 @@ struct IterationLog {
   double gradient_norm = 0;  ///< ‖dO/dU‖₂ at the iterate
   double lambda = 0;         ///< regularization added to the Hessian (or Q_uu) this iteration
   double alpha = 0;          ///< accepted step length
+  bool exact_hessian = false;  ///< Newton: the step used the exact Hessian (Eq. 10), not Gauss–Newton
   int rollouts = 0;          ///< forward simulations this iteration (line-search candidates)
   double seconds = 0;        ///< since the solve started
   double rollout_seconds = 0, derivative_seconds = 0, solve_seconds = 0;  ///< this iteration's split
