@@ -23,9 +23,11 @@ TrajectoryLinearization linearize(const Problem& problem, const Trajectory& traj
 VecX lag_block_diagonal(const Problem& problem, int lag);
 
 /// dO/dU (Eq. 8) by the adjoint (backward) pass: A_j λ_j = −∂O/∂x_{j+1} − Σ_l B_l λ_{j+l} for
-/// j = n−1…0, then dO/du_i = ∂O/∂u_i + (∂g_i/∂u_i)ᵀ λ_i. n·n_c.
+/// j = n−1…0, then dO/du_i = ∂O/∂u_i + (∂g_i/∂u_i)ᵀ λ_i. n·n_c. The λ_j are the multipliers of
+/// L = O + Σ_j λ_jᵀ g_j that make ∂L/∂X = 0; with `lambdas`, they are returned there (n vectors of #x),
+/// for the exact Hessian's tensor terms (full_newton_hessian.hpp).
 VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
-                      const VecX& dO_dX, const VecX& dO_dU);
+                      const VecX& dO_dX, const VecX& dO_dU, std::vector<VecX>* lambdas = nullptr);
 
 /// Rows of S for the given global state rows (each row r: x_{k}'s coordinate, r = (k−1)·#x + c), by one
 /// multi right-hand-side adjoint pass: row r of S is the adjoint gradient of O = x_r. When the objective's

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fling/core/error.hpp"
+#include "fling/opt/full_newton_hessian.hpp"
 #include "fling/opt/gauss_newton.hpp"
 #include "fling/opt/linearization.hpp"
 
@@ -19,6 +20,9 @@ void NewtonSolverOptions::validate(const std::string& where) const {
               "must be >= 0");
   FLING_CHECK(max_line_search >= 1, "", where + "/max_line_search", std::to_string(max_line_search), "must be >= 1");
   FLING_CHECK(armijo > 0 && armijo < 0.5, "", where + "/armijo", std::to_string(armijo), "must lie in (0, 0.5)");
+  FLING_CHECK(hessian == NewtonHessian::gauss_newton || hessian == NewtonHessian::full ||
+                  hessian == NewtonHessian::hybrid,
+              "", where + "/hessian", std::to_string(static_cast<int>(hessian)), "must be gauss_newton, full or hybrid");
   FLING_CHECK(lambda_min > 0, "", where + "/lambda_min", std::to_string(lambda_min), "must be positive");
 }
 
@@ -70,10 +74,25 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     const TrajectoryRef t = trajectory_ref(problem, result.trajectory, result.controls);
     const ObjectiveDerivatives d = objective_derivatives(problem, t, true);
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
-    const VecX gradient = adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU);
-    // Only the rows of S the objective's curvature touches (a few targets' nodes at a few steps).
-    const std::vector<int> rows = hessian_state_rows(d);
-    const MatX H = gauss_newton_hessian(sensitivity_rows(problem, result.trajectory, lin, rows), rows, d);
+    const bool tensor = options.hessian != NewtonHessian::gauss_newton;
+    std::vector<VecX> lambdas;
+    const VecX gradient =
+        adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU, tensor ? &lambdas : nullptr);
+    MatX H;
+    bool exact = false;
+    if (tensor) {
+      // The tensor terms need every block of S.
+      const MatX S = sensitivity_matrix(problem, result.trajectory, lin);
+      H = gauss_newton_hessian(S, d);
+      MatX H_full = H + adjoint_tensor_terms(problem, result.trajectory, result.controls, S, lambdas);
+      // hybrid: the exact Hessian only where it is positive definite, Gauss–Newton elsewhere.
+      exact = options.hessian == NewtonHessian::full || Eigen::LLT<MatX>(H_full).info() == Eigen::Success;
+      if (exact) H = std::move(H_full);
+    } else {
+      // Gauss–Newton needs only the rows of S the objective's curvature touches (a few targets' nodes).
+      const std::vector<int> rows = hessian_state_rows(d);
+      H = gauss_newton_hessian(sensitivity_rows(problem, result.trajectory, lin, rows), rows, d);
+    }
     log.derivative_seconds = since(t0);
     log.iteration = iteration;
     log.objective = result.objective;
@@ -131,6 +150,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         log = IterationLog{};
         log.lambda = lambda;
         log.alpha = alpha;
+        log.exact_hessian = exact;
         log.rollouts = rollouts;
         log.solve_seconds = solve_seconds;
         log.rollout_seconds = since(t0);
