@@ -73,6 +73,7 @@ else
   run bench_step step_large 1 '/(51x10x10|101x10x10)/'
 fi
 [[ -x $build/bench/bench_fk ]] && run bench_fk fk "$reps" '.' --benchmark_min_time=0.1
+[[ -x $build/bench/bench_solvers ]] && run bench_solvers solvers "$reps" '.' --benchmark_min_time=0.2
 
 echo "loadavg_end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$base.machine.txt"
 python3 "$here/summarize.py" "$base.csv" "${runs[@]}"

@@ -22,6 +22,7 @@ struct SolveArgs {
   std::string solver = "newton";
   std::string initial;
   int max_iterations = -1;
+  std::string hessian = "gauss_newton";
   bool quiet = false;
 };
 
@@ -47,6 +48,11 @@ void run_solve(const SolveArgs& args) {
   NewtonSolverOptions options;
   IlqrOptions ilqr;
   if (args.max_iterations >= 0) options.max_iterations = ilqr.max_iterations = args.max_iterations;
+  FLING_CHECK(args.hessian == "gauss_newton" || args.hessian == "full" || args.hessian == "hybrid", args.scene,
+              "--hessian", args.hessian, "expected gauss_newton, full or hybrid");
+  options.hessian = args.hessian == "full"     ? NewtonHessian::full
+                    : args.hessian == "hybrid" ? NewtonHessian::hybrid
+                                               : NewtonHessian::gauss_newton;
   if (!args.quiet)
     std::fprintf(stderr, "fling solve: %s — %s, %d steps × %d joints = %d variables, %d nodes; initial guess: %s\n",
                  scene.spec.name.c_str(), args.solver.c_str(), problem.num_steps, problem.num_controls(),
@@ -144,6 +150,9 @@ void add_solve(CLI::App& app) {
   cmd->add_option("--solver", args->solver, "newton or ilqr")->capture_default_str();
   cmd->add_option("--initial", args->initial, "initial guess: a joint trajectory CSV (default: the scene's controls, or hold)");
   cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
+  cmd->add_option("--hessian", args->hessian,
+                  "Newton's Hessian: gauss_newton (Eq. 11), full (Eq. 10, exact), hybrid (exact where positive definite)")
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
   cmd->callback([args] { run_solve(*args); });
 }
