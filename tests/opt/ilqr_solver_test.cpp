@@ -8,6 +8,8 @@
 #include <cstdlib>
 
 #include "fling/opt/newton_solver.hpp"
+#include "fling/core/finite_diff.hpp"
+#include "fling/opt/linearization.hpp"
 #include "fling/opt/stage_layout.hpp"
 #include "fling/physics/coupling_energy.hpp"
 #include "fling/physics/gravity_energy.hpp"
@@ -122,6 +124,54 @@ void expect_near_newton(const Problem& p, const std::string& name, double object
 
 TEST(Ilqr, ReachesNewtonsOptimumOnAGrippedBar) { expect_near_newton(bar_problem(), "gripped_bar", 1e-6, 1e-6); }
 TEST(Ilqr, GetsNearNewtonsOptimumOnThePendulum) { expect_near_newton(pendulum_problem(), "pendulum", 1e-2, 2e-3); }
+
+}  // namespace
+}  // namespace fling::testing
+
+namespace fling::testing {
+namespace {
+
+// f_z and f_u of Eq. 30 (the x_{i+1} rows of F_z, F_u) against central differences of the step solve:
+// perturb x_i … x_{i+1−k} and u_i, solve the step again, compare x_{i+1}.
+TEST(StageTransition, MatchesFiniteDifferencesOfTheStepSolve) {
+  const CarriedSystem c = yumi_gripped_bar();
+  for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+    Problem p;
+    p.model = std::make_shared<const StepModel>(c.system, scheme, 0.01);
+    p.points = c.points;
+    p.initial_history = history_at_rest(c.x0, scheme);
+    p.initial_controls = c.u0;
+    p.num_steps = 4;
+    p.terms.push_back(test_node_term(0, 4, c.x0.head<3>(), 1, 0));
+    MatX U(4, p.num_controls());
+    for (int k = 0; k < 4; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.03, 0.03) * (k + 1)).transpose();
+    Trajectory traj = simulate(p, U, true);
+    ASSERT_TRUE(traj.ok());
+    const StageLayout L = make_stage_layout(p);
+    const TrajectoryLinearization lin = linearize(p, traj, U);
+    const int i = 3, nx = L.num_dofs, hist = scheme.history_size();
+    MatX Fz, Fu;
+    stage_transition(p, L, traj, lin, i, Fz, Fu);
+    // w = (x_i, …, x_{i+1−k}, u_i) → x_{i+1}
+    auto step = [&](const VecX& w) -> VecX {
+      std::vector<VecX> hs(hist);
+      std::vector<const VecX*> ptr(hist);
+      for (int l = 0; l < hist; ++l) hs[l] = w.segment(l * nx, nx), ptr[l] = &hs[l];
+      RobotPointsData pd(*p.points);
+      robot_points_forward(*p.points, w.tail(p.num_controls()), pd);
+      StepData data(*p.model);
+      EXPECT_EQ(solve_step(*p.model, ptr, pd.a, data, false, &traj.states[i + 1]), StepStatus::converged);
+      return data.x;
+    };
+    VecX w(hist * nx + p.num_controls());
+    for (int l = 0; l < hist; ++l) w.segment(l * nx, nx) = traj.state(i - l);
+    w.tail(p.num_controls()) = U.row(i).transpose();
+    MatX analytic(nx, w.size());
+    analytic << Fz.block(0, 0, nx, hist * nx), Fu.topRows(nx);
+    const FdReport r = check_jacobian(step, w, analytic, {.step = 1e-6});
+    EXPECT_TRUE(r.passes(1e-6)) << scheme.name << ": " << r.summary();
+  }
+}
 
 }  // namespace
 }  // namespace fling::testing

@@ -78,8 +78,7 @@ struct BackwardPass {
 /// Eqs. 19 and 22 without tensor terms. False when some Q_uu + λI is not positive definite.
 bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U,
                    const TrajectoryLinearization& lin, double lambda, BackwardPass& out) {
-  const int n = p.num_steps, nx = L.num_dofs, nc = L.num_controls, nz = L.size();
-  const int hist = p.model->scheme().history_size();
+  const int n = p.num_steps, nc = L.num_controls, nz = L.size();
   const TrajectoryRef t = trajectory_ref(p, traj, U);
   VecX g;
   MatX H;
@@ -89,22 +88,9 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
   out.k.assign(n, VecX());
   out.K.assign(n, MatX());
   out.dV1 = out.dV2 = 0;
-  const double h = p.time_step();
-  const VecX mass_over_h2 = p.model->mass_diagonal() / (h * h);
-  MatX Fz(nz, nz), Fu(nz, nc), AinvM(nx, nx), Ainv_gu(nx, nc);
+  MatX Fz, Fu;
   for (int i = n - 1; i >= 0; --i) {
-    // Transition derivatives (Eq. 30) from step i's factor of ∂g/∂x_{i+1}.
-    traj.data[i].factor->solve(MatX(mass_over_h2.asDiagonal()), AinvM);
-    traj.data[i].factor->solve(lin.dg_du[i], Ainv_gu);
-    Fz.setZero();
-    Fu.setZero();
-    for (int l = 1; l <= hist; ++l) Fz.block(0, L.state_offset(l - 1), nx, nx) = -p.model->scheme().c[l] * AinvM;
-    Fu.topRows(nx) = -Ainv_gu;
-    for (int l = 1; l < L.state_blocks; ++l) Fz.block(L.state_offset(l), L.state_offset(l - 1), nx, nx).setIdentity();
-    if (L.control_blocks > 0) Fu.block(L.control_offset(0), 0, nc, nc).setIdentity();
-    for (int m = 1; m < L.control_blocks; ++m)
-      Fz.block(L.control_offset(m), L.control_offset(m - 1), nc, nc).setIdentity();
-
+    stage_transition(p, L, traj, lin, i, Fz, Fu);  // Eq. 30
     stage_cost_derivatives(p, L, t, i, g, H);
     const MatX VzzFz = Vzz * Fz;
     const MatX VzzFu = Vzz * Fu;

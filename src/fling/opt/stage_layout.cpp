@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "fling/core/error.hpp"
+#include "fling/opt/linearization.hpp"
 
 namespace fling {
 
@@ -35,6 +36,25 @@ std::vector<int> stage_offsets(const StageLayout& layout, const Stencil& stencil
   for (int j : stencil.controls)
     offsets.push_back(j == stage ? layout.size() : layout.control_offset(stage - 1 - j));
   return offsets;
+}
+
+void stage_transition(const Problem& p, const StageLayout& L, Trajectory& traj, const TrajectoryLinearization& lin,
+                      int i, MatX& Fz, MatX& Fu) {
+  const int nx = L.num_dofs, nc = L.num_controls, nz = L.size();
+  const int hist = p.model->scheme().history_size();
+  const double h = p.time_step();
+  // All lags share A⁻¹M: B_l = (c_l/h²) M.
+  const VecX mass_over_h2 = p.model->mass_diagonal() / (h * h);
+  MatX AinvM, Ainv_gu;
+  traj.data[i].factor->solve(MatX(mass_over_h2.asDiagonal()), AinvM);
+  traj.data[i].factor->solve(lin.dg_du[i], Ainv_gu);
+  Fz.setZero(nz, nz);
+  Fu.setZero(nz, nc);
+  for (int l = 1; l <= hist; ++l) Fz.block(0, L.state_offset(l - 1), nx, nx) = -p.model->scheme().c[l] * AinvM;
+  Fu.topRows(nx) = -Ainv_gu;
+  for (int l = 1; l < L.state_blocks; ++l) Fz.block(L.state_offset(l), L.state_offset(l - 1), nx, nx).setIdentity();
+  if (L.control_blocks > 0) Fu.block(L.control_offset(0), 0, nc, nc).setIdentity();
+  for (int m = 1; m < L.control_blocks; ++m) Fz.block(L.control_offset(m), L.control_offset(m - 1), nc, nc).setIdentity();
 }
 
 }  // namespace fling

@@ -29,4 +29,12 @@ StageLayout make_stage_layout(const Problem& problem);
 /// its offset in the stage vector w = (z_i, u_i) of size #z + n_c.
 std::vector<int> stage_offsets(const StageLayout& layout, const Stencil& stencil, int stage);
 
+struct TrajectoryLinearization;
+
+/// F_z = ∂z_{i+1}/∂z_i and F_u = ∂z_{i+1}/∂u_i at step i (Eq. 30 with the shifts of Eq. 28): the x_{i+1}
+/// rows are −(∂g_i/∂x_{i+1})⁻¹ [B_1 … B_k] and −(∂g_i/∂x_{i+1})⁻¹ ∂g_i/∂u_i, from the step's kept factor
+/// (two multi right-hand-side solves, no refactorization); the other rows shift z. Fz: #z × #z, Fu: #z × n_c.
+void stage_transition(const Problem& problem, const StageLayout& layout, Trajectory& traj,
+                      const TrajectoryLinearization& lin, int i, MatX& Fz, MatX& Fu);
+
 }  // namespace fling
