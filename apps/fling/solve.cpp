@@ -41,12 +41,13 @@ void run_solve(const SolveArgs& args) {
   const Scene scene = load_scene(args.scene);
   const Objective objective = scene_objective(scene);
   const Problem problem = build_problem(scene, objective);
-  FLING_CHECK(args.solver == "newton" || args.solver == "ilqr", args.scene, "--solver", args.solver,
-              "unknown solver (newton, ilqr; ddp with the tensor terms is not implemented yet)");
+  FLING_CHECK(args.solver == "newton" || args.solver == "ilqr" || args.solver == "ddp", args.scene, "--solver",
+              args.solver, "unknown solver (newton, ilqr, ddp)");
   bool held = false;
   const MatX U0 = scene_controls(scene, args.initial, held);  // the initial guess: the scene's controls, or hold
   NewtonSolverOptions options;
   IlqrOptions ilqr;
+  ilqr.second_order = args.solver == "ddp";
   if (args.max_iterations >= 0) options.max_iterations = ilqr.max_iterations = args.max_iterations;
   FLING_CHECK(args.hessian == "gauss_newton" || args.hessian == "full" || args.hessian == "hybrid", args.scene,
               "--hessian", args.hessian, "expected gauss_newton, full or hybrid");
@@ -147,7 +148,7 @@ void add_solve(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("solve", "Optimize the robot's joint trajectory for the scene's objective");
   cmd->add_option("scene", args->scene, "scene file (.json) with a robot and an objective")->required();
   cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
-  cmd->add_option("--solver", args->solver, "newton or ilqr")->capture_default_str();
+  cmd->add_option("--solver", args->solver, "newton, ilqr or ddp")->capture_default_str();
   cmd->add_option("--initial", args->initial, "initial guess: a joint trajectory CSV (default: the scene's controls, or hold)");
   cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
   cmd->add_option("--hessian", args->hessian,

@@ -77,7 +77,7 @@ struct BackwardPass {
 
 /// Eqs. 19 and 22 without tensor terms. False when some Q_uu + λI is not positive definite.
 bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U,
-                   const TrajectoryLinearization& lin, double lambda, BackwardPass& out) {
+                   const TrajectoryLinearization& lin, double lambda, bool second_order, BackwardPass& out) {
   const int n = p.num_steps, nc = L.num_controls, nz = L.size();
   const TrajectoryRef t = trajectory_ref(p, traj, U);
   VecX g;
@@ -96,12 +96,22 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     const MatX VzzFu = Vzz * Fu;
     const VecX Qz = g.head(nz) + Fz.transpose() * Vz;
     const VecX Qu = g.tail(nc) + Fu.transpose() * Vz;
-    const MatX Qzz = H.topLeftCorner(nz, nz) + Fz.transpose() * VzzFz;
-    const MatX Quu = H.bottomRightCorner(nc, nc) + Fu.transpose() * VzzFu;
-    const MatX Quz = H.bottomLeftCorner(nc, nz) + Fu.transpose() * VzzFz;
-    MatX Quu_reg = Quu;
-    Quu_reg.diagonal().array() += lambda;
-    const Eigen::LLT<MatX> llt(Quu_reg);
+    // DDP adds V'_x · f_ww through the implicit function theorem. Far from a minimum that curvature can make
+    // Q_uu indefinite; the stage then falls back to iLQR's (Gauss–Newton) curvature, as Newton's hybrid does.
+    MatX Hw = H;
+    if (second_order) Hw += implicit_transition_curvature(p, L, traj, U, i, Fz, Fu, Vz.head(L.num_dofs));
+    MatX Qzz, Quu, Quz;
+    Eigen::LLT<MatX> llt;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (attempt == 1) Hw = H;  // the iLQR fallback
+      Qzz = Hw.topLeftCorner(nz, nz) + Fz.transpose() * VzzFz;
+      Quu = Hw.bottomRightCorner(nc, nc) + Fu.transpose() * VzzFu;
+      Quz = Hw.bottomLeftCorner(nc, nz) + Fu.transpose() * VzzFz;
+      MatX Quu_reg = Quu;
+      Quu_reg.diagonal().array() += lambda;
+      llt.compute(Quu_reg);
+      if (llt.info() == Eigen::Success || !second_order) break;
+    }
     if (llt.info() != Eigen::Success) return false;
     out.k[i] = -llt.solve(Qu);
     out.K[i] = -llt.solve(Quz);
@@ -178,6 +188,10 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
   }
   result.objective = objective_value(problem, trajectory_ref(problem, result.trajectory, U0), &result.term_values);
   double lambda = options.lambda;
+  // DDP's tensor terms pay near a minimum; far from it they can make the value function's curvature
+  // indefinite. So DDP takes iLQR steps until one is accepted in full (α = 1), and keeps its tensor terms
+  // while steps stay full.
+  bool tensor_terms = false;
 
   for (int iteration = 0;; ++iteration) {
     t0 = Clock::now();
@@ -200,7 +214,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
 
     BackwardPass bp;
     t0 = Clock::now();
-    while (!backward_pass(problem, layout, result.trajectory, result.controls, lin, lambda, bp)) {
+    while (!backward_pass(problem, layout, result.trajectory, result.controls, lin, lambda, tensor_terms, bp)) {
       lambda = std::max(lambda * options.lambda_factor, options.lambda_min);
       if (lambda > options.lambda_max) {
         result.status = SolveStatus::line_search_failed;
@@ -230,6 +244,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         result.objective = value;
         result.term_values = std::move(terms);
         accepted = true;
+        tensor_terms = options.second_order && alpha == 1.0;
         if (options.adaptive) lambda = std::max(lambda / options.lambda_factor, options.lambda_min);
         log = IterationLog{};
         log.lambda = lambda;
@@ -237,7 +252,8 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         log.rollouts = rollouts;
         log.solve_seconds = backward_seconds;
         log.rollout_seconds = since(t0);
-        if (previous - value <= options.relative_decrease * std::abs(previous)) {
+        // A tiny decrease means convergence only for a full step: a damped one may just be short.
+        if (alpha == 1.0 && previous - value <= options.relative_decrease * std::abs(previous)) {
           const TrajectoryLinearization lf = linearize(problem, result.trajectory, result.controls);
           log.iteration = iteration + 1;
           log.objective = value;
@@ -252,6 +268,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
       }
     }
     if (!accepted) {
+      tensor_terms = false;
       if (!options.adaptive || lambda * options.lambda_factor > options.lambda_max) {
         result.status = SolveStatus::line_search_failed;
         return result;

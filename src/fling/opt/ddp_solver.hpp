@@ -4,7 +4,8 @@
 /// augmented state of Eq. 28 (stage_layout.hpp), transition derivatives by the implicit function theorem
 /// (Eq. 30, from each step's kept factorization: f_u = −(∂g/∂x')⁻¹ ∂g/∂u, ∂x'/∂x_{i+1−l} = −(∂g/∂x')⁻¹ B_l),
 /// the backward pass of Eqs. 19 and 22, and the forward pass with feedback (Eq. 32) and backtracking on α.
-/// This is iLQR: the tensor terms V'_x·f_xx, f_ux, f_uu of Eq. 19 are dropped (Gauss–Newton in stages).
+/// Two variants: iLQR drops the tensor terms V'_x·f_xx, f_ux, f_uu of Eq. 19 (Gauss–Newton in stages); DDP
+/// keeps them, through the implicit function theorem (implicit_transition_curvature in stage_layout.hpp).
 #include <functional>
 #include <string>
 
@@ -14,6 +15,7 @@
 namespace fling {
 
 struct IlqrOptions {
+  bool second_order = false;  ///< DDP: include the tensor terms of Eq. 19 (else iLQR)
   int max_iterations = 100;
   double relative_decrease = 1e-9;   ///< converged when an accepted step decreased O by ≤ this·|O|
   double gradient_tolerance = 1e-9;  ///< converged when ‖dO/dU‖₂ ≤ this (adjoint gradient, as Newton's)
@@ -30,6 +32,7 @@ struct IlqrOptions {
   void validate(const std::string& where = "solver") const;
 };
 
+/// iLQR or, with options.second_order, DDP.
 SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions& options = {},
                        const std::function<void(const IterationLog&)>& on_iteration = {});
 

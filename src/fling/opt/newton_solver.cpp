@@ -154,7 +154,8 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         log.rollouts = rollouts;
         log.solve_seconds = solve_seconds;
         log.rollout_seconds = since(t0);
-        if (previous - value <= options.relative_decrease * std::abs(previous)) {
+        // A tiny decrease means convergence only for a full step: a damped one may just be short.
+        if (alpha == 1.0 && previous - value <= options.relative_decrease * std::abs(previous)) {
           // Record the final iterate, then stop.
           log.iteration = iteration + 1;
           log.objective = value;

@@ -5,6 +5,8 @@
 
 #include "fling/core/error.hpp"
 #include "fling/opt/linearization.hpp"
+#include "fling/physics/assembly.hpp"
+#include "fling/sim/control_derivatives.hpp"
 
 namespace fling {
 
@@ -55,6 +57,34 @@ void stage_transition(const Problem& p, const StageLayout& L, Trajectory& traj, 
   for (int l = 1; l < L.state_blocks; ++l) Fz.block(L.state_offset(l), L.state_offset(l - 1), nx, nx).setIdentity();
   if (L.control_blocks > 0) Fu.block(L.control_offset(0), 0, nc, nc).setIdentity();
   for (int m = 1; m < L.control_blocks; ++m) Fz.block(L.control_offset(m), L.control_offset(m - 1), nc, nc).setIdentity();
+}
+
+MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
+                                   const MatX& Fz, const MatX& Fu, const VecX& v) {
+  const int nx = L.num_dofs, nc = L.num_controls, nz = L.size(), nw = nz + nc;
+  VecX lambda;
+  traj.data[i].factor->solve(v, lambda);
+  lambda = -lambda;
+  const VecX& x = traj.states[i + 1];
+  // ∂²(λᵀg)/∂x² = T(λ); the u-parts through the coupling and the kinematics.
+  RobotPointsData points(*p.points);
+  robot_points_forward(*p.points, U.row(i).transpose(), points);
+  robot_points_jacobian(*p.points, points);
+  ControlDerivativesData cd(*p.model, *p.points);
+  control_jacobian(*p.model, x, points, cd);
+  control_second_derivatives(*p.model, *p.points, x, lambda, points, cd);
+  SpMat T = p.model->pattern().hessian_structure();
+  AssemblyScratch scratch;
+  assemble_hessian_directional(p.model->system(), p.model->pattern(), x, points.a, lambda, T, scratch);
+  MatX Gx(nx, nw);
+  Gx << Fz.topRows(nx), Fu.topRows(nx);
+  const MatX TGx = T * Gx;
+  MatX C = Gx.transpose() * TGx;
+  const MatX cross = Gx.transpose() * cd.d2g_xu;  // nw × nc: the x–u block seen through G
+  C.rightCols(nc) += cross;
+  C.bottomRows(nc) += cross.transpose();
+  C.bottomRightCorner(nc, nc) += cd.d2g_uu;
+  return 0.5 * (C + C.transpose());
 }
 
 }  // namespace fling

@@ -37,4 +37,12 @@ struct TrajectoryLinearization;
 void stage_transition(const Problem& problem, const StageLayout& layout, Trajectory& traj,
                       const TrajectoryLinearization& lin, int i, MatX& Fz, MatX& Fu);
 
+/// The second-order term of DDP for implicit dynamics (Eq. 19, in parentheses): vᵀ ∂²x_{i+1}/∂w², with
+/// w = (z_i, u_i), for v = V'_x (the x_{i+1} part of the next value gradient). By the implicit function
+/// theorem, with λ = −(∂g_i/∂x_{i+1})⁻¹ v and G = ∂(x_{i+1}, u_i)/∂w = [F_z, F_u (x rows); 0, I]:
+///   vᵀ x_ww = Gᵀ [∂²(λᵀg)/∂x², ∂²(λᵀg)/∂x∂u; ·ᵀ, ∂²(λᵀg)/∂u²] G
+/// (g is linear in the lagged states). (#z + n_c) square. Requires stage_transition's Fz, Fu at step i.
+MatX implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
+                                   const MatX& U, int i, const MatX& Fz, const MatX& Fu, const VecX& v);
+
 }  // namespace fling
