@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fling/core/error.hpp"
+#include "fling/opt/solve_start.hpp"
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/objective_derivatives.hpp"
 #include "fling/opt/stage_layout.hpp"
@@ -169,24 +170,12 @@ double gradient_norm(const Problem& p, Trajectory& traj, const MatX& U, const Tr
 SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions& options,
                        const std::function<void(const IterationLog&)>& on_iteration) {
   options.validate();
-  FLING_CHECK(U0.rows() == problem.num_steps && U0.cols() == problem.num_controls(), "", "controls",
-              std::to_string(U0.rows()) + "x" + std::to_string(U0.cols()), "expected ", problem.num_steps, " × ",
-              problem.num_controls());
   const StageLayout layout = make_stage_layout(problem);
   const auto start = Clock::now();
   SolveResult result;
-  result.controls = U0;
-  auto t0 = Clock::now();
-  result.trajectory = simulate(problem, U0, true);
   IterationLog log;
-  log.rollouts = 1;
-  log.rollout_seconds = since(t0);
-  if (!result.trajectory.ok()) {
-    result.status = SolveStatus::initial_rollout_failed;
-    result.log.push_back(log);
-    return result;
-  }
-  result.objective = objective_value(problem, trajectory_ref(problem, result.trajectory, U0), &result.term_values);
+  if (!start_solve(problem, U0, result, log)) return result;
+  auto t0 = Clock::now();
   double lambda = options.lambda;
   // DDP's tensor terms pay near a minimum; far from it they can make the value function's curvature
   // indefinite. So DDP takes iLQR steps until one is accepted in full (α = 1), and keeps its tensor terms

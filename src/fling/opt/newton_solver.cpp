@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fling/core/error.hpp"
+#include "fling/opt/solve_start.hpp"
 #include "fling/opt/full_newton_hessian.hpp"
 #include "fling/opt/gauss_newton.hpp"
 #include "fling/opt/linearization.hpp"
@@ -48,24 +49,11 @@ MatX unflatten(const VecX& v, Eigen::Index rows, Eigen::Index cols) {
 SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSolverOptions& options,
                          const std::function<void(const IterationLog&)>& on_iteration) {
   options.validate();
-  FLING_CHECK(U0.rows() == problem.num_steps && U0.cols() == problem.num_controls(), "", "controls",
-              std::to_string(U0.rows()) + "x" + std::to_string(U0.cols()), "expected ", problem.num_steps, " × ",
-              problem.num_controls());
   const auto start = Clock::now();
   SolveResult result;
-  result.controls = U0;
-  auto t0 = Clock::now();
-  result.trajectory = simulate(problem, U0, true);
   IterationLog log;
-  log.rollouts = 1;
-  log.rollout_seconds = since(t0);
-  if (!result.trajectory.ok()) {
-    result.status = SolveStatus::initial_rollout_failed;
-    log.seconds = since(start);
-    result.log.push_back(log);
-    return result;
-  }
-  result.objective = objective_value(problem, trajectory_ref(problem, result.trajectory, U0), &result.term_values);
+  if (!start_solve(problem, U0, result, log)) return result;
+  auto t0 = Clock::now();
 
   double lambda = 0.0;
   for (int iteration = 0;; ++iteration) {

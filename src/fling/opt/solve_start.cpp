@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/solve_start.hpp"
+
+#include <chrono>
+
+#include "fling/core/error.hpp"
+
+namespace fling {
+
+bool start_solve(const Problem& problem, const MatX& U0, SolveResult& result, IterationLog& log) {
+  FLING_CHECK(U0.rows() == problem.num_steps && U0.cols() == problem.num_controls(), "", "controls",
+              std::to_string(U0.rows()) + "x" + std::to_string(U0.cols()), "expected ", problem.num_steps, " × ",
+              problem.num_controls());
+  const auto t0 = std::chrono::steady_clock::now();
+  result.controls = U0;
+  result.trajectory = simulate(problem, U0, true);
+  log = IterationLog{};
+  log.rollouts = 1;
+  log.rollout_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!result.trajectory.ok()) {
+    result.status = SolveStatus::initial_rollout_failed;
+    log.seconds = log.rollout_seconds;
+    result.log.push_back(log);
+    return false;
+  }
+  result.objective = objective_value(problem, trajectory_ref(problem, result.trajectory, U0), &result.term_values);
+  return true;
+}
+
+}  // namespace fling
