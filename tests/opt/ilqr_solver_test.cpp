@@ -265,3 +265,40 @@ TEST(Ddp, ReachesNewtonsOptimumOnAGrippedBarAndThePendulum) {
 
 }  // namespace
 }  // namespace fling::testing
+
+namespace fling::testing {
+namespace {
+
+TEST(StageTransition, StructuredRiccatiProductsEqualDenseOnes) {
+  const CarriedSystem c = yumi_gripped_bar();
+  for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+    Problem p;
+    p.model = std::make_shared<const StepModel>(c.system, scheme, 0.01);
+    p.points = c.points;
+    p.initial_history = history_at_rest(c.x0, scheme);
+    p.initial_controls = c.u0;
+    p.num_steps = 3;
+    p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
+    for (int k = 0; k < 3; ++k) p.terms.push_back(test_control_term(k, 0, 1.0, 0.0));  // two control lags
+    MatX U(3, p.num_controls());
+    for (int k = 0; k < 3; ++k) U.row(k) = c.u0.transpose();
+    Trajectory traj = simulate(p, U, true);
+    const StageLayout L = make_stage_layout(p);
+    const TrajectoryLinearization lin = linearize(p, traj, U);
+    MatX Fz, Fu;
+    stage_transition(p, L, traj, lin, 1, Fz, Fu);
+    MatX V = MatX::Random(L.size(), L.size());
+    V = (V + V.transpose()).eval();
+    RiccatiProducts r;
+    riccati_products(p, L, Fz, Fu, V, r);
+    const MatX VFz = V * Fz, VFu = V * Fu;
+    EXPECT_LT((r.VFz - VFz).norm(), 1e-10 * VFz.norm()) << scheme.name;
+    EXPECT_LT((r.VFu - VFu).norm(), 1e-10 * VFu.norm()) << scheme.name;
+    EXPECT_LT((r.FzVFz - Fz.transpose() * VFz).norm(), 1e-10 * r.FzVFz.norm()) << scheme.name;
+    EXPECT_LT((r.FuVFz - Fu.transpose() * VFz).norm(), 1e-10 * r.FuVFz.norm()) << scheme.name;
+    EXPECT_LT((r.FuVFu - Fu.transpose() * VFu).norm(), 1e-10 * r.FuVFu.norm()) << scheme.name;
+  }
+}
+
+}  // namespace
+}  // namespace fling::testing

@@ -90,11 +90,11 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
   out.K.assign(n, MatX());
   out.dV1 = out.dV2 = 0;
   MatX Fz, Fu;
+  RiccatiProducts products;
   for (int i = n - 1; i >= 0; --i) {
     stage_transition(p, L, traj, lin, i, Fz, Fu);  // Eq. 30
     stage_cost_derivatives(p, L, t, i, g, H);
-    const MatX VzzFz = Vzz * Fz;
-    const MatX VzzFu = Vzz * Fu;
+    riccati_products(p, L, Fz, Fu, Vzz, products);
     const VecX Qz = g.head(nz) + Fz.transpose() * Vz;
     const VecX Qu = g.tail(nc) + Fu.transpose() * Vz;
     // DDP adds V'_x · f_ww through the implicit function theorem. Far from a minimum that curvature can make
@@ -105,9 +105,9 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     Eigen::LLT<MatX> llt;
     for (int attempt = 0; attempt < 2; ++attempt) {
       if (attempt == 1) Hw = H;  // the iLQR fallback
-      Qzz = Hw.topLeftCorner(nz, nz) + Fz.transpose() * VzzFz;
-      Quu = Hw.bottomRightCorner(nc, nc) + Fu.transpose() * VzzFu;
-      Quz = Hw.bottomLeftCorner(nc, nz) + Fu.transpose() * VzzFz;
+      Qzz = Hw.topLeftCorner(nz, nz) + products.FzVFz;
+      Quu = Hw.bottomRightCorner(nc, nc) + products.FuVFu;
+      Quz = Hw.bottomLeftCorner(nc, nz) + products.FuVFz;
       MatX Quu_reg = Quu;
       Quu_reg.diagonal().array() += lambda;
       llt.compute(Quu_reg);

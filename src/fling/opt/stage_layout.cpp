@@ -59,6 +59,42 @@ void stage_transition(const Problem& p, const StageLayout& L, Trajectory& traj, 
   for (int m = 1; m < L.control_blocks; ++m) Fz.block(L.control_offset(m), L.control_offset(m - 1), nc, nc).setIdentity();
 }
 
+void riccati_products(const Problem& p, const StageLayout& L, const MatX& Fz, const MatX& Fu, const MatX& V,
+                      RiccatiProducts& out) {
+  const int nx = L.num_dofs, nc = L.num_controls, nz = L.size();
+  const int hist = p.model->scheme().history_size();
+  const std::vector<double>& c = p.model->scheme().c;
+  // The dense parts: D = ∂x'/∂x_i / (−c_1)·(−1)… written as D_l = −c_l·P with P = A⁻¹M/h², and X_u = −A⁻¹∂g/∂u.
+  const MatX P = Fz.block(0, L.state_offset(0), nx, nx) / (-c[1]);
+  const MatX Xu = Fu.topRows(nx);
+  const bool control_shift = L.control_blocks > 0;
+  // V F_z: the dense block row, then the shifts (column block l−1 of F_z picks row block l of z).
+  const MatX VP = V.leftCols(nx) * P;
+  out.VFz.setZero(nz, nz);
+  for (int l = 1; l <= hist; ++l) out.VFz.middleCols(L.state_offset(l - 1), nx) = -c[l] * VP;
+  for (int l = 1; l < L.state_blocks; ++l) out.VFz.middleCols(L.state_offset(l - 1), nx) += V.middleCols(L.state_offset(l), nx);
+  for (int m = 1; m < L.control_blocks; ++m)
+    out.VFz.middleCols(L.control_offset(m - 1), nc) += V.middleCols(L.control_offset(m), nc);
+  // V F_u.
+  out.VFu = V.leftCols(nx) * Xu;
+  if (control_shift) out.VFu += V.middleCols(L.control_offset(0), nc);
+  // F_zᵀ (V F_z): the same structure on the rows.
+  const MatX PtTop = P.transpose() * out.VFz.topRows(nx);
+  out.FzVFz.setZero(nz, nz);
+  for (int l = 1; l <= hist; ++l) out.FzVFz.middleRows(L.state_offset(l - 1), nx) = -c[l] * PtTop;
+  for (int l = 1; l < L.state_blocks; ++l)
+    out.FzVFz.middleRows(L.state_offset(l - 1), nx) += out.VFz.middleRows(L.state_offset(l), nx);
+  for (int m = 1; m < L.control_blocks; ++m)
+    out.FzVFz.middleRows(L.control_offset(m - 1), nc) += out.VFz.middleRows(L.control_offset(m), nc);
+  // F_uᵀ (V F_z) and F_uᵀ (V F_u).
+  out.FuVFz = Xu.transpose() * out.VFz.topRows(nx);
+  out.FuVFu = Xu.transpose() * out.VFu.topRows(nx);
+  if (control_shift) {
+    out.FuVFz += out.VFz.middleRows(L.control_offset(0), nc);
+    out.FuVFu += out.VFu.middleRows(L.control_offset(0), nc);
+  }
+}
+
 MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
                                    const MatX& Fz, const MatX& Fu, const VecX& v) {
   const int nx = L.num_dofs, nc = L.num_controls, nz = L.size(), nw = nz + nc;

@@ -37,6 +37,20 @@ struct TrajectoryLinearization;
 void stage_transition(const Problem& problem, const StageLayout& layout, Trajectory& traj,
                       const TrajectoryLinearization& lin, int i, MatX& Fz, MatX& Fu);
 
+/// The products of the Riccati sweep, F_zᵀ V F_z, F_uᵀ V F_z, F_uᵀ V F_u (V symmetric, #z square), computed
+/// from F's structure instead of dense products: F_z is a shift plus one dense block row that is
+/// −(c_l/h²) A⁻¹M for every lag l, F_u is −A⁻¹∂g/∂u on top plus an identity. About 6× fewer flops than
+/// dense at the rod's size (#z = 626). Fz, Fu as from stage_transition.
+struct RiccatiProducts {
+  MatX VFz;    ///< V F_z, #z × #z
+  MatX VFu;    ///< V F_u, #z × n_c
+  MatX FzVFz;  ///< F_zᵀ V F_z
+  MatX FuVFz;  ///< F_uᵀ V F_z, n_c × #z
+  MatX FuVFu;  ///< F_uᵀ V F_u
+};
+void riccati_products(const Problem& problem, const StageLayout& layout, const MatX& Fz, const MatX& Fu,
+                      const MatX& V, RiccatiProducts& out);
+
 /// The second-order term of DDP for implicit dynamics (Eq. 19, in parentheses): vᵀ ∂²x_{i+1}/∂w², with
 /// w = (z_i, u_i), for v = V'_x (the x_{i+1} part of the next value gradient). By the implicit function
 /// theorem, with λ = −(∂g_i/∂x_{i+1})⁻¹ v and G = ∂(x_{i+1}, u_i)/∂w = [F_z, F_u (x rows); 0, I]:
