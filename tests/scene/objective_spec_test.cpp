@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -22,7 +23,8 @@ using nlohmann::json;
 const std::string kSource = FLING_SOURCE_DIR;
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_objective_spec_test";
+  // One folder per process: ctest runs tests in parallel processes that would race on shared files.
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_objective_spec_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <unistd.h>
 #include <fstream>
 
 #include "fling/core/error.hpp"
@@ -15,7 +16,8 @@ namespace {
 const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_scene_test";
+  // One folder per process: ctest runs tests in parallel processes that would race on shared files.
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_scene_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;
