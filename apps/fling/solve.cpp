@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -111,6 +112,28 @@ void run_solve(const SolveArgs& args) {
     metrics.push_back(j);
   }
   summary["task"] = metrics;
+  {
+    // The trajectory against the URDF's limits: the smallest distance to a position bound (rad or m) and
+    // the largest |velocity| as a fraction of the velocity limit (backward differences, u_{−1} first).
+    const ControlLimits limits = controlled_limits(*scene.robot);
+    const std::vector<std::string> joints = controlled_names(*scene.robot);
+    double position_margin = std::numeric_limits<double>::infinity(), velocity_ratio = 0;
+    std::string position_joint, velocity_joint;
+    VecX previous = scene.initial_controls;
+    for (Eigen::Index i = 0; i < r.controls.rows(); ++i) {
+      const VecX u = r.controls.row(i).transpose();
+      for (Eigen::Index j = 0; j < u.size(); ++j) {
+        const double margin = std::min(u[j] - limits.lower[j], limits.upper[j] - u[j]);
+        if (margin < position_margin) position_margin = margin, position_joint = joints[j];
+        const double ratio = std::abs(u[j] - previous[j]) / scene.spec.time_step / limits.velocity[j];
+        if (ratio > velocity_ratio) velocity_ratio = ratio, velocity_joint = joints[j];
+      }
+      previous = u;
+    }
+    summary["joint_limits"] = {{"min_position_margin", position_margin}, {"min_position_margin_joint", position_joint},
+                               {"max_velocity_fraction", velocity_ratio}, {"max_velocity_joint", velocity_joint},
+                               {"within_limits", position_margin >= 0 && velocity_ratio <= 1}};
+  }
   write_results(args.out, scene, r.trajectory.states, r.controls, summary);
   write_convergence_csv(args.out + "/convergence.csv", r.log);
   if (!r.feedback_gains.empty()) {
@@ -138,6 +161,10 @@ void run_solve(const SolveArgs& args) {
     if (m.kind == "placement")
       std::printf("  %s at t = %.3f s: mean distance %.4f m, max %.4f m\n", m.name.c_str(), m.time, m.distance, m.max_distance);
   }
+  const auto& jl = summary["joint_limits"];
+  std::printf("  joint limits: closest %.3f rad to a bound (%s), fastest %.0f%% of its velocity limit (%s)\n",
+              jl["min_position_margin"].get<double>(), jl["min_position_margin_joint"].get<std::string>().c_str(),
+              100 * jl["max_velocity_fraction"].get<double>(), jl["max_velocity_joint"].get<std::string>().c_str());
   if (!is_converged(r.status)) set_exit_code(1);
 }
 

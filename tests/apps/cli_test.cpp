@@ -116,6 +116,8 @@ TEST(Cli, SolvePendulumHitsItsTargetAndOutputsAgree) {
   EXPECT_TRUE(s["converged"].get<bool>()) << s.dump(2);
   EXPECT_LT(s["task"][0]["distance"].get<double>(), 1e-3);
   EXPECT_LT(s["objective"].get<double>(), s["initial_objective"].get<double>());
+  EXPECT_TRUE(s["joint_limits"]["within_limits"].get<bool>()) << s["joint_limits"].dump();
+  EXPECT_GT(s["joint_limits"]["min_position_margin"].get<double>(), 0.0);
   // convergence.csv: one row per logged iteration, the last objective = summary's.
   std::ifstream csv(dir / "convergence.csv");
   std::string line, last;
