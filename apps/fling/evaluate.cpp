@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: MIT
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -6,7 +7,6 @@
 
 #include "commands.hpp"
 #include "fling/opt/linearization.hpp"
-#include "fling/opt/objective_derivatives.hpp"
 #include "fling/scene/scene_problem.hpp"
 
 namespace fling::cli {
@@ -41,8 +41,7 @@ void run_evaluate(const EvaluateArgs& args) {
   }
   for (const auto& [name, value] : by_name) std::printf("term,%s,%.17g\n", name.c_str(), value);
   if (!args.gradient) return;
-  const ObjectiveDerivatives d = objective_derivatives(problem, t, false);
-  const VecX g = adjoint_gradient(problem, traj, linearize(problem, traj, U), d.dO_dX, d.dO_dU);
+  const VecX g = total_gradient(problem, traj, U);
   const std::vector<std::string> joints = controlled_names(*scene.robot);
   std::printf("step,time,joint,dO_du\n");
   for (int i = 0; i < problem.num_steps; ++i)

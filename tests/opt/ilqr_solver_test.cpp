@@ -14,6 +14,7 @@
 #include "fling/physics/coupling_energy.hpp"
 #include "fling/physics/gravity_energy.hpp"
 #include "fling/robot/urdf_loader.hpp"
+#include "support/pendulum_problem.hpp"
 #include "support/random.hpp"
 #include "support/robot_systems.hpp"
 #include "support/test_objective_terms.hpp"
@@ -21,11 +22,7 @@
 namespace fling::testing {
 namespace {
 
-MatX hold(const Problem& p) {
-  MatX U(p.num_steps, p.num_controls());
-  for (int k = 0; k < p.num_steps; ++k) U.row(k) = p.initial_controls.transpose();
-  return U;
-}
+MatX hold(const Problem& p) { return hold_controls(p); }
 
 /// A point mass on a spring (Eq. 3) to a gantry robot's tool: linear dynamics in x and u.
 Problem linear_quadratic_problem(const BdfScheme& scheme) {
@@ -75,19 +72,8 @@ TEST(Ilqr, SolvesTheLinearQuadraticCaseInOneIteration) {
   }
 }
 
-Problem pendulum_problem() {
-  const CarriedSystem c = yumi_tcp_pendulum();
-  Problem p;
-  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf2(), 0.02);
-  p.points = c.points;
-  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf2());
-  p.initial_controls = c.u0;
-  p.num_steps = 20;
-  const Trajectory still = simulate(p, hold(p), false);
-  p.terms.push_back(test_node_term(0, 20, still.states.back().head<3>() + Vec3(0.05, -0.03, 0.02), 1e3, 0.0));
-  for (int k = 0; k < p.num_steps; ++k) p.terms.push_back(test_control_term(k, 0, 1e-2, 0.0));
-  return p;
-}
+/// The shared test pendulum (support/pendulum_problem.hpp): 20 steps, smoothing 1e-2.
+Problem pendulum_problem() { return testing::pendulum_problem(20, Vec3(0.05, -0.03, 0.02), 1e-2); }
 
 Problem bar_problem() {
   const CarriedSystem c = yumi_gripped_bar();

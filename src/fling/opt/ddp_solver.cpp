@@ -25,6 +25,9 @@ void IlqrOptions::validate(const std::string& where) const {
 
 namespace {
 
+/// A predicted decrease this small relative to O is round-off: a failing line search there is convergence.
+constexpr double kRoundOffDecrease = 1e-12;
+
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -160,11 +163,6 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
   return true;
 }
 
-double gradient_norm(const Problem& p, Trajectory& traj, const MatX& U, const TrajectoryLinearization& lin) {
-  const ObjectiveDerivatives d = objective_derivatives(p, trajectory_ref(p, traj, U), false);
-  return adjoint_gradient(p, traj, lin, d.dO_dX, d.dO_dU).norm();
-}
-
 }  // namespace
 
 SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions& options,
@@ -185,9 +183,10 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
   for (int iteration = 0;; ++iteration) {
     t0 = Clock::now();
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
+    const ObjectiveDerivatives d = objective_derivatives(problem, trajectory_ref(problem, result.trajectory, result.controls), false);
     log.iteration = iteration;
     log.objective = result.objective;
-    log.gradient_norm = gradient_norm(problem, result.trajectory, result.controls, lin);
+    log.gradient_norm = adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU).norm();
     log.derivative_seconds = since(t0);
     log.seconds = since(start);
     result.log.push_back(log);
@@ -201,32 +200,36 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
       return result;
     }
 
-    BackwardPass bp;
-    t0 = Clock::now();
-    while (!backward_pass(problem, layout, result.trajectory, result.controls, lin, lambda, tensor_terms, bp)) {
-      lambda = std::max(lambda * options.lambda_factor, options.lambda_min);
-      if (lambda > options.lambda_max) {
-        result.status = SolveStatus::line_search_failed;
-        return result;
-      }
-    }
-    result.feedback_gains = bp.K;
-    const double backward_seconds = since(t0);
-
-    t0 = Clock::now();
-    double alpha = 1.0;
+    // Backward pass and line search; when no step is accepted, retry from the same iterate (same
+    // linearization) with a larger λ — more conservative steps — and without the tensor terms.
     int rollouts = 0;
-    bool accepted = false;
-    Trajectory candidate;
-    MatX candidate_U;
-    for (int halving = 0; halving < options.max_line_search; ++halving, alpha *= 0.5) {
-      ++rollouts;
-      if (!forward_pass(problem, layout, result.trajectory, result.controls, bp, alpha, candidate, candidate_U)) continue;
-      std::vector<double> terms;
-      const double value = objective_value(problem, trajectory_ref(problem, candidate, candidate_U), &terms);
-      const double expected = -(alpha * bp.dV1 + alpha * alpha * bp.dV2);
-      const double actual = result.objective - value;
-      if (actual > 0 && actual >= options.armijo * expected) {
+    double backward_seconds = 0;
+    t0 = Clock::now();
+    for (;;) {
+      BackwardPass bp;
+      const auto tb = Clock::now();
+      while (!backward_pass(problem, layout, result.trajectory, result.controls, lin, lambda, tensor_terms, bp)) {
+        lambda = std::max(lambda * options.lambda_factor, options.lambda_min);
+        if (lambda > options.lambda_max) {
+          result.status = SolveStatus::line_search_failed;
+          return result;
+        }
+      }
+      result.feedback_gains = bp.K;
+      backward_seconds += since(tb);
+
+      double alpha = 1.0;
+      bool accepted = false;
+      Trajectory candidate;
+      MatX candidate_U;
+      for (int halving = 0; halving < options.max_line_search; ++halving, alpha *= 0.5) {
+        ++rollouts;
+        if (!forward_pass(problem, layout, result.trajectory, result.controls, bp, alpha, candidate, candidate_U)) continue;
+        std::vector<double> terms;
+        const double value = objective_value(problem, trajectory_ref(problem, candidate, candidate_U), &terms);
+        const double expected = -(alpha * bp.dV1 + alpha * alpha * bp.dV2);
+        const double actual = result.objective - value;
+        if (!(actual > 0 && actual >= options.armijo * expected)) continue;
         const double previous = result.objective;
         result.controls = candidate_U;
         result.trajectory = std::move(candidate);
@@ -240,13 +243,12 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         log.alpha = alpha;
         log.rollouts = rollouts;
         log.solve_seconds = backward_seconds;
-        log.rollout_seconds = since(t0);
+        log.rollout_seconds = since(t0) - backward_seconds;
         // A tiny decrease means convergence only for a full step: a damped one may just be short.
         if (alpha == 1.0 && previous - value <= options.relative_decrease * std::abs(previous)) {
-          const TrajectoryLinearization lf = linearize(problem, result.trajectory, result.controls);
           log.iteration = iteration + 1;
           log.objective = value;
-          log.gradient_norm = gradient_norm(problem, result.trajectory, result.controls, lf);
+          log.gradient_norm = total_gradient(problem, result.trajectory, result.controls).norm();
           log.seconds = since(start);
           result.log.push_back(log);
           if (on_iteration) on_iteration(log);
@@ -255,20 +257,17 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         }
         break;
       }
-    }
-    if (!accepted) {
+      if (accepted) break;
+      if (-bp.dV1 <= kRoundOffDecrease * std::abs(result.objective)) {
+        result.status = SolveStatus::converged_objective;  // nothing left to gain above round-off
+        return result;
+      }
       tensor_terms = false;
       if (!options.adaptive || lambda * options.lambda_factor > options.lambda_max) {
         result.status = SolveStatus::line_search_failed;
         return result;
       }
-      lambda *= options.lambda_factor;  // retry from the same iterate with a more conservative step
-      log = IterationLog{};
-      log.lambda = lambda;
-      log.rollouts = rollouts;
-      log.rollout_seconds = since(t0);
-      --iteration;  // a rejected iteration is not counted
-      result.log.pop_back();
+      lambda *= options.lambda_factor;
     }
   }
 }

@@ -2,6 +2,7 @@
 #include "fling/opt/linearization.hpp"
 
 #include "fling/core/error.hpp"
+#include "fling/opt/objective_derivatives.hpp"
 #include "fling/sim/control_derivatives.hpp"
 
 namespace fling {
@@ -55,6 +56,11 @@ VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const Trajectory
   for (int i = 0; i < n; ++i) grad.segment(static_cast<Eigen::Index>(i) * nc, nc) += lin.dg_du[i].transpose() * lambda[i];
   if (lambdas) *lambdas = std::move(lambda);
   return grad;
+}
+
+VecX total_gradient(const Problem& problem, Trajectory& traj, const MatX& U) {
+  const ObjectiveDerivatives d = objective_derivatives(problem, trajectory_ref(problem, traj, U), false);
+  return adjoint_gradient(problem, traj, linearize(problem, traj, U), d.dO_dX, d.dO_dU);
 }
 
 MatX sensitivity_rows(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,

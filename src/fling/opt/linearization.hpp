@@ -29,6 +29,10 @@ VecX lag_block_diagonal(const Problem& problem, int lag);
 VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
                       const VecX& dO_dX, const VecX& dO_dU, std::vector<VecX>* lambdas = nullptr);
 
+/// dO/dU at (traj, U) from scratch: the objective's partials, the linearization and the adjoint pass.
+/// Requires a rollout that kept its step data.
+VecX total_gradient(const Problem& problem, Trajectory& traj, const MatX& U);
+
 /// Rows of S for the given global state rows (each row r: x_{k}'s coordinate, r = (k−1)·#x + c), by one
 /// multi right-hand-side adjoint pass: row r of S is the adjoint gradient of O = x_r. When the objective's
 /// state Hessian touches few rows (targets at a few steps), this is all Gauss–Newton needs, at a fraction

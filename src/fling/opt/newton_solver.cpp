@@ -147,10 +147,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
           // Record the final iterate, then stop.
           log.iteration = iteration + 1;
           log.objective = value;
-          const TrajectoryRef tf = trajectory_ref(problem, result.trajectory, result.controls);
-          const ObjectiveDerivatives df = objective_derivatives(problem, tf, false);
-          const TrajectoryLinearization lf = linearize(problem, result.trajectory, result.controls);
-          log.gradient_norm = adjoint_gradient(problem, result.trajectory, lf, df.dO_dX, df.dO_dU).norm();
+          log.gradient_norm = total_gradient(problem, result.trajectory, result.controls).norm();
           log.seconds = since(start);
           result.log.push_back(log);
           if (on_iteration) on_iteration(log);
@@ -161,7 +158,9 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       }
     }
     if (!accepted) {
-      result.status = SolveStatus::line_search_failed;
+      // A predicted decrease at round-off level of O means there is nothing left to gain: converged.
+      result.status = -slope <= 1e-12 * std::abs(result.objective) ? SolveStatus::converged_objective
+                                                                   : SolveStatus::line_search_failed;
       return result;
     }
   }
