@@ -30,12 +30,12 @@ struct SolveArgs {
 void write_convergence_csv(const std::string& path, const std::vector<IterationLog>& log) {
   std::ofstream f(path);
   if (!f) throw InputError(path, "", "", "cannot write the convergence log");
-  f << "iteration,objective,gradient_norm,lambda,alpha,rollouts,seconds,rollout_seconds,derivative_seconds,solve_seconds\n";
+  f << "iteration,objective,gradient_norm,lambda,alpha,rollouts,seconds,rollout_seconds,derivative_seconds,solve_seconds,transition_seconds\n";
   f.precision(17);
   for (const IterationLog& l : log)
     f << l.iteration << ',' << l.objective << ',' << l.gradient_norm << ',' << l.lambda << ',' << l.alpha << ','
       << l.rollouts << ',' << l.seconds << ',' << l.rollout_seconds << ',' << l.derivative_seconds << ','
-      << l.solve_seconds << '\n';
+      << l.solve_seconds << ',' << l.transition_seconds << '\n';
 }
 
 void run_solve(const SolveArgs& args) {
@@ -82,20 +82,23 @@ void run_solve(const SolveArgs& args) {
   summary["iterations"] = r.iterations();
   const double seconds = r.log.empty() ? 0.0 : r.log.back().seconds;
   summary["seconds"] = seconds;
-  double rollout = 0, derivatives = 0, linear = 0;
+  double rollout = 0, derivatives = 0, linear = 0, transitions = 0;
   int rollouts = 0;
   for (const IterationLog& l : r.log) {
     rollout += l.rollout_seconds;
     derivatives += l.derivative_seconds;
     linear += l.solve_seconds;
+    transitions += l.transition_seconds;
     rollouts += l.rollouts;
   }
   const int iters = std::max(1, r.iterations());
-  // Newton: derivatives = S and the Gauss–Newton Hessian, linear_solve = the dense Cholesky; iLQR:
-  // derivatives = the linearization, backward_pass = f_x/f_u (Eq. 30) and the Riccati sweep.
+  // Newton: derivatives = S and the Gauss–Newton Hessian, linear_solve = the dense Cholesky; iLQR/DDP:
+  // derivatives = the linearization and the gradient, of which f_x_f_u = Eq. 30 for every stage;
+  // backward_pass = the Riccati sweep; rollout = the forward passes.
   summary["seconds_per_iteration"] = {{"total", seconds / iters}, {"rollout", rollout / iters},
                                       {"derivatives", derivatives / iters},
                                       {args.solver == "newton" ? "linear_solve" : "backward_pass", linear / iters}};
+  if (args.solver != "newton") summary["seconds_per_iteration"]["f_x_f_u"] = transitions / iters;
   summary["rollouts"] = rollouts;
   nlohmann::json terms = nlohmann::json::object();
   for (size_t i = 0; i < r.term_values.size() && i < problem.term_names.size(); ++i) {

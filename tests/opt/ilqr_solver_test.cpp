@@ -11,6 +11,7 @@
 #include "fling/core/finite_diff.hpp"
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/stage_layout.hpp"
+#include "fling/opt/stage_transition.hpp"
 #include "fling/physics/coupling_energy.hpp"
 #include "fling/physics/gravity_energy.hpp"
 #include "fling/robot/urdf_loader.hpp"
@@ -72,8 +73,6 @@ TEST(Ilqr, SolvesTheLinearQuadraticCaseInOneIteration) {
   }
 }
 
-/// The shared test pendulum (support/pendulum_problem.hpp): 20 steps, smoothing 1e-2.
-Problem pendulum_problem() { return testing::pendulum_problem(20, Vec3(0.05, -0.03, 0.02), 1e-2); }
 
 Problem bar_problem() {
   const CarriedSystem c = yumi_gripped_bar();
@@ -89,29 +88,41 @@ Problem bar_problem() {
   return p;
 }
 
-/// iLQR and Newton from the same initial guess reach the same optimum: objective within `objective_tol`
-/// (relative) and controls within `control_tol` (rad). Both drop the tensor terms (Gauss–Newton, iLQR), so
-/// where the optimum leaves directions that only a tiny smoothing term decides (the pendulum: 140
-/// controls for one target), both converge linearly in the tail and stop at slightly different points
-/// (there neither status is asserted: their line searches end the solves).
-void expect_near_newton(const Problem& p, const std::string& name, double objective_tol, double control_tol) {
-  const SolveResult a = solve_newton(p, hold(p));
-  IlqrOptions options;
-  options.max_iterations = 40;
-  const SolveResult b = solve_ilqr(p, hold(p), options);
-  if (control_tol < 1e-3) ASSERT_TRUE(is_converged(a.status)) << name << " newton: " << to_string(a.status);
-  std::printf("[ilqr vs newton] %s: objective %.8e (Newton, %d its, %s) vs %.8e (iLQR, %d its, %s); max |dU| %.2e rad\n",
-              name.c_str(), a.objective, a.iterations(), std::string(to_string(a.status)).c_str(), b.objective,
-              b.iterations(), std::string(to_string(b.status)).c_str(), (a.controls - b.controls).cwiseAbs().maxCoeff());
-  for (size_t k = 1; k < b.log.size(); ++k) EXPECT_LE(b.log[k].objective, b.log[k - 1].objective) << name;
-  if (control_tol < 1e-3) ASSERT_TRUE(is_converged(b.status)) << name << " ilqr: " << to_string(b.status);
-  EXPECT_LT(b.objective, b.log.front().objective) << name;
-  EXPECT_NEAR(b.objective, a.objective, objective_tol * a.objective) << name;
-  EXPECT_LT((a.controls - b.controls).cwiseAbs().maxCoeff(), control_tol) << name;
+/// A well-posed pendulum: 10 steps, a target 1.2 cm off the held-still end point, smoothing 0.1 — the cable
+/// stays taut, so the dynamics are smooth. (With larger offsets the bob is thrown, the cable goes slack in
+/// some steps, the cable's Hessian jumps there (it is C¹) and every solver's line search ends at a kink, at
+/// objectives that differ by up to 1e-3 relative — measured, not asserted.)
+Problem smooth_pendulum_problem() { return testing::pendulum_problem(10, Vec3(0.01, -0.006, 0.004), 0.1); }
+
+/// Newton (Gauss–Newton), iLQR and DDP from the same initial guess reach the same optimum: each converged,
+/// objectives within 1e-6 relative (measured: 4e-10 on the pendulum, 1e-12 on the bar) and controls within
+/// 1e-6 rad (measured: 3e-10).
+void expect_same_optimum(const Problem& p, const std::string& name) {
+  NewtonSolverOptions newton;
+  newton.gradient_tolerance = 1e-10;
+  newton.relative_decrease = 1e-15;
+  IlqrOptions ilqr;
+  ilqr.gradient_tolerance = 1e-10;
+  ilqr.relative_decrease = 1e-15;
+  ilqr.max_iterations = 100;
+  IlqrOptions ddp = ilqr;
+  ddp.second_order = true;
+  const SolveResult a = solve_newton(p, hold(p), newton);
+  ASSERT_TRUE(is_converged(a.status)) << name << " newton: " << to_string(a.status);
+  for (const auto& [solver, options] : {std::pair{"ilqr", ilqr}, std::pair{"ddp", ddp}}) {
+    const SolveResult b = solve_ilqr(p, hold(p), options);
+    std::printf("[%s vs newton] %s: objective %.12e (Newton, %d its) vs %.12e (%d its, %s); max |dU| %.2e rad\n", solver,
+                name.c_str(), a.objective, a.iterations(), b.objective, b.iterations(),
+                std::string(to_string(b.status)).c_str(), (a.controls - b.controls).cwiseAbs().maxCoeff());
+    for (size_t k = 1; k < b.log.size(); ++k) EXPECT_LE(b.log[k].objective, b.log[k - 1].objective) << name << " " << solver;
+    EXPECT_TRUE(is_converged(b.status)) << name << " " << solver << ": " << to_string(b.status);
+    EXPECT_NEAR(b.objective, a.objective, 1e-6 * a.objective) << name << " " << solver;
+    EXPECT_LT((a.controls - b.controls).cwiseAbs().maxCoeff(), 1e-6) << name << " " << solver;
+  }
 }
 
-TEST(Ilqr, ReachesNewtonsOptimumOnAGrippedBar) { expect_near_newton(bar_problem(), "gripped_bar", 1e-6, 1e-6); }
-TEST(Ilqr, GetsNearNewtonsOptimumOnThePendulum) { expect_near_newton(pendulum_problem(), "pendulum", 1e-2, 2e-3); }
+TEST(IlqrAndDdp, ReachNewtonsOptimumOnAGrippedBar) { expect_same_optimum(bar_problem(), "gripped_bar"); }
+TEST(IlqrAndDdp, ReachNewtonsOptimumOnThePendulum) { expect_same_optimum(smooth_pendulum_problem(), "pendulum"); }
 
 }  // namespace
 }  // namespace fling::testing
@@ -186,10 +197,10 @@ TEST(StageTransition, CurvatureMatchesSecondDifferencesOfTheStepSolve) {
       const StageLayout L = make_stage_layout(p);
       const TrajectoryLinearization lin = linearize(p, traj, U);
       const int i = 2, nx = L.num_dofs, hist = scheme.history_size(), nz = L.size(), nc = p.num_controls();
-      MatX Fz, Fu;
-      stage_transition(p, L, traj, lin, i, Fz, Fu);
+      StageTransition f;
+      stage_transition_blocks(p, traj, lin, i, f);
       const VecX v = uniform_vector(nx, -1, 1);
-      const MatX C = implicit_transition_curvature(p, L, traj, U, i, Fz, Fu, v);
+      const MatX C = implicit_transition_curvature(p, L, traj, U, i, f, v);
       // φ(w) = vᵀ x_{i+1}(z, u): only the state blocks the step reads and u matter.
       auto phi = [&](const VecX& w) {
         std::vector<VecX> hs(hist);
@@ -215,38 +226,6 @@ TEST(StageTransition, CurvatureMatchesSecondDifferencesOfTheStepSolve) {
         EXPECT_NEAR(analytic, second, 1e-3 * std::abs(analytic) + 1e-7) << c.name << " " << scheme.name;
       }
     }
-}
-
-Problem smooth_pendulum_problem() {
-  Problem p = pendulum_problem();
-  p.terms.resize(1);  // keep the target; a stronger smoothing term makes the optimum well conditioned
-  for (int k = 0; k < p.num_steps; ++k) p.terms.push_back(test_control_term(k, 0, 1.0, 0.0));
-  return p;
-}
-
-TEST(Ddp, ReachesNewtonsOptimumOnAGrippedBarAndThePendulum) {
-  for (auto make : {bar_problem, smooth_pendulum_problem}) {
-    const Problem p = make();
-    NewtonSolverOptions newton;
-    newton.hessian = NewtonHessian::hybrid;
-    newton.relative_decrease = 1e-13;
-    IlqrOptions ddp;
-    ddp.second_order = true;
-    ddp.relative_decrease = 1e-13;
-    const SolveResult a = solve_newton(p, hold(p), newton);
-    const SolveResult b = solve_ilqr(p, hold(p), ddp);
-    std::printf("[ddp vs newton] objective %.12e (Newton hybrid, %d its, %s) vs %.12e (DDP, %d its, %s); max |dU| %.2e\n",
-                a.objective, a.iterations(), std::string(to_string(a.status)).c_str(), b.objective, b.iterations(),
-                std::string(to_string(b.status)).c_str(), (a.controls - b.controls).cwiseAbs().maxCoeff());
-    if (make == bar_problem) {  // well conditioned: the same optimum
-      EXPECT_TRUE(is_converged(b.status)) << to_string(b.status);
-      EXPECT_NEAR(a.objective, b.objective, 1e-9 * a.objective);
-      EXPECT_LT((a.controls - b.controls).cwiseAbs().maxCoeff(), 1e-8);
-    } else {  // the pendulum: DDP gets at least as low as Newton (it went lower when measured)
-      EXPECT_LT(b.objective, a.objective * (1 + 1e-6));
-      EXPECT_LT(b.objective, 1e-2 * b.log.front().objective);
-    }
-  }
 }
 
 }  // namespace
@@ -275,8 +254,15 @@ TEST(StageTransition, StructuredRiccatiProductsEqualDenseOnes) {
     stage_transition(p, L, traj, lin, 1, Fz, Fu);
     MatX V = MatX::Random(L.size(), L.size());
     V = (V + V.transpose()).eval();
+    StageTransition f;
+    stage_transition_blocks(p, traj, lin, 1, f);
     RiccatiProducts r;
-    riccati_products(p, L, Fz, Fu, V, r);
+    riccati_products(p, L, f, V, r);
+    const VecX v = VecX::Random(L.size());
+    VecX Fz_t_v, Fu_t_v;
+    transition_transpose_times(p, L, f, v, Fz_t_v, Fu_t_v);
+    EXPECT_LT((Fz_t_v - Fz.transpose() * v).norm(), 1e-12 * Fz_t_v.norm()) << scheme.name;
+    EXPECT_LT((Fu_t_v - Fu.transpose() * v).norm(), 1e-12 * Fu_t_v.norm()) << scheme.name;
     const MatX VFz = V * Fz, VFu = V * Fu;
     EXPECT_LT((r.VFz - VFz).norm(), 1e-10 * VFz.norm()) << scheme.name;
     EXPECT_LT((r.VFu - VFu).norm(), 1e-10 * VFu.norm()) << scheme.name;

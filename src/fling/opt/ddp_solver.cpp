@@ -10,6 +10,7 @@
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/objective_derivatives.hpp"
 #include "fling/opt/stage_layout.hpp"
+#include "fling/opt/stage_transition.hpp"
 
 namespace fling {
 
@@ -79,54 +80,77 @@ struct BackwardPass {
   double dV1 = 0, dV2 = 0;  ///< expected change: α dV1 + α² dV2
 };
 
-/// Eqs. 19 and 22 without tensor terms. False when some Q_uu + λI is not positive definite.
+/// Every buffer of the Riccati sweep, sized once per solve (the sweep's matrices are #z square, #z = 626 on
+/// the rod: reallocating them per stage cost more in page faults than the products themselves).
+struct SweepWorkspace {
+  VecX g, Vz, Qz, Qu, Fz_t_v, Fu_t_v;
+  MatX H, Hw, Vzz, Qzz, Quu, Quz, Quu_reg, QuuK, KtQuz, Vzz_t;
+  RiccatiProducts products;
+  Eigen::LLT<MatX> llt;
+};
+
+/// f_z, f_u of every stage (Eq. 30), independent of λ and of V: computed once per linearization, the stages
+/// in parallel (each step has its own factor).
+std::vector<StageTransition> all_stage_transitions(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin) {
+  std::vector<StageTransition> transitions(p.num_steps);
+#pragma omp parallel for schedule(dynamic)
+  for (int i = 0; i < p.num_steps; ++i) stage_transition_blocks(p, traj, lin, i, transitions[i]);
+  return transitions;
+}
+
+/// Eqs. 19 and 22 (with DDP's tensor terms when `second_order`). False when some Q_uu + λI is not positive
+/// definite.
 bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U,
-                   const TrajectoryLinearization& lin, double lambda, bool second_order, BackwardPass& out) {
+                   const std::vector<StageTransition>& transitions, double lambda, bool second_order,
+                   SweepWorkspace& w, BackwardPass& out) {
   const int n = p.num_steps, nc = L.num_controls, nz = L.size();
   const TrajectoryRef t = trajectory_ref(p, traj, U);
-  VecX g;
-  MatX H;
-  stage_cost_derivatives(p, L, t, n, g, H);
-  VecX Vz = g.head(nz);
-  MatX Vzz = H.topLeftCorner(nz, nz);
+  stage_cost_derivatives(p, L, t, n, w.g, w.H);
+  w.Vz = w.g.head(nz);
+  w.Vzz = w.H.topLeftCorner(nz, nz);
   out.k.assign(n, VecX());
   out.K.assign(n, MatX());
   out.dV1 = out.dV2 = 0;
-  MatX Fz, Fu;
-  RiccatiProducts products;
   for (int i = n - 1; i >= 0; --i) {
-    stage_transition(p, L, traj, lin, i, Fz, Fu);  // Eq. 30
-    stage_cost_derivatives(p, L, t, i, g, H);
-    riccati_products(p, L, Fz, Fu, Vzz, products);
-    const VecX Qz = g.head(nz) + Fz.transpose() * Vz;
-    const VecX Qu = g.tail(nc) + Fu.transpose() * Vz;
+    const StageTransition& f = transitions[i];
+    stage_cost_derivatives(p, L, t, i, w.g, w.H);
+    riccati_products(p, L, f, w.Vzz, w.products);
+    transition_transpose_times(p, L, f, w.Vz, w.Fz_t_v, w.Fu_t_v);
+    w.Qz = w.g.head(nz) + w.Fz_t_v;
+    w.Qu = w.g.tail(nc) + w.Fu_t_v;
     // DDP adds V'_x · f_ww through the implicit function theorem. Far from a minimum that curvature can make
     // Q_uu indefinite; the stage then falls back to iLQR's (Gauss–Newton) curvature, as Newton's hybrid does.
-    MatX Hw = H;
-    if (second_order) Hw += implicit_transition_curvature(p, L, traj, U, i, Fz, Fu, Vz.head(L.num_dofs));
-    MatX Qzz, Quu, Quz;
-    Eigen::LLT<MatX> llt;
+    const bool tensor = second_order;
+    if (tensor) w.Hw = w.H + implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs));
     for (int attempt = 0; attempt < 2; ++attempt) {
-      if (attempt == 1) Hw = H;  // the iLQR fallback
-      Qzz = Hw.topLeftCorner(nz, nz) + products.FzVFz;
-      Quu = Hw.bottomRightCorner(nc, nc) + products.FuVFu;
-      Quz = Hw.bottomLeftCorner(nc, nz) + products.FuVFz;
-      MatX Quu_reg = Quu;
-      Quu_reg.diagonal().array() += lambda;
-      llt.compute(Quu_reg);
-      if (llt.info() == Eigen::Success || !second_order) break;
+      const MatX& Hs = (tensor && attempt == 0) ? w.Hw : w.H;  // attempt 1: the iLQR fallback
+      w.Qzz = Hs.topLeftCorner(nz, nz) + w.products.FzVFz;
+      w.Quu = Hs.bottomRightCorner(nc, nc) + w.products.FuVFu;
+      w.Quz = Hs.bottomLeftCorner(nc, nz) + w.products.FuVFz;
+      w.Quu_reg = w.Quu;
+      w.Quu_reg.diagonal().array() += lambda;
+      w.llt.compute(w.Quu_reg);
+      if (w.llt.info() == Eigen::Success || !tensor) break;
     }
-    if (llt.info() != Eigen::Success) return false;
-    out.k[i] = -llt.solve(Qu);
-    out.K[i] = -llt.solve(Quz);
+    if (w.llt.info() != Eigen::Success) return false;
+    out.k[i] = -w.llt.solve(w.Qu);
+    out.K[i] = -w.llt.solve(w.Quz);
     const VecX& k = out.k[i];
     const MatX& K = out.K[i];
-    out.dV1 += k.dot(Qu);
-    out.dV2 += 0.5 * k.dot(Quu * k);
-    Vz = Qz + K.transpose() * (Quu * k) + K.transpose() * Qu + Quz.transpose() * k;
-    const MatX KtQuz = K.transpose() * Quz;
-    Vzz = Qzz + K.transpose() * Quu * K + KtQuz + KtQuz.transpose();
-    Vzz = (0.5 * (Vzz + Vzz.transpose())).eval();
+    out.dV1 += k.dot(w.Qu);
+    out.dV2 += 0.5 * k.dot(w.Quu * k);
+    w.Vz = w.Qz;
+    w.Vz.noalias() += K.transpose() * (w.Quu * k);
+    w.Vz.noalias() += K.transpose() * w.Qu;
+    w.Vz.noalias() += w.Quz.transpose() * k;
+    w.QuuK.noalias() = w.Quu * K;
+    w.KtQuz.noalias() = K.transpose() * w.Quz;
+    w.Vzz = w.Qzz;
+    w.Vzz.noalias() += K.transpose() * w.QuuK;
+    w.Vzz += w.KtQuz;
+    w.Vzz += w.KtQuz.transpose();
+    w.Vzz_t = w.Vzz.transpose();  // keep V exactly symmetric against round-off drift over the stages
+    w.Vzz = 0.5 * (w.Vzz + w.Vzz_t);
   }
   return true;
 }
@@ -187,16 +211,20 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
     log.iteration = iteration;
     log.objective = result.objective;
     log.gradient_norm = adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU).norm();
+    const bool done = log.gradient_norm <= options.gradient_tolerance || iteration == options.max_iterations;
+    std::vector<StageTransition> transitions;
+    if (!done) {
+      const auto tt = Clock::now();
+      transitions = all_stage_transitions(problem, result.trajectory, lin);
+      log.transition_seconds = since(tt);
+    }
     log.derivative_seconds = since(t0);
     log.seconds = since(start);
     result.log.push_back(log);
     if (on_iteration) on_iteration(log);
-    if (log.gradient_norm <= options.gradient_tolerance) {
-      result.status = SolveStatus::converged_gradient;
-      return result;
-    }
-    if (iteration == options.max_iterations) {
-      result.status = SolveStatus::max_iterations;
+    if (done) {
+      result.status = log.gradient_norm <= options.gradient_tolerance ? SolveStatus::converged_gradient
+                                                                      : SolveStatus::max_iterations;
       return result;
     }
 
@@ -205,10 +233,12 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
     int rollouts = 0;
     double backward_seconds = 0;
     t0 = Clock::now();
+    SweepWorkspace workspace;
     for (;;) {
       BackwardPass bp;
       const auto tb = Clock::now();
-      while (!backward_pass(problem, layout, result.trajectory, result.controls, lin, lambda, tensor_terms, bp)) {
+      while (!backward_pass(problem, layout, result.trajectory, result.controls, transitions, lambda, tensor_terms,
+                                workspace, bp)) {
         lambda = std::max(lambda * options.lambda_factor, options.lambda_min);
         if (lambda > options.lambda_max) {
           result.status = SolveStatus::line_search_failed;

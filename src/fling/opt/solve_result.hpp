@@ -28,7 +28,10 @@ struct IterationLog {
   bool exact_hessian = false;  ///< Newton: the step used the exact Hessian (Eq. 10), not Gauss–Newton
   int rollouts = 0;          ///< forward simulations this iteration (line-search candidates)
   double seconds = 0;        ///< since the solve started
-  double rollout_seconds = 0, derivative_seconds = 0, solve_seconds = 0;  ///< this iteration's split
+  /// This iteration's split. iLQR/DDP: derivative_seconds includes transition_seconds (f_z, f_u of every
+  /// stage, Eq. 30), solve_seconds is the backward pass, rollout_seconds the forward passes.
+  double rollout_seconds = 0, derivative_seconds = 0, solve_seconds = 0;
+  double transition_seconds = 0;
 };
 
 struct SolveResult {

@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/stage_transition.hpp"
+
+#include "fling/physics/assembly.hpp"
+#include "fling/sim/control_derivatives.hpp"
+
+namespace fling {
+
+void stage_transition_blocks(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin, int i,
+                             StageTransition& out) {
+  const double h = p.time_step();
+  const MatX mass_over_h2 = (p.model->mass_diagonal() / (h * h)).asDiagonal();
+  traj.data[i].factor->solve(mass_over_h2, out.P);
+  traj.data[i].factor->solve(lin.dg_du[i], out.Xu);
+  out.Xu = -out.Xu;
+}
+
+void stage_transition(const Problem& p, const StageLayout& L, Trajectory& traj, const TrajectoryLinearization& lin,
+                      int i, MatX& Fz, MatX& Fu) {
+  const int nx = L.num_dofs, nc = L.num_controls, nz = L.size();
+  const int hist = p.model->scheme().history_size();
+  StageTransition t;
+  stage_transition_blocks(p, traj, lin, i, t);
+  Fz.setZero(nz, nz);
+  Fu.setZero(nz, nc);
+  for (int l = 1; l <= hist; ++l) Fz.block(0, L.state_offset(l - 1), nx, nx) = -p.model->scheme().c[l] * t.P;
+  Fu.topRows(nx) = t.Xu;
+  for (int l = 1; l < L.state_blocks; ++l) Fz.block(L.state_offset(l), L.state_offset(l - 1), nx, nx).setIdentity();
+  if (L.control_blocks > 0) Fu.block(L.control_offset(0), 0, nc, nc).setIdentity();
+  for (int m = 1; m < L.control_blocks; ++m) Fz.block(L.control_offset(m), L.control_offset(m - 1), nc, nc).setIdentity();
+}
+
+void transition_transpose_times(const Problem& p, const StageLayout& L, const StageTransition& t, const VecX& v,
+                                VecX& Fz_t_v, VecX& Fu_t_v) {
+  const int nx = L.num_dofs, nc = L.num_controls;
+  const int hist = p.model->scheme().history_size();
+  const std::vector<double>& c = p.model->scheme().c;
+  const VecX Ptv = t.P.transpose() * v.head(nx);
+  Fz_t_v.setZero(L.size());
+  for (int l = 1; l <= hist; ++l) Fz_t_v.segment(L.state_offset(l - 1), nx) = -c[l] * Ptv;
+  for (int l = 1; l < L.state_blocks; ++l) Fz_t_v.segment(L.state_offset(l - 1), nx) += v.segment(L.state_offset(l), nx);
+  for (int m = 1; m < L.control_blocks; ++m)
+    Fz_t_v.segment(L.control_offset(m - 1), nc) += v.segment(L.control_offset(m), nc);
+  Fu_t_v.noalias() = t.Xu.transpose() * v.head(nx);
+  if (L.control_blocks > 0) Fu_t_v += v.segment(L.control_offset(0), nc);
+}
+
+void riccati_products(const Problem& p, const StageLayout& L, const StageTransition& t, const MatX& V,
+                      RiccatiProducts& out) {
+  const int nx = L.num_dofs, nc = L.num_controls, nz = L.size();
+  const int hist = p.model->scheme().history_size();
+  const std::vector<double>& c = p.model->scheme().c;
+  const bool control_shift = L.control_blocks > 0;
+  // V F_z: the dense block row (−c_l V_{:,x} P for lag l), then the shifts (column block l−1 of F_z picks
+  // row block l of z).
+  out.VP.noalias() = V.leftCols(nx) * t.P;
+  out.VFz.setZero(nz, nz);
+  for (int l = 1; l <= hist; ++l) out.VFz.middleCols(L.state_offset(l - 1), nx) = -c[l] * out.VP;
+  for (int l = 1; l < L.state_blocks; ++l) out.VFz.middleCols(L.state_offset(l - 1), nx) += V.middleCols(L.state_offset(l), nx);
+  for (int m = 1; m < L.control_blocks; ++m)
+    out.VFz.middleCols(L.control_offset(m - 1), nc) += V.middleCols(L.control_offset(m), nc);
+  out.VFu.noalias() = V.leftCols(nx) * t.Xu;
+  if (control_shift) out.VFu += V.middleCols(L.control_offset(0), nc);
+  // F_zᵀ (V F_z): the same structure on the rows.
+  out.PtVFz.noalias() = t.P.transpose() * out.VFz.topRows(nx);
+  out.FzVFz.setZero(nz, nz);
+  for (int l = 1; l <= hist; ++l) out.FzVFz.middleRows(L.state_offset(l - 1), nx) = -c[l] * out.PtVFz;
+  for (int l = 1; l < L.state_blocks; ++l)
+    out.FzVFz.middleRows(L.state_offset(l - 1), nx) += out.VFz.middleRows(L.state_offset(l), nx);
+  for (int m = 1; m < L.control_blocks; ++m)
+    out.FzVFz.middleRows(L.control_offset(m - 1), nc) += out.VFz.middleRows(L.control_offset(m), nc);
+  // F_uᵀ (V F_z) and F_uᵀ (V F_u).
+  out.FuVFz.noalias() = t.Xu.transpose() * out.VFz.topRows(nx);
+  out.FuVFu.noalias() = t.Xu.transpose() * out.VFu.topRows(nx);
+  if (control_shift) {
+    out.FuVFz += out.VFz.middleRows(L.control_offset(0), nc);
+    out.FuVFu += out.VFu.middleRows(L.control_offset(0), nc);
+  }
+}
+
+MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
+                                   const StageTransition& t, const VecX& v) {
+  const int nx = L.num_dofs, nc = L.num_controls, nz = L.size(), nw = nz + nc;
+  const int hist = p.model->scheme().history_size();
+  VecX lambda;
+  traj.data[i].factor->solve(v, lambda);
+  lambda = -lambda;
+  const VecX& x = traj.states[i + 1];
+  // ∂²(λᵀg)/∂x² = T(λ); the u-parts through the coupling and the kinematics.
+  RobotPointsData points(*p.points);
+  robot_points_forward(*p.points, U.row(i).transpose(), points);
+  robot_points_jacobian(*p.points, points);
+  ControlDerivativesData cd(*p.model, *p.points);
+  control_jacobian(*p.model, x, points, cd);
+  control_second_derivatives(*p.model, *p.points, x, lambda, points, cd);
+  SpMat T = p.model->pattern().hessian_structure();
+  AssemblyScratch scratch;
+  assemble_hessian_directional(p.model->system(), p.model->pattern(), x, points.a, lambda, T, scratch);
+  // G's x rows: ∂x_{i+1}/∂w = [−c_1 P, …, −c_k P, 0 …, X_u].
+  MatX Gx = MatX::Zero(nx, nw);
+  for (int l = 1; l <= hist; ++l) Gx.middleCols(L.state_offset(l - 1), nx) = -p.model->scheme().c[l] * t.P;
+  Gx.rightCols(nc) = t.Xu;
+  const MatX TGx = T * Gx;
+  MatX C = Gx.transpose() * TGx;
+  const MatX cross = Gx.transpose() * cd.d2g_xu;  // nw × nc: the x–u block seen through G
+  C.rightCols(nc) += cross;
+  C.bottomRows(nc) += cross.transpose();
+  C.bottomRightCorner(nc, nc) += cd.d2g_uu;
+  return 0.5 * (C + C.transpose());
+}
+
+}  // namespace fling
