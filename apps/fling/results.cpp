@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "fling/io/csv.hpp"
+#include "fling/io/joint_trajectory_json.hpp"
 #include "fling/io/robot_frames_csv.hpp"
 #include "fling/io/vtk_robot_series.hpp"
 #include "fling/io/vtk_series.hpp"
@@ -36,6 +37,8 @@ void write_results(const std::string& dir, const Scene& scene, const std::vector
     summary["files"]["robot"] = write_robot_series(dir, "robot", frames, parent_links(robot), h);
     write_link_frames_csv(dir + "/robot_frames.csv", robot.links, frames, h);
     write_joint_trajectory_csv(dir + "/controls.csv", used);
+    write_ros_joint_trajectory_json(dir + "/joint_trajectory.json", used, robot.links.front());
+    summary["files"]["joint_trajectory"] = dir + "/joint_trajectory.json";
     summary["files"]["robot_frames"] = dir + "/robot_frames.csv";
     summary["files"]["controls"] = dir + "/controls.csv";
   } else if (!scene.spec.handles.empty()) {

@@ -8,6 +8,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "fling/io/csv.hpp"
 
 namespace {
 
@@ -132,6 +136,42 @@ TEST(Cli, SolvePendulumHitsItsTargetAndOutputsAgree) {
   ASSERT_EQ(e.code, 0) << e.output;
   const double evaluated = std::stod(e.output.substr(e.output.find("objective,") + 10));
   EXPECT_NEAR(evaluated, s["objective"].get<double>(), 1e-9 * std::abs(evaluated));
+}
+
+TEST(Cli, SolveWritesARosJointTrajectoryThatAgreesWithControlsCsv) {
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_cli_ros_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  const CliRun r = run("solve " + kScenes + "pendulum_hit_1.json --solver ddp -q --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  EXPECT_TRUE(s["converged"].get<bool>()) << s.dump(2);
+  const fling::JointTrajectory csv = fling::read_joint_trajectory_csv((dir / "controls.csv").string());
+  const nlohmann::json ros = nlohmann::json::parse(std::ifstream(dir / "joint_trajectory.json"));
+  ASSERT_EQ(ros["joint_names"].get<std::vector<std::string>>(), csv.joint_names);
+  ASSERT_EQ(ros["points"].size(), static_cast<size_t>(csv.num_samples()));
+  ASSERT_EQ(csv.num_samples(), 61);  // u_{-1} at t = 0, then the 60 steps
+  const double h = csv.times[1] - csv.times[0];
+  for (int i = 0; i < csv.num_samples(); ++i) {
+    const nlohmann::json& p = ros["points"][i];
+    const double t = p["time_from_start"]["sec"].get<double>() + 1e-9 * p["time_from_start"]["nanosec"].get<double>();
+    EXPECT_NEAR(t, csv.times[i], 1e-9) << i;
+    const auto q = p["positions"].get<std::vector<double>>();
+    const auto v = p["velocities"].get<std::vector<double>>();
+    for (int j = 0; j < csv.num_joints(); ++j) {
+      EXPECT_NEAR(q[j], csv.positions(i, j), 1e-12) << i << " " << j;
+      if (i > 0 && i + 1 < csv.num_samples())  // central differences of the positions
+        EXPECT_NEAR(v[j], (csv.positions(i + 1, j) - csv.positions(i - 1, j)) / (2 * h), 1e-9) << i << " " << j;
+    }
+  }
+  EXPECT_EQ(ros["points"][0]["velocities"], nlohmann::json(std::vector<double>(7, 0.0)));  // starts at rest
+  // The summary's iteration count and objective agree with the convergence log.
+  std::ifstream log(dir / "convergence.csv");
+  std::string line, last;
+  int rows = -1;
+  while (std::getline(log, line)) ++rows, last = line;
+  EXPECT_EQ(rows, s["iterations"].get<int>() + 1);
+  EXPECT_NEAR(std::stod(last.substr(last.find(',') + 1)), s["objective"].get<double>(), 1e-12 * s["objective"].get<double>());
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, EvaluatePrintsTermsAndTheGradient) {

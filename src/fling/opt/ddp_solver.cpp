@@ -90,10 +90,10 @@ struct SweepWorkspace {
 };
 
 /// f_z, f_u of every stage (Eq. 30), independent of λ and of V: computed once per linearization, the stages
-/// in parallel (each step has its own factor).
+/// in parallel (each step has its own factor) when they are big enough to pay for waking the threads.
 std::vector<StageTransition> all_stage_transitions(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin) {
   std::vector<StageTransition> transitions(p.num_steps);
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for schedule(dynamic) if (p.num_dofs() >= 96)
   for (int i = 0; i < p.num_steps; ++i) stage_transition_blocks(p, traj, lin, i, transitions[i]);
   return transitions;
 }
