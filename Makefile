@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench experiments clean
 
 all: build
 
@@ -16,15 +16,22 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# The default scene: the YuMi whips the paper's foam rod onto a target (Table I, rod whipping 1 target).
+DEMO_SCENE ?= scenes/whip_1.json
+
 demo: build
-	./$(BUILD)/fling simulate scenes/default.json --out $(DEMO_OUT)/simulate
-	./$(BUILD)/fling solve scenes/whip_1.json --out $(DEMO_OUT)/whip_1
+	./$(BUILD)/fling solve $(DEMO_SCENE) --out $(DEMO_OUT)
+	@echo "make demo: results in $(DEMO_OUT)/ (summary.json, controls.csv, joint_trajectory.json, convergence.csv, mesh.pvd, robot.pvd)"
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 bench: build
 	@bash bench/run.sh $(BUILD)
+
+# Every Table I scene with Newton and DDP: the table of docs/experiments.md (long: about an hour on 2 cores).
+experiments: build
+	python3 scripts/experiments.py $(BUILD) out/experiments --solvers newton,ddp
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log

@@ -23,7 +23,7 @@ struct SolveArgs {
   std::string solver = "newton";
   std::string initial;
   int max_iterations = -1;
-  std::string hessian = "gauss_newton";
+  std::string hessian = "adaptive";
   bool quiet = false;
 };
 
@@ -50,11 +50,13 @@ void run_solve(const SolveArgs& args) {
   IlqrOptions ilqr;
   ilqr.second_order = args.solver == "ddp";
   if (args.max_iterations >= 0) options.max_iterations = ilqr.max_iterations = args.max_iterations;
-  FLING_CHECK(args.hessian == "gauss_newton" || args.hessian == "full" || args.hessian == "hybrid", args.scene,
-              "--hessian", args.hessian, "expected gauss_newton, full or hybrid");
-  options.hessian = args.hessian == "full"     ? NewtonHessian::full
-                    : args.hessian == "hybrid" ? NewtonHessian::hybrid
-                                               : NewtonHessian::gauss_newton;
+  FLING_CHECK(args.hessian == "gauss_newton" || args.hessian == "full" || args.hessian == "hybrid" ||
+                  args.hessian == "adaptive",
+              args.scene, "--hessian", args.hessian, "expected gauss_newton, full, hybrid or adaptive");
+  options.hessian = args.hessian == "full"       ? NewtonHessian::full
+                    : args.hessian == "hybrid"   ? NewtonHessian::hybrid
+                    : args.hessian == "adaptive" ? NewtonHessian::adaptive
+                                                 : NewtonHessian::gauss_newton;
   if (!args.quiet)
     std::fprintf(stderr, "fling solve: %s — %s, %d steps × %d joints = %d variables, %d nodes; initial guess: %s\n",
                  scene.spec.name.c_str(), args.solver.c_str(), problem.num_steps, problem.num_controls(),
@@ -182,7 +184,8 @@ void add_solve(CLI::App& app) {
   cmd->add_option("--initial", args->initial, "initial guess: a joint trajectory CSV (default: the scene's controls, or hold)");
   cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
   cmd->add_option("--hessian", args->hessian,
-                  "Newton's Hessian: gauss_newton (Eq. 11), full (Eq. 10, exact), hybrid (exact where positive definite)")
+                  "Newton's Hessian: gauss_newton (Eq. 11), full (Eq. 10, exact), hybrid (exact where positive definite), "
+                  "adaptive (Gauss-Newton until a step needs alpha <= 1/4, then hybrid)")
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
   cmd->callback([args] { run_solve(*args); });

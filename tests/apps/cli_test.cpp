@@ -35,7 +35,7 @@ const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
 TEST(Cli, SimulateWritesParaViewCsvAndSummary) {
   const auto dir = std::filesystem::temp_directory_path() / "fling_cli_simulate";
   std::filesystem::remove_all(dir);
-  const CliRun r = run("simulate " + kScenes + "default.json --steps 6 --out " + dir.string());
+  const CliRun r = run("simulate " + kScenes + "rod_swing.json --steps 6 --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir / "mesh.pvd"));
   EXPECT_TRUE(std::filesystem::exists(dir / "mesh_0006.vtu"));
@@ -70,7 +70,7 @@ TEST(Cli, BadSceneIsOneLineNamingFileAndField) {
 
 TEST(Cli, ExplicitEulerBlowsUpWithNonZeroExit) {
   const auto dir = std::filesystem::temp_directory_path() / "fling_cli_explicit";
-  const CliRun r = run("simulate " + kScenes + "default.json --explicit -q --out " + dir.string());
+  const CliRun r = run("simulate " + kScenes + "rod_swing.json --explicit -q --out " + dir.string());
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("blew up"), std::string::npos) << r.output;
 }
@@ -102,7 +102,7 @@ TEST(Cli, RobotSceneWritesRobotFramesAndTheControlsUsed) {
 }
 
 TEST(Cli, ControlsWithoutARobotAreAnError) {
-  const CliRun r = run("simulate " + kScenes + "default.json --controls " + kScenes + "yumi_rod_wave.csv -q");
+  const CliRun r = run("simulate " + kScenes + "rod_swing.json --controls " + kScenes + "yumi_rod_wave.csv -q");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--controls"), std::string::npos) << r.output;
 }

@@ -46,7 +46,7 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(Scene, DefaultSceneBuildsAtEquilibrium) {
-  const Scene s = load_scene(kScenes + "default.json");
+  const Scene s = load_scene(kScenes + "rod_swing.json");
   EXPECT_EQ(s.mesh.num_nodes(), 68);
   EXPECT_EQ(s.spec.steps, 40);
   EXPECT_DOUBLE_EQ(s.spec.time_step, 0.025);

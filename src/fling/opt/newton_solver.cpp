@@ -22,8 +22,8 @@ void NewtonSolverOptions::validate(const std::string& where) const {
   FLING_CHECK(max_line_search >= 1, "", where + "/max_line_search", std::to_string(max_line_search), "must be >= 1");
   FLING_CHECK(armijo > 0 && armijo < 0.5, "", where + "/armijo", std::to_string(armijo), "must lie in (0, 0.5)");
   FLING_CHECK(hessian == NewtonHessian::gauss_newton || hessian == NewtonHessian::full ||
-                  hessian == NewtonHessian::hybrid,
-              "", where + "/hessian", std::to_string(static_cast<int>(hessian)), "must be gauss_newton, full or hybrid");
+                  hessian == NewtonHessian::hybrid || hessian == NewtonHessian::adaptive,
+              "", where + "/hessian", std::to_string(static_cast<int>(hessian)), "must be gauss_newton, full, hybrid or adaptive");
   FLING_CHECK(lambda_min > 0, "", where + "/lambda_min", std::to_string(lambda_min), "must be positive");
 }
 
@@ -56,13 +56,14 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
   auto t0 = Clock::now();
 
   double lambda = 0.0;
+  bool exact_terms = options.hessian == NewtonHessian::full || options.hessian == NewtonHessian::hybrid;
   for (int iteration = 0;; ++iteration) {
     // Derivatives at the current (best) iterate.
     t0 = Clock::now();
     const TrajectoryRef t = trajectory_ref(problem, result.trajectory, result.controls);
     const ObjectiveDerivatives d = objective_derivatives(problem, t, true);
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
-    const bool tensor = options.hessian != NewtonHessian::gauss_newton;
+    const bool tensor = exact_terms;
     std::vector<VecX> lambdas;
     const VecX gradient =
         adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU, tensor ? &lambdas : nullptr);
@@ -135,6 +136,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         result.objective = value;
         result.term_values = std::move(terms);
         accepted = true;
+        if (options.hessian == NewtonHessian::adaptive && alpha <= 0.25) exact_terms = true;
         log = IterationLog{};
         log.lambda = lambda;
         log.alpha = alpha;

@@ -22,6 +22,10 @@ enum class NewtonHessian {
   /// that iteration: Gauss–Newton's robustness far from the minimum, exact Newton's quadratic tail near it.
   /// Costs one extra dense Cholesky per iteration.
   hybrid,
+  /// Gauss–Newton (only the rows of S its curvature needs: cheap) while its steps are long; hybrid from the
+  /// first accepted step with α ≤ 1/4 on — where Gauss–Newton's model has stopped predicting the objective
+  /// (measured: the pendulum stays Gauss–Newton, 6 iterations; the cloth stalls at α = 1/256 without it).
+  adaptive,
 };
 
 struct NewtonSolverOptions {

@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""Solves the paper's Table I scenes with each solver and writes the measured table (Markdown) that
+docs/experiments.md shows.  Usage: scripts/experiments.py BUILD_DIR OUT_DIR [--solvers newton,ddp]
+[--scenes a,b] [--table FILE]. Each solve's outputs stay in OUT_DIR/<scene>_<solver>/."""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+SCENES = ["pendulum_hit_1", "pendulum_hit_2", "pendulum_hit_4", "whip_1", "whip_2",
+          "cloth_toss_1arm", "cloth_toss_2arm", "cloth_flip_2arm"]
+
+
+def task_text(task):
+    parts = []
+    for m in task:
+        if m["kind"] == "target":
+            parts.append(f"{m['name']} {m['distance'] * 1000:.2f} mm")
+        elif m["kind"] == "velocity":
+            parts.append(f"{m['name']} {m['speed']:.2f} m/s")
+        elif m["kind"] == "placement":
+            parts.append(f"{m['name']} mean {m['mean_distance'] * 1000:.2f} mm / max {m['max_distance'] * 1000:.2f} mm")
+    return "; ".join(parts)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("build")
+    ap.add_argument("out")
+    ap.add_argument("--solvers", default="newton,ddp")
+    ap.add_argument("--scenes", default=",".join(SCENES))
+    ap.add_argument("--table", default=None, help="write the Markdown table here (default: OUT/experiments.md)")
+    args = ap.parse_args()
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    fling = os.path.join(args.build, "fling")
+    rows = []
+    for scene in args.scenes.split(","):
+        for solver in args.solvers.split(","):
+            out = os.path.join(args.out, f"{scene}_{solver}")
+            cmd = [fling, "solve", os.path.join(root, "scenes", scene + ".json"), "--solver", solver, "--out", out, "-q"]
+            print(f"[experiments] {scene} / {solver} ...", file=sys.stderr, flush=True)
+            start = time.time()
+            run = subprocess.run(cmd, capture_output=True, text=True)
+            wall = time.time() - start
+            summary_path = os.path.join(out, "summary.json")
+            if run.returncode != 0 or not os.path.exists(summary_path):
+                print(run.stdout + run.stderr, file=sys.stderr)
+                rows.append((scene, solver, "failed", "", "", "", "", "", ""))
+                continue
+            s = json.load(open(summary_path))
+            per = s["seconds_per_iteration"]
+            lim = s.get("joint_limits", {})
+            rows.append((scene, solver, s["status"], str(s["iterations"]), f"{s['seconds']:.1f}",
+                         f"{per['total']:.3f}", f"{s['initial_objective']:.4g} → {s['objective']:.6g}",
+                         task_text(s["task"]),
+                         f"{lim.get('min_position_margin', float('nan')):.2f} rad / {100 * lim.get('max_velocity_fraction', float('nan')):.0f} %"))
+            print(f"[experiments]   {s['status']} after {s['iterations']} iterations, {wall:.1f} s", file=sys.stderr)
+    header = ("| scene | solver | status | iterations | seconds | s/iteration | objective (initial → final) | task | "
+              "joint margin / peak velocity |\n|---|---|---|---|---|---|---|---|---|\n")
+    table = header + "".join("| " + " | ".join(r) + " |\n" for r in rows)
+    path = args.table or os.path.join(args.out, "experiments.md")
+    with open(path, "w") as f:
+        f.write(table)
+    print(table)
+
+
+if __name__ == "__main__":
+    main()
