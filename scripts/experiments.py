@@ -53,11 +53,11 @@ def main():
             per = s["seconds_per_iteration"]
             lim = s.get("joint_limits", {})
             rows.append((scene, solver, s["status"], str(s["iterations"]), f"{s['seconds']:.1f}",
-                         f"{per['total']:.3f}", f"{s['initial_objective']:.4g} → {s['objective']:.6g}",
+                         f"{per['total']:.3f}; {s.get('cpu_seconds', float('nan')) / max(1, s['iterations']):.3f}", f"{s['initial_objective']:.4g} → {s['objective']:.6g}",
                          task_text(s["task"]),
                          f"{lim.get('min_position_margin', float('nan')):.2f} rad / {100 * lim.get('max_velocity_fraction', float('nan')):.0f} %"))
             print(f"[experiments]   {s['status']} after {s['iterations']} iterations, {wall:.1f} s", file=sys.stderr)
-    header = ("| scene | solver | status | iterations | seconds | s/iteration | objective (initial → final) | task | "
+    header = ("| scene | solver | status | iterations | seconds | s/iteration (wall; CPU) | objective (initial → final) | task | "
               "joint margin / peak velocity |\n|---|---|---|---|---|---|---|---|---|\n")
     table = header + "".join("| " + " | ".join(r) + " |\n" for r in rows)
     path = args.table or os.path.join(args.out, "experiments.md")

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -70,8 +71,11 @@ void run_solve(const SolveArgs& args) {
     if (l.iteration > 0) std::fprintf(stderr, "  (%.2f s/iter, at most %.0f s more)", per, per * (options.max_iterations - l.iteration));
     std::fprintf(stderr, "\n");
   };
+  const std::clock_t cpu_start = std::clock();
   const SolveResult r = args.solver == "newton" ? solve_newton(problem, U0, options, progress)
                                                 : solve_ilqr(problem, U0, ilqr, progress);
+  // Process CPU time (all threads): on a shared machine more repeatable than wall time.
+  const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
 
   nlohmann::json summary;
   summary["scene"] = scene.spec.name;
@@ -84,6 +88,7 @@ void run_solve(const SolveArgs& args) {
   summary["iterations"] = r.iterations();
   const double seconds = r.log.empty() ? 0.0 : r.log.back().seconds;
   summary["seconds"] = seconds;
+  summary["cpu_seconds"] = cpu_seconds;
   double rollout = 0, derivatives = 0, linear = 0, transitions = 0;
   int rollouts = 0;
   for (const IterationLog& l : r.log) {

@@ -80,6 +80,15 @@ struct BackwardPass {
   double dV1 = 0, dV2 = 0;  ///< expected change: α dV1 + α² dV2
 };
 
+/// Eigen's own GEMM threads off for the lifetime of the object.
+struct SerialEigenProducts {
+  SerialEigenProducts() : saved(Eigen::nbThreads()) { Eigen::setNbThreads(1); }
+  ~SerialEigenProducts() { Eigen::setNbThreads(saved); }
+  SerialEigenProducts(const SerialEigenProducts&) = delete;
+  SerialEigenProducts& operator=(const SerialEigenProducts&) = delete;
+  int saved;
+};
+
 /// Every buffer of the Riccati sweep, sized once per solve (the sweep's matrices are #z square, #z = 626 on
 /// the rod: reallocating them per stage cost more in page faults than the products themselves).
 struct SweepWorkspace {
@@ -203,6 +212,10 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
   // indefinite. So DDP takes iLQR steps until one is accepted in full (α = 1), and keeps its tensor terms
   // while steps stay full.
   bool tensor_terms = false;
+  // The sweep's products are mid-sized (#z × #x × #x): Eigen's OpenMP-parallel GEMM spends more in its
+  // barriers than it gains, 3× slower on a loaded 2-core machine (measured). Stages run in parallel instead
+  // (all_stage_transitions); the sweep itself is sequential by nature.
+  const SerialEigenProducts serial_products;
 
   for (int iteration = 0;; ++iteration) {
     t0 = Clock::now();
