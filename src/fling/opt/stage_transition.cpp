@@ -96,16 +96,20 @@ MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Traje
   SpMat T = p.model->pattern().hessian_structure();
   AssemblyScratch scratch;
   assemble_hessian_directional(p.model->system(), p.model->pattern(), x, points.a, lambda, T, scratch);
-  // G's x rows: ∂x_{i+1}/∂w = [−c_1 P, …, −c_k P, 0 …, X_u].
-  MatX Gx = MatX::Zero(nx, nw);
-  for (int l = 1; l <= hist; ++l) Gx.middleCols(L.state_offset(l - 1), nx) = -p.model->scheme().c[l] * t.P;
-  Gx.rightCols(nc) = t.Xu;
-  const MatX TGx = T * Gx;
-  MatX C = Gx.transpose() * TGx;
-  const MatX cross = Gx.transpose() * cd.d2g_xu;  // nw × nc: the x–u block seen through G
-  C.rightCols(nc) += cross;
-  C.bottomRows(nc) += cross.transpose();
-  C.bottomRightCorner(nc, nc) += cd.d2g_uu;
+  // G's x rows: ∂x_{i+1}/∂w = [−c_1 P, …, −c_k P, 0 …, X_u]. Every lag shares P, so Gᵀ T G needs only
+  // PᵀTP, PᵀT X_u and X_uᵀ T X_u (one #x³ product instead of a (#z + n_c)² · #x one).
+  const std::vector<double>& c = p.model->scheme().c;
+  const MatX TP = T * t.P, TXu = T * t.Xu;
+  const MatX PtTP = t.P.transpose() * TP, PtTXu = t.P.transpose() * TXu, XutTXu = t.Xu.transpose() * TXu;
+  const MatX Pt_d2g_xu = t.P.transpose() * cd.d2g_xu, Xut_d2g_xu = t.Xu.transpose() * cd.d2g_xu;
+  MatX C = MatX::Zero(nw, nw);
+  for (int l = 1; l <= hist; ++l) {
+    const int ol = L.state_offset(l - 1);
+    for (int m = 1; m <= hist; ++m) C.block(ol, L.state_offset(m - 1), nx, nx) = (c[l] * c[m]) * PtTP;
+    C.block(ol, nz, nx, nc) = -c[l] * (PtTXu + Pt_d2g_xu);  // the x–u block seen through G, and T's
+  }
+  C.bottomRightCorner(nc, nc) = XutTXu + Xut_d2g_xu + Xut_d2g_xu.transpose() + cd.d2g_uu;
+  C.bottomLeftCorner(nc, nz) = C.topRightCorner(nz, nc).transpose();
   return 0.5 * (C + C.transpose());
 }
 
