@@ -12,6 +12,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
 option(FLING_BUILD_TESTS "Build the test suite" ON)
 option(FLING_BUILD_BENCH "Build the benchmarks" ON)
+option(FLING_BUILD_VIEWER "Bundle the browser viewer into fling (web/viewer; needs Node.js and npm)" ON)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(CHOLMOD REQUIRED)
@@ -39,9 +40,13 @@ target_link_libraries(fling
 target_compile_definitions(fling PUBLIC FLING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 set_target_properties(fling PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The command-line program (target name differs from the library's; the binary is `fling`).
+# The command-line program (target name differs from the library's; the binary is `fling`), with the browser
+# viewer's bundled script embedded (cmake/FlingViewer.cmake).
+include(FlingViewer)
 file(GLOB FLING_CLI_SOURCES CONFIGURE_DEPENDS apps/fling/*.cpp)
-add_executable(fling_cli ${FLING_CLI_SOURCES})
+add_executable(fling_cli ${FLING_CLI_SOURCES} ${FLING_VIEWER_SCRIPT_CPP})
+# The bundle is one ~0.6 MB string literal: more than the 64 KiB ISO C++ asks compilers to support, fine for GCC.
+set_source_files_properties(${FLING_VIEWER_SCRIPT_CPP} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
 set_target_properties(fling_cli PROPERTIES OUTPUT_NAME fling)
 target_link_libraries(fling_cli PRIVATE fling CLI11::CLI11 nlohmann_json::nlohmann_json fling_warnings)
 

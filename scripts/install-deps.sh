@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages fling needs to build, test and benchmark.
 # Does nothing when they are all present. Needs root (or sudo) only when something is missing.
+# The browser viewer (web/viewer) also needs Node.js and npm, which these machines already have (nodejs from
+# NodeSource, npm with it, not as Debian packages): they are checked, not installed. Its npm packages come
+# from web/viewer/package-lock.json by `npm ci` during the build; chromium runs the browser tests and
+# `fling render`.
 set -euo pipefail
 
 packages=(
@@ -10,7 +14,16 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
   libopenblas0-pthread python3
+  chromium
 )
+
+for tool in node npm; do
+  if ! command -v "$tool" > /dev/null; then
+    echo "install-deps: $tool not found: the browser viewer needs Node.js and npm (Debian: apt-get install nodejs npm)," \
+         "or configure with -DFLING_BUILD_VIEWER=OFF" >&2
+    exit 1
+  fi
+done
 
 missing=()
 for p in "${packages[@]}"; do

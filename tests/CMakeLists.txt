@@ -32,3 +32,24 @@ if(FLING_VALIDATION_TESTS)
   target_link_libraries(fling_validation_tests PRIVATE fling_test_support GTest::gtest_main)
   gtest_discover_tests(fling_validation_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validation)
 endif()
+
+# The browser viewer end to end (label "browser"): `fling solve` writes a result folder (the fixture), then
+# headless Chromium opens its index.html (web/viewer/test/e2e.mjs, playwright-core) and `fling render`
+# takes a picture of it. Needs Debian's chromium (scripts/install-deps.sh) and the npm packages (built).
+if(FLING_BUILD_VIEWER)
+  set(FLING_VIEWER_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/viewer_e2e)
+  add_test(NAME viewer_result_folder
+    COMMAND fling_cli solve ${PROJECT_SOURCE_DIR}/scenes/whip_1.json --quiet --out ${FLING_VIEWER_TEST_DIR})
+  set_tests_properties(viewer_result_folder PROPERTIES FIXTURES_SETUP viewer_result LABELS browser)
+  add_test(NAME viewer_e2e
+    COMMAND ${FLING_NODE} ${PROJECT_SOURCE_DIR}/web/viewer/test/e2e.mjs ${FLING_VIEWER_TEST_DIR}
+            ${FLING_VIEWER_TEST_DIR}/e2e.png)
+  add_test(NAME viewer_render
+    COMMAND fling_cli render ${FLING_VIEWER_TEST_DIR} --frames 0,20,40 --width 800 --height 500
+            --out ${FLING_VIEWER_TEST_DIR}/render.png)
+  add_test(NAME viewer_render_convergence
+    COMMAND fling_cli render ${FLING_VIEWER_TEST_DIR} --convergence --width 640 --height 400
+            --out ${FLING_VIEWER_TEST_DIR}/convergence.png)
+  set_tests_properties(viewer_e2e viewer_render viewer_render_convergence PROPERTIES
+    FIXTURES_REQUIRED viewer_result LABELS browser TIMEOUT 300)
+endif()

@@ -13,6 +13,9 @@ void add_evaluate(CLI::App& app);
 /// `fling check SCENE`: validates and builds a scene, prints what it holds, runs nothing.
 void add_check(CLI::App& app);
 
+/// `fling render DIR --frames 0,10,20 --out pic.png`: a still picture of DIR/index.html by headless Chromium.
+void add_render(CLI::App& app);
+
 /// The process exit code the subcommand that ran asked for (0 unless a simulation failed).
 int exit_code();
 void set_exit_code(int code);

@@ -85,7 +85,7 @@ void run_simulate(const SimulateArgs& args) {
   }
   const double seconds = std::chrono::duration<double>(clock::now() - start).count();
 
-  write_results(args.out, scene, states, controls, summary);
+  write_results(args.out, scene, states, controls, "simulate", {}, summary);
   if (scene.has_robot())
     summary["controls"] = held ? "held at the initial configuration" : (args.controls.empty() ? spec.controls_csv : args.controls);
   summary["scene"] = spec.name;

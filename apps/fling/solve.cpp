@@ -134,7 +134,7 @@ void run_solve(const SolveArgs& args) {
                                {"max_velocity_fraction", velocity_ratio}, {"max_velocity_joint", velocity_joint},
                                {"within_limits", position_margin >= 0 && velocity_ratio <= 1}};
   }
-  write_results(args.out, scene, r.trajectory.states, r.controls, summary);
+  write_results(args.out, scene, r.trajectory.states, r.controls, "solve", r.log, summary);
   write_convergence_csv(args.out + "/convergence.csv", r.log);
   if (!r.feedback_gains.empty()) {
     // K_i: n_c × #z per step (z the augmented state of Eq. 28), one row per (step, controlled joint).

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+#include "viewer.hpp"
+
+#include "fling/core/error.hpp"
+#include "fling/io/vtk_robot_series.hpp"
+#include "fling/scene/objective_spec.hpp"
+
+namespace fling::cli {
+namespace {
+
+std::vector<int> nodes_of(const Scene& scene, const NodeSelector& sel, const std::string& where) {
+  try {
+    return select_nodes(scene.mesh, sel, scene.node_sets, where);
+  } catch (const InputError& e) {
+    throw e.located(scene.spec.file);
+  }
+}
+
+// The objective's task terms with their steps: markers and hit moments on the timeline.
+std::vector<ViewerTarget> task_targets(const Scene& scene) {
+  std::vector<ViewerTarget> out;
+  if (!scene.spec.objective) return out;
+  const ObjectiveSpec& o = *scene.spec.objective;
+  const auto step_of = [&](const StepSpec& when) {
+    return resolve_step(when, scene.spec.time_step, scene.spec.steps, scene.spec.file);
+  };
+  for (const TargetSpec& t : o.targets)
+    out.push_back({t.name, "target", step_of(t.when), nodes_of(scene, t.nodes, t.where), {t.position}, Vec3::Zero()});
+  for (const VelocitySpec& v : o.velocities) {
+    const Vec3 direction = v.target ? *v.target : v.maximize_along->normalized();
+    out.push_back({v.name, "velocity", step_of(v.when), nodes_of(scene, v.nodes, v.where), {}, direction});
+  }
+  for (const PlacementSpec& p : o.placements)
+    out.push_back({p.name, "placement", step_of(p.when), nodes_of(scene, p.nodes, p.where), p.positions, Vec3::Zero()});
+  return out;
+}
+
+}  // namespace
+
+ViewerData viewer_data(const Scene& scene, const std::string& command, const std::vector<VecX>& states,
+                       const std::vector<std::vector<Eigen::Isometry3d>>& link_frames,
+                       const std::vector<IterationLog>& convergence) {
+  ViewerData d;
+  d.name = scene.spec.name;
+  d.description = scene.spec.description;
+  d.command = command;
+  d.time_step = scene.spec.time_step;
+  d.surface = scene.mesh.boundary;
+  d.states = states;
+  d.link_frames = link_frames;
+  if (scene.has_robot()) {
+    d.link_names = scene.robot->links;
+    d.link_parents = parent_links(*scene.robot);
+    d.links_are_robot = true;
+  } else {
+    for (const HandleSpec& h : scene.spec.handles) d.link_names.push_back(h.name);
+    d.link_parents.assign(d.link_names.size(), -1);
+  }
+  for (const ContactSpec& c : scene.spec.contacts) d.planes.push_back({c.plane.normal, c.plane.offset});
+  d.targets = task_targets(scene);
+  for (const IterationLog& l : convergence) d.convergence.push_back({l.iteration, l.objective, l.gradient_norm});
+  return d;
+}
+
+}  // namespace fling::cli

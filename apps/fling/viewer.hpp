@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// The browser viewer's data from a scene and its rollout (shared by `simulate` and `solve`), and the bundled
+/// viewer script embedded in the binary at build time (web/viewer/, generated viewer_script.cpp).
+#include <Eigen/Geometry>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fling/io/viewer_page.hpp"
+#include "fling/opt/solve_result.hpp"
+#include "fling/scene/scene.hpp"
+
+namespace fling::cli {
+
+/// The bundled viewer (three.js + web/viewer/src), empty when built with FLING_BUILD_VIEWER=OFF.
+std::string_view viewer_script();
+
+/// @param states       x_0 … x_k
+/// @param link_frames  per frame, per link: robot links (robot scenes) or prescribed handles; may be empty
+/// @param convergence  the solver's log; empty for `simulate`
+ViewerData viewer_data(const Scene& scene, const std::string& command, const std::vector<VecX>& states,
+                       const std::vector<std::vector<Eigen::Isometry3d>>& link_frames,
+                       const std::vector<IterationLog>& convergence);
+
+}  // namespace fling::cli
