@@ -37,10 +37,9 @@ file(GLOB FLING_VIEWER_SOURCES CONFIGURE_DEPENDS ${FLING_VIEWER_DIR}/src/*.js ${
 set(FLING_VIEWER_BUNDLE ${FLING_VIEWER_BUILD}/viewer.js)
 add_custom_command(
   OUTPUT ${FLING_VIEWER_BUNDLE}
-  COMMAND ${FLING_NODE} node_modules/esbuild/bin/esbuild src/main.js --bundle --minify --format=iife
-          --target=es2020 --loader:.css=text --legal-comments=eof --log-level=warning --outfile=${FLING_VIEWER_BUNDLE}
+  COMMAND ${FLING_NODE} build.mjs ${FLING_VIEWER_BUNDLE}
   WORKING_DIRECTORY ${FLING_VIEWER_DIR}
-  DEPENDS ${FLING_VIEWER_NPM_STAMP} ${FLING_VIEWER_SOURCES}
+  DEPENDS ${FLING_VIEWER_NPM_STAMP} ${FLING_VIEWER_DIR}/build.mjs ${FLING_VIEWER_SOURCES}
   COMMENT "viewer: esbuild web/viewer/src → viewer.js"
   VERBATIM)
 

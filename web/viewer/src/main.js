@@ -214,14 +214,18 @@ function buildControls(state) {
   return {
     bind(a) {
       api = a;
-      slider.addEventListener('input', () => { api.pause(); api.setFrame(Number(slider.value)); });
+      slider.addEventListener('input', () => {
+        const frame = Number(slider.value);  // before pause(), which redraws the controls at the old frame
+        api.pause();
+        api.setFrame(frame);
+      });
       playButton.addEventListener('click', () => (state.playing ? api.pause() : api.play()));
       speed.addEventListener('change', () => (state.speed = Number(speed.value)));
       const overlay = () => api.setOverlay(overlayOn.checked ? steps() : []);
       overlayOn.addEventListener('change', overlay);
       overlayList.addEventListener('change', () => { if (overlayOn.checked) overlay(); });
       addEventListener('keydown', (e) => {
-        if (e.target === overlayList) return;
+        if (e.target instanceof HTMLInputElement) return;  // the slider and the text field have their own keys
         if (e.key === ' ') e.preventDefault(), state.playing ? api.pause() : api.play();
         if (e.key === 'ArrowRight') api.pause(), api.setFrame(state.frame + 1);
         if (e.key === 'ArrowLeft') api.pause(), api.setFrame(state.frame - 1);

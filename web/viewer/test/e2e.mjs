@@ -58,13 +58,15 @@ try {
   const slider = page.locator('#timeline');
   const before = await page.evaluate(() => window.flingViewer.meshChecksum());
   const last = v.frameCount - 1;
-  await slider.fill(String(last));  // as a user dragging the slider to the end
+  await slider.focus();
+  await slider.press('End');  // as a user would, with the slider's own keys (they send its input events)
   const after = await page.evaluate(() => ({ frame: window.flingViewer.frame, sum: window.flingViewer.meshChecksum() }));
   check(after.frame === last, `scrubbing moves to the last frame (${after.frame})`);
   check(Math.abs(after.sum - before) > 1e-6 * Math.abs(before), `the mesh moves (checksum ${before.toFixed(4)} → ${after.sum.toFixed(4)})`);
   check(/step \d+\/\d+/.test(await page.locator('#time').innerText()), 'the time label shows the step');
 
-  await slider.fill('0');
+  await slider.press('Home');
+  check((await page.evaluate(() => window.flingViewer.frame)) === 0, 'back to the first frame');
   await page.locator('#play').click();
   await page.waitForFunction(() => window.flingViewer.frame > 0, null, { timeout: 20000 });
   check(true, 'play advances the frame');
