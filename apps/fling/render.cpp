@@ -128,6 +128,8 @@ void run_render(const RenderArgs& args) {
   const fs::path page = fs::absolute(fs::path(args.dir) / "index.html");
   FLING_CHECK(fs::exists(page), page.string(), "", "",
               "no viewer page: run `fling solve` or `fling simulate` with --out ", args.dir, " first");
+  FLING_CHECK(!args.convergence || fs::exists(fs::path(args.dir) / "convergence.csv"), args.dir, "--convergence", "",
+              "no convergence log in this folder: only `fling solve` writes one");
   const std::vector<int> frames = parse_frames(args);
   FLING_CHECK(args.width > 0 && args.height > 0, args.dir, "--size", std::to_string(args.width) + "x" + std::to_string(args.height),
               "must be positive");
@@ -152,7 +154,7 @@ void run_render(const RenderArgs& args) {
   const std::string profile = profile_template;
   const std::string log = profile + ".log";
   // The flags this machine needs (closed network, no GPU, root): no sandbox, no background connections, a
-  // fresh profile; SwiftShader for WebGL, which newer Chromium no longer falls back to by itself.
+  // fresh profile; SwiftShader for WebGL, opted into explicitly (Chromium's automatic fallback is deprecated).
   const std::vector<std::string> argv = {
       chromium, "--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
       "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run",

@@ -33,7 +33,14 @@ function showConvergenceOnly() {
   if (!data.convergence) {
     document.body.appendChild(html('p', { class: 'note' }, 'No convergence log: this result comes from `fling simulate`.'));
   } else {
-    document.body.appendChild(convergencePlot(data.convergence, innerWidth, innerHeight, plotTitle()));
+    // Redrawn on resize: headless Chromium starts with a smaller viewport than its --window-size.
+    let plot = null;
+    const draw = () => {
+      plot?.remove();
+      plot = document.body.appendChild(convergencePlot(data.convergence, innerWidth, innerHeight, plotTitle()));
+    };
+    draw();
+    addEventListener('resize', draw);
   }
   window.flingViewer = { ready: true, view: 'convergence', iterations: data.convergence ? data.convergence.length : 0 };
 }
