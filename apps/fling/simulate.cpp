@@ -102,7 +102,7 @@ void run_simulate(const SimulateArgs& args) {
   summary["equilibrium_iterations"] = scene.equilibrium_iterations;
   std::ofstream(args.out + "/summary.json") << summary.dump(2) << "\n";
 
-  std::printf("%s: %s, %d/%d steps in %.3f s (%.2f ms/step); results in %s/ (mesh.pvd%s, states.csv, summary.json)\n",
+  std::printf("%s: %s, %d/%d steps in %.3f s (%.2f ms/step); results in %s/ (index.html, mesh.pvd%s, states.csv, summary.json)\n",
               spec.name.c_str(), ok ? "ok" : summary.value("failure", std::string("blew up")).c_str(),
               static_cast<int>(states.size()) - 1, spec.steps, seconds,
               states.size() > 1 ? 1e3 * seconds / (states.size() - 1) : 0.0, args.out.c_str(),

@@ -65,8 +65,9 @@ function start3d() {
   const radius = Math.max(0.2, 0.5 * box.getSize(new THREE.Vector3()).length());
   const camera = new THREE.PerspectiveCamera(35, innerWidth / innerHeight, 0.01, 100);
   camera.up.set(0, 0, 1);  // z up, as in the scenes
-  const fit = radius / Math.sin(THREE.MathUtils.degToRad(35 / 2)) * (innerWidth < innerHeight ? 1.3 : 1.0);
-  camera.position.copy(center).addScaledVector(new THREE.Vector3(0.45, -1, 0.35).normalize(), fit);
+  // The bounding sphere fits the view's height; a wide window has room to spare, a tall one needs more.
+  const fit = (radius / Math.sin(THREE.MathUtils.degToRad(35 / 2))) * (innerWidth < innerHeight ? 1.3 : 0.85);
+  camera.position.copy(center).addScaledVector(new THREE.Vector3(0.45, -1, 0.3).normalize(), fit);
   const controls = new OrbitControls(camera, renderer.domElement);
   controls.target.copy(center);
   controls.update();

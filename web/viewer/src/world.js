@@ -140,12 +140,13 @@ export function planes(data, box) {
 
 /**
  * Task markers: a red ball at each target point, green balls at placement points, an arrow for a velocity
- * term (at its node set's mean at its step), and a small ball that follows each term's node set.
+ * term (at its node set's mean at its step), and a small ball that follows each term's node set along its path.
  */
 export class Targets {
   constructor(data) {
     this.data = data;
     this.group = new THREE.Group();
+    const paths = new Set();  // one path per node set, however many terms read it
     this.items = data.targets.map((t) => {
       const color = t.kind === 'placement' ? 0x2e9e4f : t.kind === 'velocity' ? 0x7b3fb5 : 0xd62828;
       const mat = new THREE.MeshStandardMaterial({ color, emissive: 0x000000 });
@@ -163,6 +164,12 @@ export class Targets {
         this.group.add(arrow);
       }
       if (t.kind !== 'placement') {
+        // The node set's path over the whole motion: how the tip got to the target.
+        if (!paths.has(t.nodes.join())) {
+          paths.add(t.nodes.join());
+          const path = data.mesh.positions.map((_, f) => new THREE.Vector3().fromArray(meanOf(data, f, t.nodes)));
+          this.group.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(path), new THREE.LineBasicMaterial({ color })));
+        }
         item.follower = new THREE.Mesh(new THREE.SphereGeometry(0.01, 16, 12), new THREE.MeshBasicMaterial({ color }));
         this.group.add(item.follower);
       }
