@@ -19,9 +19,8 @@ packages=(
 
 for tool in node npm; do
   if ! command -v "$tool" > /dev/null; then
-    echo "install-deps: $tool not found: the browser viewer needs Node.js and npm (Debian: apt-get install nodejs npm)," \
-         "or configure with -DFLING_BUILD_VIEWER=OFF" >&2
-    exit 1
+    echo "install-deps: warning: $tool not found: the browser viewer needs Node.js and npm" \
+         "(Debian: apt-get install nodejs npm), or configure with -DFLING_BUILD_VIEWER=OFF" >&2
   fi
 done
 
