@@ -48,8 +48,9 @@ TEST(ViewerCli, SimulateWritesASelfContainedPage) {
   const std::string html = page.str();
   EXPECT_NE(html.find("<script type=\"application/json\" id=\"fling-data\">{"), std::string::npos);
   EXPECT_NE(html.find("\"format\":\"fling-viewer-1\""), std::string::npos);
-  if (html.find("built without the viewer") == std::string::npos)  // FLING_BUILD_VIEWER=OFF writes only the data
+  if (html.find("built without the viewer") == std::string::npos) {  // FLING_BUILD_VIEWER=OFF writes only the data
     EXPECT_GT(html.size(), 100000u) << "the bundled viewer (three.js) is missing";
+  }
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   const nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
   EXPECT_EQ(summary["files"]["viewer"], (dir / "index.html").string());
