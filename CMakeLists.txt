@@ -12,6 +12,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 
 option(FLING_BUILD_TESTS "Build the test suite" ON)
 option(FLING_BUILD_BENCH "Build the benchmarks" ON)
+option(FLING_WITH_IPOPT "Build the direct-collocation solver on Ipopt (fling_ipopt, `fling solve --solver ipopt`)" ON)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(CHOLMOD REQUIRED)
@@ -19,6 +20,10 @@ find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(urdfdom REQUIRED CONFIG)
+if(FLING_WITH_IPOPT)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+endif()
 
 # Warnings shared by every target of ours (IPC Toolkit style).
 add_library(fling_warnings INTERFACE)
@@ -28,6 +33,12 @@ target_compile_options(fling_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-si
 # (core <- mesh <- physics <- sim; core <- robot <- sim, for sim/control_derivatives only; scene/io see all
 # below).
 file(GLOB_RECURSE FLING_SOURCES CONFIGURE_DEPENDS src/fling/*.cpp)
+# The Ipopt adapter is its own target, so only it sees Ipopt's headers and libraries; the transcription
+# (opt/collocation/collocation_problem) is solver independent and stays in the library.
+set(FLING_IPOPT_REGEX "/opt/collocation/ipopt_[^/]*\\.cpp$")
+set(FLING_IPOPT_SOURCES ${FLING_SOURCES})
+list(FILTER FLING_IPOPT_SOURCES INCLUDE REGEX "${FLING_IPOPT_REGEX}")
+list(FILTER FLING_SOURCES EXCLUDE REGEX "${FLING_IPOPT_REGEX}")
 add_library(fling ${FLING_SOURCES})
 add_library(fling::fling ALIAS fling)
 target_include_directories(fling PUBLIC
@@ -39,11 +50,22 @@ target_link_libraries(fling
 target_compile_definitions(fling PUBLIC FLING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 set_target_properties(fling PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+if(FLING_WITH_IPOPT)
+  add_library(fling_ipopt ${FLING_IPOPT_SOURCES})
+  add_library(fling::ipopt ALIAS fling_ipopt)
+  target_link_libraries(fling_ipopt PUBLIC fling PRIVATE PkgConfig::IPOPT fling_warnings)
+  target_compile_definitions(fling_ipopt PUBLIC FLING_WITH_IPOPT)
+  set_target_properties(fling_ipopt PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # The command-line program (target name differs from the library's; the binary is `fling`).
 file(GLOB FLING_CLI_SOURCES CONFIGURE_DEPENDS apps/fling/*.cpp)
 add_executable(fling_cli ${FLING_CLI_SOURCES})
 set_target_properties(fling_cli PROPERTIES OUTPUT_NAME fling)
 target_link_libraries(fling_cli PRIVATE fling CLI11::CLI11 nlohmann_json::nlohmann_json fling_warnings)
+if(FLING_WITH_IPOPT)
+  target_link_libraries(fling_cli PRIVATE fling_ipopt)
+endif()
 
 if(FLING_BUILD_TESTS)
   enable_testing()
@@ -54,7 +76,11 @@ if(FLING_BUILD_BENCH)
 endif()
 
 include(GNUInstallDirs)
-install(TARGETS fling fling_cli EXPORT flingTargets
+set(FLING_INSTALL_TARGETS fling fling_cli)
+if(FLING_WITH_IPOPT)
+  list(APPEND FLING_INSTALL_TARGETS fling_ipopt)
+endif()
+install(TARGETS ${FLING_INSTALL_TARGETS} EXPORT flingTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
+  coinor-libipopt-dev
   libopenblas0-pthread python3
 )
 

@@ -5,6 +5,9 @@ include(GoogleTest)
 # binary with the CTest label "validation".
 file(GLOB_RECURSE FLING_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 list(FILTER FLING_UNIT_TESTS EXCLUDE REGEX "/validation/")
+if(NOT FLING_WITH_IPOPT)
+  list(FILTER FLING_UNIT_TESTS EXCLUDE REGEX "/ipopt_[^/]*_test\\.cpp$")
+endif()
 file(GLOB_RECURSE FLING_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 file(GLOB_RECURSE FLING_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*_test.cpp)
 
@@ -14,6 +17,9 @@ target_link_libraries(fling_test_support PUBLIC fling GTest::gtest fling_warning
 
 add_executable(fling_tests ${FLING_UNIT_TESTS})
 target_link_libraries(fling_tests PRIVATE fling_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+if(FLING_WITH_IPOPT)
+  target_link_libraries(fling_tests PRIVATE fling_ipopt)
+endif()
 target_compile_definitions(fling_tests PRIVATE FLING_CLI_PATH="$<TARGET_FILE:fling_cli>")
 add_dependencies(fling_tests fling_cli)
 gtest_discover_tests(fling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

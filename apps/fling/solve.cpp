@@ -10,6 +10,9 @@
 #include "commands.hpp"
 #include "fling/core/error.hpp"
 #include "fling/opt/ddp_solver.hpp"
+#ifdef FLING_WITH_IPOPT
+#include "fling/opt/collocation/ipopt_solver.hpp"
+#endif
 #include "fling/opt/newton_solver.hpp"
 #include "fling/scene/scene_problem.hpp"
 #include "results.hpp"
@@ -24,26 +27,53 @@ struct SolveArgs {
   std::string initial;
   int max_iterations = -1;
   std::string hessian = "gauss_newton";
+  std::vector<std::string> ipopt_options;  ///< "name=value", after the scene's
+  bool ipopt_gradient_scaling = false;
   bool quiet = false;
 };
 
 void write_convergence_csv(const std::string& path, const std::vector<IterationLog>& log) {
   std::ofstream f(path);
   if (!f) throw InputError(path, "", "", "cannot write the convergence log");
-  f << "iteration,objective,gradient_norm,lambda,alpha,rollouts,seconds,rollout_seconds,derivative_seconds,solve_seconds\n";
+  f << "iteration,objective,gradient_norm,lambda,alpha,rollouts,seconds,rollout_seconds,derivative_seconds,solve_seconds,"
+       "constraint_violation,constraint_violation_norm,dual_infeasibility\n";
   f.precision(17);
   for (const IterationLog& l : log)
     f << l.iteration << ',' << l.objective << ',' << l.gradient_norm << ',' << l.lambda << ',' << l.alpha << ','
       << l.rollouts << ',' << l.seconds << ',' << l.rollout_seconds << ',' << l.derivative_seconds << ','
-      << l.solve_seconds << '\n';
+      << l.solve_seconds << ',' << l.constraint_violation << ',' << l.constraint_violation_norm << ','
+      << l.dual_infeasibility << '\n';
 }
+
+#ifdef FLING_WITH_IPOPT
+/// The scene's "solver/ipopt" options, then the command line's (later ones win in Ipopt).
+IpoptSolverOptions ipopt_options(const SolveArgs& args, const Scene& scene) {
+  IpoptSolverOptions o;
+  if (args.max_iterations >= 0) o.max_iterations = args.max_iterations;
+  o.scale_by_force = !args.ipopt_gradient_scaling;
+  for (const SolverOptionSpec& s : scene.spec.solver.ipopt) o.options.push_back({s.name, s.value, args.scene, s.field});
+  for (const std::string& text : args.ipopt_options) {
+    const size_t eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("", "--ipopt-option", text, "expected name=value, e.g. --ipopt-option tol=1e-9");
+    o.options.push_back({text.substr(0, eq), text.substr(eq + 1), "", "--ipopt-option"});
+  }
+  validate_ipopt_options(o.options);  // fail before any simulation
+  return o;
+}
+#endif
 
 void run_solve(const SolveArgs& args) {
   const Scene scene = load_scene(args.scene);
   const Objective objective = scene_objective(scene);
   const Problem problem = build_problem(scene, objective);
-  FLING_CHECK(args.solver == "newton" || args.solver == "ilqr" || args.solver == "ddp", args.scene, "--solver",
-              args.solver, "unknown solver (newton, ilqr, ddp)");
+  FLING_CHECK(args.solver == "newton" || args.solver == "ilqr" || args.solver == "ddp" || args.solver == "ipopt",
+              args.scene, "--solver", args.solver, "unknown solver (newton, ilqr, ddp, ipopt)");
+#ifdef FLING_WITH_IPOPT
+  const IpoptSolverOptions ipopt = args.solver == "ipopt" ? ipopt_options(args, scene) : IpoptSolverOptions{};
+#else
+  FLING_CHECK(args.solver != "ipopt", args.scene, "--solver", args.solver, "this fling was built without Ipopt (FLING_WITH_IPOPT=OFF)");
+#endif
   bool held = false;
   const MatX U0 = scene_controls(scene, args.initial, held);  // the initial guess: the scene's controls, or hold
   NewtonSolverOptions options;
@@ -62,16 +92,41 @@ void run_solve(const SolveArgs& args) {
                  held ? "hold the initial configuration" : "the scene's controls");
   const auto progress = [&](const IterationLog& l) {
     if (args.quiet) return;
+    if (args.solver == "ipopt") {  // collocation: the iterates violate the dynamics until convergence
+      std::fprintf(stderr, "  iter %3d  O = %.6e  max|g| = %.3e N  |g| = %.3e N  inf_du = %.3e  alpha = %.3g  %.2f s\n",
+                   l.iteration, l.objective, l.constraint_violation, l.constraint_violation_norm, l.dual_infeasibility,
+                   l.alpha, l.seconds);
+      return;
+    }
     const double per = l.iteration > 0 ? l.seconds / l.iteration : 0.0;
     std::fprintf(stderr, "  iter %3d  O = %.6e  |dO/dU| = %.3e  lambda = %.1e  alpha = %.3g  rollouts %2d  %.2f s",
                  l.iteration, l.objective, l.gradient_norm, l.lambda, l.alpha, l.rollouts, l.seconds);
     if (l.iteration > 0) std::fprintf(stderr, "  (%.2f s/iter, at most %.0f s more)", per, per * (options.max_iterations - l.iteration));
     std::fprintf(stderr, "\n");
   };
-  const SolveResult r = args.solver == "newton" ? solve_newton(problem, U0, options, progress)
-                                                : solve_ilqr(problem, U0, ilqr, progress);
-
   nlohmann::json summary;
+  SolveResult r;
+  if (args.solver == "newton") {
+    r = solve_newton(problem, U0, options, progress);
+  } else if (args.solver == "ipopt") {
+#ifdef FLING_WITH_IPOPT
+    IpoptResult ir = solve_ipopt(problem, U0, ipopt, progress);
+    r = std::move(ir.solve);
+    // Ipopt's own (X, U) against the single-shooting rollout of its controls: equal at convergence.
+    summary["ipopt"] = {{"status", ir.ipopt_status},
+                        {"collocation_objective", ir.collocation_objective},
+                        {"final_constraint_violation", ir.final_violation},
+                        {"rollout_state_distance", ir.rollout_state_distance},
+                        {"rollout", r.trajectory.ok() ? "ok" : r.trajectory.failure_message(problem.time_step())},
+                        {"constraint_scaling", ipopt.scale_by_force ? "force_scale" : "gradient-based"}};
+    nlohmann::json given = nlohmann::json::object();
+    for (const IpoptOption& o : ipopt.options) given[o.name] = o.value;
+    summary["ipopt"]["options"] = given;
+#endif
+  } else {
+    r = solve_ilqr(problem, U0, ilqr, progress);
+  }
+
   summary["scene"] = scene.spec.name;
   summary["scene_file"] = args.scene;
   summary["solver"] = args.solver;
@@ -93,9 +148,15 @@ void run_solve(const SolveArgs& args) {
   const int iters = std::max(1, r.iterations());
   // Newton: derivatives = S and the Gauss–Newton Hessian, linear_solve = the dense Cholesky; iLQR:
   // derivatives = the linearization, backward_pass = f_x/f_u (Eq. 30) and the Riccati sweep.
-  summary["seconds_per_iteration"] = {{"total", seconds / iters}, {"rollout", rollout / iters},
-                                      {"derivatives", derivatives / iters},
-                                      {args.solver == "newton" ? "linear_solve" : "backward_pass", linear / iters}};
+  if (args.solver == "ipopt")  // Ipopt's time is its own (evaluations, KKT factorizations): no split
+    summary["seconds_per_iteration"] = {{"total", seconds / iters}};
+  else
+    summary["seconds_per_iteration"] = {{"total", seconds / iters}, {"rollout", rollout / iters},
+                                        {"derivatives", derivatives / iters},
+                                        {args.solver == "newton" ? "linear_solve" : "backward_pass", linear / iters}};
+  if (!r.log.empty())
+    summary["final_constraint_violation"] = {{"max", r.log.back().constraint_violation},
+                                             {"norm", r.log.back().constraint_violation_norm}};
   summary["rollouts"] = rollouts;
   nlohmann::json terms = nlohmann::json::object();
   for (size_t i = 0; i < r.term_values.size() && i < problem.term_names.size(); ++i) {
@@ -175,7 +236,12 @@ void add_solve(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("solve", "Optimize the robot's joint trajectory for the scene's objective");
   cmd->add_option("scene", args->scene, "scene file (.json) with a robot and an objective")->required();
   cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
-  cmd->add_option("--solver", args->solver, "newton, ilqr or ddp")->capture_default_str();
+  cmd->add_option("--solver", args->solver, "newton, ilqr, ddp or ipopt (direct collocation)")->capture_default_str();
+  cmd->add_option("--ipopt-option", args->ipopt_options,
+                  "an Ipopt option name=value (repeatable; after the scene's \"solver\": {\"ipopt\": {...}}), "
+                  "e.g. hessian_approximation=limited-memory");
+  cmd->add_flag("--ipopt-gradient-scaling", args->ipopt_gradient_scaling,
+                "Ipopt: its gradient-based scaling instead of dividing g by the model's force scale");
   cmd->add_option("--initial", args->initial, "initial guess: a joint trajectory CSV (default: the scene's controls, or hold)");
   cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
   cmd->add_option("--hessian", args->hessian,

@@ -140,11 +140,34 @@ INSTANTIATE_TEST_SUITE_P(
                  "{\"object\": {\"mesh\": {\"box\": {\"nodes\": [3, 2, 2], \"size\": [0.2, 0.03, 0.03]}}, \"density\": "
                  "34.7, \"material\": {\"shear_modulus\": 21149, \"bulk_modulus\": 98696}}}",
                  "/initial_state", "did not converge"},
+        BadScene{"unknown_solver_key", scene_with("\"solver\": {\"ipopt_options\": {}}"), "/solver/ipopt_options",
+                 "unknown field"},
+        BadScene{"ipopt_option_not_a_value", scene_with("\"solver\": {\"ipopt\": {\"tol\": [1e-9]}}"),
+                 "/solver/ipopt/tol", "a number, a string or a boolean"},
         BadScene{"keyframes_out_of_order",
                  scene_with("\"handles\": [{\"name\": \"g\", \"keyframes\": [{\"time\": 0, \"position\": [0, 0, 0]}, "
                             "{\"time\": 0, \"position\": [1, 0, 0]}]}]"),
                  "/handles/0/keyframes/1/time", "increase strictly"}),
     [](const auto& info) { return info.param.name; });
+
+TEST(Scene, IpoptOptionsKeepTheirTextAndTheirField) {
+  const std::string path = write_temp(
+      "ipopt.json",
+      scene_with("\"solver\": {\"ipopt\": {\"comment\": \"a note\", \"tol\": 1e-9, \"max_iter\": 50, "
+                 "\"hessian_approximation\": \"limited-memory\", \"accept_every_trial_step\": true}}"));
+  const SceneSpec s = read_scene(path);
+  ASSERT_EQ(s.solver.ipopt.size(), 4u);  // the comment is a note, not an option
+  auto find = [&](const std::string& name) {
+    for (const SolverOptionSpec& o : s.solver.ipopt)
+      if (o.name == name) return o;
+    return SolverOptionSpec{};
+  };
+  EXPECT_DOUBLE_EQ(std::stod(find("tol").value), 1e-9);
+  EXPECT_EQ(find("tol").field, "/solver/ipopt/tol");
+  EXPECT_EQ(find("max_iter").value, "50");
+  EXPECT_EQ(find("hessian_approximation").value, "limited-memory");
+  EXPECT_EQ(find("accept_every_trial_step").value, "yes");
+}
 
 TEST(Scene, MissingSceneFileIsAnError) {
   try {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "support/robot_systems.hpp"
 
+#include <algorithm>
+
 #include "fling/mesh/box_mesh.hpp"
 #include "fling/physics/cable_energy.hpp"
 #include "fling/physics/coupling_energy.hpp"
@@ -75,6 +77,37 @@ CarriedSystem yumi_tcp_pendulum() {
   return {"yumi_tcp_pendulum", std::move(system), points, arm.u0, x0};
 }
 
-std::vector<CarriedSystem> all_carried_systems() { return {yumi_gripped_bar(), yumi_tcp_pendulum()}; }
+CarriedSystem yumi_hanging_rod() {
+  const LeftArm arm;
+  const Vec3 size(0.02, 0.02, 0.2);
+  const Vec3 tcp = link_frame(arm.data, arm.tcp).translation();
+  const Vec3 origin = tcp - Vec3(0.5 * size.x(), 0.5 * size.y(), size.z());  // top face centred on the TCP
+  const TetMesh mesh = box_mesh(2, 2, 5, size, origin);
+  ElasticBodySpec spec;
+  spec.gravity = kGravity;
+  MechanicalSystem system = elastic_body(mesh, spec);
+  std::vector<Vec3> world;
+  std::vector<Coupling> couplings;
+  for (int i = 0; i < mesh.num_nodes(); ++i)
+    if (mesh.rest(i, 2) > tcp.z() - 1e-9) {
+      couplings.push_back({i, static_cast<int>(world.size()), 1e3});
+      world.push_back(mesh.rest.row(i).transpose());
+    }
+  system.terms.push_back(std::make_shared<CouplingEnergy>(couplings));
+  system.num_anchors = static_cast<int>(world.size());
+  auto points = std::make_shared<const RobotPoints>(arm.model, attach_points(*arm.model, arm.data, arm.tcp, world));
+  return {"yumi_hanging_rod", std::move(system), points, arm.u0, flatten(mesh.rest)};
+}
+
+std::vector<int> hanging_rod_tip(const CarriedSystem& rod) {
+  double bottom = rod.x0[2];
+  for (Eigen::Index i = 0; i < rod.x0.size() / 3; ++i) bottom = std::min(bottom, rod.x0[3 * i + 2]);
+  std::vector<int> tip;
+  for (Eigen::Index i = 0; i < rod.x0.size() / 3; ++i)
+    if (rod.x0[3 * i + 2] < bottom + 1e-9) tip.push_back(static_cast<int>(i));
+  return tip;
+}
+
+std::vector<CarriedSystem> all_carried_systems() { return {yumi_gripped_bar(), yumi_tcp_pendulum(), yumi_hanging_rod()}; }
 
 }  // namespace fling::testing

@@ -31,6 +31,13 @@ CarriedSystem yumi_gripped_bar();
 /// gravity: the paper's pendulum carried by the arm.
 CarriedSystem yumi_tcp_pendulum();
 
+/// A short whip: a rod (2×2×5 nodes, 0.02 × 0.02 × 0.2 m, the paper's foam, gravity) hanging from the YuMi's
+/// left TCP, its top face coupled (Eq. 3, w = 1e3 N/m) to points of yumi_tcp_l; x0 is the rest shape.
+CarriedSystem yumi_hanging_rod();
+
+/// The rod's bottom face (the tip), for objectives.
+std::vector<int> hanging_rod_tip(const CarriedSystem& rod);
+
 std::vector<CarriedSystem> all_carried_systems();
 
 }  // namespace fling::testing

@@ -186,6 +186,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
     const ObjectiveDerivatives d = objective_derivatives(problem, trajectory_ref(problem, result.trajectory, result.controls), false);
     log.iteration = iteration;
     log.objective = result.objective;
+    record_dynamics_residual(result.trajectory, log);
     log.gradient_norm = adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU).norm();
     log.derivative_seconds = since(t0);
     log.seconds = since(start);
@@ -248,6 +249,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         if (alpha == 1.0 && previous - value <= options.relative_decrease * std::abs(previous)) {
           log.iteration = iteration + 1;
           log.objective = value;
+          record_dynamics_residual(result.trajectory, log);
           log.gradient_norm = total_gradient(problem, result.trajectory, result.controls).norm();
           log.seconds = since(start);
           result.log.push_back(log);

@@ -84,6 +84,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     log.derivative_seconds = since(t0);
     log.iteration = iteration;
     log.objective = result.objective;
+    record_dynamics_residual(result.trajectory, log);
     log.gradient_norm = gradient.norm();
     log.seconds = since(start);
     if (iteration > 0 || result.log.empty()) {
@@ -147,6 +148,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
           // Record the final iterate, then stop.
           log.iteration = iteration + 1;
           log.objective = value;
+          record_dynamics_residual(result.trajectory, log);
           log.gradient_norm = total_gradient(problem, result.trajectory, result.controls).norm();
           log.seconds = since(start);
           result.log.push_back(log);

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "fling/opt/solve_result.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace fling {
 
 std::string_view to_string(SolveStatus status) {
@@ -10,12 +13,27 @@ std::string_view to_string(SolveStatus status) {
     case SolveStatus::max_iterations: return "max_iterations";
     case SolveStatus::line_search_failed: return "line_search_failed";
     case SolveStatus::initial_rollout_failed: return "initial_rollout_failed";
+    case SolveStatus::converged_acceptable: return "converged_acceptable";
+    case SolveStatus::infeasible: return "infeasible";
+    case SolveStatus::solver_error: return "solver_error";
   }
   return "?";
 }
 
 bool is_converged(SolveStatus status) {
-  return status == SolveStatus::converged_objective || status == SolveStatus::converged_gradient;
+  return status == SolveStatus::converged_objective || status == SolveStatus::converged_gradient ||
+         status == SolveStatus::converged_acceptable;
+}
+
+void record_dynamics_residual(const Trajectory& traj, IterationLog& log) {
+  double max = 0, sum2 = 0;
+  if (traj.data.size() == traj.steps.size()) {
+    for (const StepData& d : traj.data) max = std::max(max, d.g.lpNorm<Eigen::Infinity>()), sum2 += d.g.squaredNorm();
+  } else {
+    for (const StepRecord& r : traj.steps) max = std::max(max, r.residual_norm), sum2 += r.residual_norm * r.residual_norm;
+  }
+  log.constraint_violation = max;
+  log.constraint_violation_norm = std::sqrt(sum2);
 }
 
 }  // namespace fling

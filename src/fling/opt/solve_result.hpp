@@ -15,6 +15,9 @@ enum class SolveStatus {
   max_iterations,
   line_search_failed,   ///< no candidate along the direction decreased the objective
   initial_rollout_failed,
+  converged_acceptable,  ///< Ipopt: stopped at its "acceptable" (looser) tolerances
+  infeasible,            ///< Ipopt: converged to a point of locally minimal constraint violation
+  solver_error,          ///< Ipopt: a numerical or internal failure (its own status says which)
 };
 std::string_view to_string(SolveStatus status);
 bool is_converged(SolveStatus status);
@@ -27,9 +30,17 @@ struct IterationLog {
   double alpha = 0;          ///< accepted step length
   bool exact_hessian = false;  ///< Newton: the step used the exact Hessian (Eq. 10), not Gauss–Newton
   int rollouts = 0;          ///< forward simulations this iteration (line-search candidates)
+  /// The dynamics at the iterate: max |g| and ‖g‖₂ over every step (N). A rollout (Newton, DDP) meets
+  /// them to its step tolerance at every iterate; collocation (Ipopt) only at convergence.
+  double constraint_violation = 0, constraint_violation_norm = 0;
+  double dual_infeasibility = 0;  ///< Ipopt: its dual infeasibility (scaled, max norm); 0 for the others
   double seconds = 0;        ///< since the solve started
   double rollout_seconds = 0, derivative_seconds = 0, solve_seconds = 0;  ///< this iteration's split
 };
+
+/// log.constraint_violation(_norm) of a rollout: from each kept step's g, else from the steps' ‖g‖₂ (then
+/// the max is the largest step norm, a bound).
+void record_dynamics_residual(const Trajectory& traj, IterationLog& log);
 
 struct SolveResult {
   SolveStatus status = SolveStatus::max_iterations;

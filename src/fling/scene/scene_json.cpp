@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // JSON → SceneSpec. The only place (with apps/) that sees JSON.
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "fling/scene/json_reader.hpp"
@@ -187,6 +188,35 @@ RobotSpec read_robot(const JsonObject& r, const std::string& folder) {
   return spec;
 }
 
+/// "solver": {"ipopt": {name: value, …}}: option values as text, typed later by the solver's registry.
+SolverSpec read_solver(const JsonObject& o) {
+  SolverSpec spec;
+  if (o.has("ipopt")) {
+    const JsonObject ipopt = o.object("ipopt");
+    for (const auto& [name, v] : ipopt.value().items()) {
+      if (name == "comment" || name.starts_with("_")) continue;  // notes, as everywhere
+      const json& value = ipopt.raw(name);
+      std::string text;
+      if (value.is_string()) {
+        text = value.get<std::string>();
+      } else if (value.is_boolean()) {
+        text = value.get<bool>() ? "yes" : "no";
+      } else if (value.is_number_integer()) {
+        text = std::to_string(value.get<long long>());
+      } else if (value.is_number()) {
+        char buffer[32];
+        std::snprintf(buffer, sizeof buffer, "%.17g", value.get<double>());
+        text = buffer;
+      } else {
+        throw ipopt.error(name, "an Ipopt option is a number, a string or a boolean");
+      }
+      spec.ipopt.push_back({name, text, ipopt.field(name)});
+    }
+  }
+  o.finish();
+  return spec;
+}
+
 SceneSpec read_scene_unlocated(const std::string& path) {
   const json doc = scene_detail::parse_json_file(path);
   SceneSpec s;
@@ -271,6 +301,7 @@ SceneSpec read_scene_unlocated(const std::string& path) {
     }
   }
   if (root.has("objective")) s.objective = scene_detail::read_objective(root.object("objective"));
+  if (root.has("solver")) s.solver = read_solver(root.object("solver"));
   const std::string init = root.string("initial_state", "equilibrium");
   if (init != "equilibrium" && init != "rest") throw root.error("initial_state", "expected \"equilibrium\" or \"rest\"");
   s.initial_state = init == "equilibrium" ? InitialState::equilibrium : InitialState::rest;

@@ -83,6 +83,19 @@ struct ContactSpec {
 
 enum class InitialState { equilibrium, rest };
 
+/// One option handed to an external solver as text, with its JSON pointer for errors.
+struct SolverOptionSpec {
+  std::string name;
+  std::string value;  ///< numbers in full precision, booleans as "yes"/"no"
+  std::string field;  ///< e.g. "/solver/ipopt/tol"
+};
+
+/// The "solver" section: settings of particular trajectory optimizers.
+struct SolverSpec {
+  /// Ipopt's own options for `fling solve --solver ipopt` (validated against Ipopt's registry there).
+  std::vector<SolverOptionSpec> ipopt;
+};
+
 struct SceneSpec {
   std::string file;  ///< where it was read from (for errors), and `folder` for relative paths
   std::string folder;
@@ -102,6 +115,7 @@ struct SceneSpec {
   NewtonOptions newton;
   InitialState initial_state = InitialState::equilibrium;
   std::optional<ObjectiveSpec> objective;  ///< the "objective" section (build it with build_objective)
+  SolverSpec solver;
 };
 
 /// Reads and validates a scene file; every error names the file, the JSON pointer and the value.

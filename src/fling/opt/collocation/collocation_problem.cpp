@@ -1,0 +1,211 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/collocation/collocation_problem.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "fling/core/error.hpp"
+#include "fling/opt/objective_derivatives.hpp"
+
+namespace fling {
+namespace {
+
+/// x_{i+1−l} of step i: a variable (i ≥ l) or the fixed history (x_0, x_{−1}, …).
+const VecX& lagged_state(const Problem& p, const CollocationData& data, int i, int lag) {
+  const int k = i + 1 - lag;
+  return k >= 0 ? data.states[k] : p.initial_history.at(-k);
+}
+
+}  // namespace
+
+CollocationProblem::CollocationProblem(const Problem& problem) : problem_(problem) {
+  FLING_CHECK(problem.num_steps >= 1, "", "steps", std::to_string(problem.num_steps), "collocation needs a step");
+  FLING_CHECK(static_cast<int>(problem.initial_history.size()) >= problem.model->scheme().history_size(), "",
+              "initial_history", std::to_string(problem.initial_history.size()), "too short for the scheme");
+  const int n = num_steps(), nx = num_dofs(), nc = num_controls();
+  const int lags = problem.model->scheme().history_size();
+
+  const SpMat& anchor = problem.model->pattern().anchor_jacobian_structure();
+  std::vector<char> reached(nx, 0);
+  for (int c = 0; c < anchor.outerSize(); ++c)
+    for (SpMat::InnerIterator it(anchor, c); it; ++it) reached[it.row()] = 1;
+  for (int r = 0; r < nx; ++r)
+    if (reached[r]) anchor_rows_.push_back(r);
+
+  const SpMat& A = problem.model->pattern().hessian_structure();
+  for (int i = 0; i < n; ++i) {
+    const int row0 = i * nx;
+    for (int c = 0; c < A.outerSize(); ++c)
+      for (SpMat::InnerIterator it(A, c); it; ++it) jacobian_.push_back({row0 + static_cast<int>(it.row()), state_offset(i + 1) + c});
+    for (int l = 1; l <= lags && i >= l; ++l)
+      for (int r = 0; r < nx; ++r) jacobian_.push_back({row0 + r, state_offset(i + 1 - l) + r});
+    for (int r : anchor_rows_)
+      for (int c = 0; c < nc; ++c) jacobian_.push_back({row0 + r, control_offset(i) + c});
+  }
+
+  // The Hessian's pattern from the terms' triplets at any point (they emit their whole stencil, zeros
+  // included), here the start held still; the U–U blocks as dense n_c × n_c per pair of stencil controls.
+  CollocationData data(*this);
+  for (int k = 1; k <= n; ++k) data.states[k] = problem.initial_history[0];
+  for (int i = 0; i < n; ++i) data.controls.row(i) = problem.initial_controls.transpose();
+  const ObjectiveDerivatives d = objective_derivatives(problem, collocation_trajectory(*this, data), true);
+  Triplets lower;
+  for (int c = 0; c < d.d2O_dX2.outerSize(); ++c)
+    for (SpMat::InnerIterator it(d.d2O_dX2, c); it; ++it)
+      if (it.row() >= c) lower.emplace_back(static_cast<int>(it.row()), c, 1.0);
+  for (int c = 0; c < d.d2O_dXdU.outerSize(); ++c)
+    for (SpMat::InnerIterator it(d.d2O_dXdU, c); it; ++it) lower.emplace_back(n * nx + c, static_cast<int>(it.row()), 1.0);
+  for (const auto& term : problem.terms) {
+    const Stencil s = term->stencil();
+    for (int a : s.controls)
+      for (int b : s.controls)
+        for (int r = 0; r < nc; ++r)
+          for (int c = 0; c < nc; ++c)
+            if (control_offset(a) + r >= control_offset(b) + c)
+              lower.emplace_back(control_offset(a) + r, control_offset(b) + c, 1.0);
+  }
+  hessian_slots_.resize(num_variables(), num_variables());
+  hessian_slots_.setFromTriplets(lower.begin(), lower.end(), [](double a, double) { return a; });
+  hessian_slots_.makeCompressed();
+  double* slot = hessian_slots_.valuePtr();
+  for (int c = 0; c < hessian_slots_.outerSize(); ++c)
+    for (SpMat::InnerIterator it(hessian_slots_, c); it; ++it) {
+      *slot++ = static_cast<double>(hessian_.size() + 1);
+      hessian_.push_back({static_cast<int>(it.row()), c});
+    }
+}
+
+int CollocationProblem::hessian_slot(int row, int col) const {
+  const int* first = hessian_slots_.innerIndexPtr() + hessian_slots_.outerIndexPtr()[col];
+  const int* last = hessian_slots_.innerIndexPtr() + hessian_slots_.outerIndexPtr()[col + 1];
+  const int* it = std::lower_bound(first, last, row);
+  if (it == last || *it != row) return -1;
+  return static_cast<int>(hessian_slots_.valuePtr()[it - hessian_slots_.innerIndexPtr()]) - 1;
+}
+
+CollocationData::CollocationData(const CollocationProblem& cp)
+    : states(cp.num_steps() + 1, cp.problem().initial_history[0]),
+      controls(MatX::Zero(cp.num_steps(), cp.num_controls())),
+      anchors(cp.num_steps()),
+      dg_dx(cp.problem().model->pattern().hessian_structure()),
+      residual(VecX::Zero(cp.num_dofs())),
+      points(*cp.problem().points),
+      control(*cp.problem().model, *cp.problem().points) {}
+
+VecX collocation_variables(const CollocationProblem& cp, const std::vector<VecX>& states, const MatX& U) {
+  FLING_CHECK(static_cast<int>(states.size()) == cp.num_steps() + 1, "", "states", std::to_string(states.size()),
+              "expected x_0 … x_n");
+  FLING_CHECK(U.rows() == cp.num_steps() && U.cols() == cp.num_controls(), "", "controls",
+              std::to_string(U.rows()) + "x" + std::to_string(U.cols()), "expected n × n_c");
+  VecX z(cp.num_variables());
+  for (int k = 1; k <= cp.num_steps(); ++k) z.segment(cp.state_offset(k), cp.num_dofs()) = states[k];
+  for (int i = 0; i < cp.num_steps(); ++i) z.segment(cp.control_offset(i), cp.num_controls()) = U.row(i).transpose();
+  return z;
+}
+
+void decode_variables(const CollocationProblem& cp, const Eigen::Ref<const VecX>& z, CollocationData& data) {
+  for (int k = 1; k <= cp.num_steps(); ++k) data.states[k] = z.segment(cp.state_offset(k), cp.num_dofs());
+  for (int i = 0; i < cp.num_steps(); ++i) {
+    data.controls.row(i) = z.segment(cp.control_offset(i), cp.num_controls()).transpose();
+    robot_points_forward(*cp.problem().points, data.controls.row(i).transpose(), data.points);
+    data.anchors[i] = data.points.a;
+  }
+}
+
+TrajectoryRef collocation_trajectory(const CollocationProblem& cp, const CollocationData& data) {
+  const Problem& p = cp.problem();
+  TrajectoryRef t;
+  t.states = &data.states;
+  t.state_before_start = p.initial_history.size() > 1 ? &p.initial_history[1] : &p.initial_history[0];
+  t.controls = &data.controls;
+  t.initial_controls = &p.initial_controls;
+  t.time_step = p.time_step();
+  return t;
+}
+
+bool constraint_values(const CollocationProblem& cp, CollocationData& data, Eigen::Ref<VecX> g) {
+  const Problem& p = cp.problem();
+  const BdfScheme& scheme = p.model->scheme();
+  const double h2 = p.time_step() * p.time_step();
+  const VecX& mass = p.model->mass_diagonal();
+  const int nx = cp.num_dofs();
+  for (int i = 0; i < cp.num_steps(); ++i) {
+    p.model->system().gradient(data.states[i + 1], data.anchors[i], data.residual);
+    auto gi = g.segment(static_cast<Eigen::Index>(i) * nx, nx);
+    gi = data.residual;
+    for (int l = 0; l <= scheme.history_size(); ++l)
+      gi.array() += (scheme.c[l] / h2) * mass.array() * lagged_state(p, data, i, l).array();
+  }
+  return g.allFinite();
+}
+
+void jacobian_values(const CollocationProblem& cp, CollocationData& data, Eigen::Ref<VecX> values) {
+  const Problem& p = cp.problem();
+  const StepModel& model = *p.model;
+  const double h2 = p.time_step() * p.time_step();
+  const VecX& mass = model.mass_diagonal();
+  const int nx = cp.num_dofs(), nc = cp.num_controls();
+  const std::vector<int>& diagonal = model.pattern().diagonal_slots();
+  const Eigen::Index nnz = data.dg_dx.nonZeros();
+  Eigen::Index v = 0;
+  for (int i = 0; i < cp.num_steps(); ++i) {
+    // ∂g_i/∂x_{i+1} = (c₀/h²) M + ∇²W, the exact matrix (never projected: these are the true constraints).
+    assemble_hessian(model.system(), model.pattern(), data.states[i + 1], data.anchors[i], HessianMode::exact,
+                     data.dg_dx, data.scratch);
+    double* a = data.dg_dx.valuePtr();
+    for (int r = 0; r < nx; ++r) a[diagonal[r]] += model.scheme().inertia_weight(p.time_step()) * mass[r];
+    values.segment(v, nnz) = Eigen::Map<const VecX>(a, nnz);
+    v += nnz;
+    for (int l = 1; l <= model.scheme().history_size() && i >= l; ++l) {
+      values.segment(v, nx) = (model.scheme().c[l] / h2) * mass;
+      v += nx;
+    }
+    // ∂g_i/∂u_i = ∂(∇ₓW)/∂a · ∂a/∂u.
+    robot_points_forward(*p.points, data.controls.row(i).transpose(), data.points);
+    robot_points_jacobian(*p.points, data.points);
+    control_jacobian(model, data.states[i + 1], data.points, data.control);
+    for (int r : cp.anchor_rows())
+      for (int c = 0; c < nc; ++c) values[v++] = data.control.dg_du(r, c);
+  }
+  assert(v == values.size());
+}
+
+void objective_gradient(const CollocationProblem& cp, const CollocationData& data, Eigen::Ref<VecX> gradient) {
+  const ObjectiveDerivatives d = objective_derivatives(cp.problem(), collocation_trajectory(cp, data), false);
+  const Eigen::Index nX = d.dO_dX.size();
+  gradient.head(nX) = d.dO_dX;
+  gradient.tail(d.dO_dU.size()) = d.dO_dU;
+}
+
+bool gauss_newton_hessian_values(const CollocationProblem& cp, const CollocationData& data, double objective_factor,
+                                 Eigen::Ref<VecX> values) {
+  const ObjectiveDerivatives d = objective_derivatives(cp.problem(), collocation_trajectory(cp, data), true);
+  const int nX = static_cast<int>(d.dO_dX.size());
+  values.setZero();
+  bool inside = true;
+  auto add = [&](int row, int col, double value) {
+    const int slot = cp.hessian_slot(row, col);
+    if (slot < 0) {
+      inside = inside && value == 0.0;
+      return;
+    }
+    values[slot] += objective_factor * value;
+  };
+  for (int c = 0; c < d.d2O_dX2.outerSize(); ++c)
+    for (SpMat::InnerIterator it(d.d2O_dX2, c); it; ++it)
+      if (it.row() >= c) add(static_cast<int>(it.row()), c, it.value());
+  for (int c = 0; c < d.d2O_dXdU.outerSize(); ++c)
+    for (SpMat::InnerIterator it(d.d2O_dXdU, c); it; ++it) add(nX + c, static_cast<int>(it.row()), it.value());
+  const std::vector<SparseEntry>& pattern = cp.hessian_pattern();
+  for (size_t s = 0; s < pattern.size(); ++s)
+    if (pattern[s].row >= nX && pattern[s].col >= nX)
+      values[static_cast<Eigen::Index>(s)] += objective_factor * d.d2O_dU2(pattern[s].row - nX, pattern[s].col - nX);
+  return inside;
+}
+
+ConstraintViolation constraint_violation(const VecX& g) {
+  return {g.size() ? g.lpNorm<Eigen::Infinity>() : 0.0, g.norm()};
+}
+
+}  // namespace fling

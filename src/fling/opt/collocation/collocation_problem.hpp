@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Direct collocation (the paper's Section VII comparison): the problem (7) with states and controls all
+/// decision variables, min O(X, U) s.t. g(X, U) = 0, one block of constraints per step,
+///   g_i(x_{i+1}; x_i, …, x_{i+1−k}, u_i) = M (Σ_j c_j x_{i+1−j}) / h² + ∇ₓW(x_{i+1}, a(u_i)),  i = 0…n−1,
+/// where the fixed history (x_0, x_{−1}, …) enters the first k steps. Independent of any NLP solver: the
+/// variable layout, the constraint values, the sparse Jacobian (a fixed pattern of triplets) and the
+/// Gauss–Newton Hessian of the Lagrangian (the objective's curvature only), for an adapter to hand over.
+///
+/// Variables z = (X, U): x_k at (k−1)·#x (k = 1…n), u_i at n·#x + i·n_c (i = 0…n−1) — the stacking of
+/// ObjectiveDerivatives. Constraint rows: g_i at i·#x.
+#include <vector>
+
+#include "fling/opt/problem.hpp"
+#include "fling/sim/control_derivatives.hpp"
+
+namespace fling {
+
+class CollocationProblem {
+ public:
+  /// Throws InputError when the problem is inconsistent (no steps, a robot without the system's anchors).
+  explicit CollocationProblem(const Problem& problem);
+
+  const Problem& problem() const { return problem_; }
+  int num_steps() const { return problem_.num_steps; }
+  int num_dofs() const { return problem_.num_dofs(); }
+  int num_controls() const { return problem_.num_controls(); }
+  int num_variables() const { return num_steps() * (num_dofs() + num_controls()); }
+  int num_constraints() const { return num_steps() * num_dofs(); }
+  /// Offset of x_k in z (k = 1…n).
+  int state_offset(int k) const { return (k - 1) * num_dofs(); }
+  /// Offset of u_i in z (i = 0…n−1).
+  int control_offset(int i) const { return num_steps() * num_dofs() + i * num_controls(); }
+
+  /// The constraint Jacobian's pattern, one (row, col) per value, in the order jacobian_values writes.
+  /// Per step i: ∂g_i/∂x_{i+1} (the model's fixed ∇²W pattern, full, column by column), the diagonal lag
+  /// blocks ∂g_i/∂x_{i+1−l} = (c_l/h²) M for the lags that are variables (i ≥ l), and ∂g_i/∂u_i on the rows
+  /// that the anchors reach (the rows of ∂(∇ₓW)/∂a's pattern) × all n_c columns.
+  const std::vector<SparseEntry>& jacobian_pattern() const { return jacobian_; }
+  /// The lower triangle (row ≥ col) of the Hessian of the Lagrangian's pattern: the objective terms'
+  /// curvature, from their stencils (X–X and X–U as the terms emit them, U–U as dense n_c blocks).
+  const std::vector<SparseEntry>& hessian_pattern() const { return hessian_; }
+  /// The rows of ∂(∇ₓW)/∂a's pattern: where ∂g_i/∂u_i can be nonzero.
+  const std::vector<int>& anchor_rows() const { return anchor_rows_; }
+  /// Value index of the Hessian pattern entry (row, col), row ≥ col, or −1 when it is not in the pattern.
+  int hessian_slot(int row, int col) const;
+
+ private:
+  const Problem& problem_;
+  std::vector<SparseEntry> jacobian_, hessian_;
+  std::vector<int> anchor_rows_;
+  SpMat hessian_slots_;  ///< slot + 1 at each lower-triangle pattern entry
+};
+
+/// Everything an evaluation writes, allocated once per CollocationProblem.
+struct CollocationData {
+  explicit CollocationData(const CollocationProblem& cp);
+
+  std::vector<VecX> states;  ///< x_0 … x_n decoded from z (x_0 fixed)
+  MatX controls;             ///< n × n_c decoded from z
+  std::vector<VecX> anchors;  ///< a(u_i) per step
+  SpMat dg_dx;               ///< ∂g_i/∂x_{i+1}, the model's pattern
+  VecX residual;             ///< one step's g
+  RobotPointsData points;
+  ControlDerivativesData control;
+  AssemblyScratch scratch;
+};
+
+/// z from states x_0 … x_n (x_0 ignored) and controls U (n × n_c).
+VecX collocation_variables(const CollocationProblem& cp, const std::vector<VecX>& states, const MatX& U);
+/// Writes data.states, data.controls and data.anchors from z: what every evaluation below starts with.
+void decode_variables(const CollocationProblem& cp, const Eigen::Ref<const VecX>& z, CollocationData& data);
+
+/// What the objective terms read of the decoded iterate. Requires decode_variables; valid while data lives.
+TrajectoryRef collocation_trajectory(const CollocationProblem& cp, const CollocationData& data);
+
+/// g(z), #constraints (N). Returns false when a value is not finite (an inverted element: the iterate
+/// lies outside the energy's domain). Requires decode_variables.
+bool constraint_values(const CollocationProblem& cp, CollocationData& data, Eigen::Ref<VecX> g);
+
+/// The Jacobian's values in jacobian_pattern() order. Requires decode_variables.
+/// @param values jacobian_pattern().size()
+void jacobian_values(const CollocationProblem& cp, CollocationData& data, Eigen::Ref<VecX> values);
+
+/// ∂O/∂z, #variables. Requires decode_variables.
+void objective_gradient(const CollocationProblem& cp, const CollocationData& data, Eigen::Ref<VecX> gradient);
+
+/// The Gauss–Newton Hessian of the Lagrangian, σ ∇²O (the constraints' curvature dropped, as the paper
+/// found best), in hessian_pattern() order. Returns false if a term emitted an entry outside the pattern
+/// (a term that breaks the fixed-pattern rule). Requires decode_variables.
+bool gauss_newton_hessian_values(const CollocationProblem& cp, const CollocationData& data, double objective_factor,
+                                 Eigen::Ref<VecX> values);
+
+/// max |g| and ‖g‖₂ (N) of the constraint values.
+struct ConstraintViolation {
+  double max = 0;
+  double norm = 0;
+};
+ConstraintViolation constraint_violation(const VecX& g);
+
+}  // namespace fling

@@ -1,0 +1,106 @@
+// SPDX-License-Identifier: MIT
+// Direct collocation with Ipopt against the single-shooting solvers on the small whip: the same optimum,
+// dynamics met at convergence, the rollout of Ipopt's controls on top of Ipopt's states; options checked.
+#include "fling/opt/collocation/ipopt_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "fling/core/error.hpp"
+#include "fling/opt/ddp_solver.hpp"
+#include "fling/opt/newton_solver.hpp"
+#include "support/pendulum_problem.hpp"
+#include "support/whip_problem.hpp"
+
+namespace fling::testing {
+namespace {
+
+void print(const char* name, const SolveResult& r) {
+  const double per = r.iterations() > 0 ? r.log.back().seconds / r.iterations() : 0.0;
+  std::printf("[ipopt vs newton vs ddp] %-22s objective %.12e  %3d its  %.4f s/it  max|g| %.2e N  %s\n", name,
+              r.objective, r.iterations(), per, r.log.back().constraint_violation, std::string(to_string(r.status)).c_str());
+}
+
+// Objective tolerance: 1e-6 relative (the brief's target), measured agreement is better (see docs/collocation.md).
+TEST(Ipopt, ReachesNewtonsAndDdpsOptimumOnASmallWhip) {
+  const Problem p = whip_problem(BdfScheme::bdf2(), 8);
+  const MatX U0 = hold_controls(p);
+  NewtonSolverOptions newton;
+  newton.hessian = NewtonHessian::hybrid;
+  newton.relative_decrease = 1e-13;
+  IlqrOptions ddp;
+  ddp.second_order = true;
+  ddp.relative_decrease = 1e-13;
+  const SolveResult a = solve_newton(p, U0, newton);
+  const SolveResult b = solve_ilqr(p, U0, ddp);
+  const IpoptResult c = solve_ipopt(p, U0);
+  print("newton (hybrid)", a);
+  print("ddp", b);
+  print("ipopt (gauss-newton)", c.solve);
+  std::printf("[ipopt] status %s, collocation objective %.12e, rollout distance %.2e m, max|dU| vs Newton %.2e rad\n",
+              c.ipopt_status.c_str(), c.collocation_objective, c.rollout_state_distance,
+              (c.solve.controls - a.controls).cwiseAbs().maxCoeff());
+  ASSERT_TRUE(is_converged(a.status)) << to_string(a.status);
+  ASSERT_TRUE(is_converged(b.status)) << to_string(b.status);
+  ASSERT_EQ(c.ipopt_status, "SUCCESS");
+  EXPECT_EQ(c.solve.status, SolveStatus::converged_gradient);
+  EXPECT_NEAR(c.solve.objective, a.objective, 1e-6 * a.objective);
+  EXPECT_NEAR(c.solve.objective, b.objective, 1e-6 * b.objective);
+  EXPECT_NEAR(c.collocation_objective, c.solve.objective, 1e-6 * c.solve.objective);
+  EXPECT_LT(c.final_violation, 1e-8);
+  EXPECT_LT(c.solve.log.back().constraint_violation, 1e-8);
+  EXPECT_LT(c.rollout_state_distance, 1e-8);
+  // The single-shooting iterates meet the dynamics throughout; Ipopt's start is the rollout too.
+  for (const IterationLog& l : a.log) EXPECT_LT(l.constraint_violation, 1e-8);
+  EXPECT_LT(c.solve.log.front().constraint_violation, 1e-8);
+}
+
+TEST(Ipopt, SolvesWithBdf1AndTheLimitedMemoryHessian) {
+  const Problem p = whip_problem(BdfScheme::bdf1(), 6);
+  IpoptSolverOptions lbfgs;
+  lbfgs.options.push_back({"hessian_approximation", "limited-memory", "", "test"});
+  lbfgs.options.push_back({"tol", "1e-8", "", "test"});
+  const IpoptResult gn = solve_ipopt(p, hold_controls(p));
+  const IpoptResult qn = solve_ipopt(p, hold_controls(p), lbfgs);
+  print("ipopt bdf1 gauss-newton", gn.solve);
+  print("ipopt bdf1 l-bfgs", qn.solve);
+  ASSERT_EQ(gn.ipopt_status, "SUCCESS");
+  EXPECT_LT(gn.final_violation, 1e-8);
+  if (qn.ipopt_status == "SUCCESS") EXPECT_NEAR(qn.solve.objective, gn.solve.objective, 1e-4 * gn.solve.objective);
+  EXPECT_TRUE(qn.ipopt_status == "SUCCESS" || qn.ipopt_status == "MAXITER_EXCEEDED") << qn.ipopt_status;
+}
+
+TEST(Ipopt, ReportsAnIterationCapHonestly) {
+  const Problem p = whip_problem(BdfScheme::bdf2(), 6);
+  IpoptSolverOptions capped;
+  capped.max_iterations = 2;
+  const IpoptResult r = solve_ipopt(p, hold_controls(p), capped);
+  EXPECT_EQ(r.ipopt_status, "MAXITER_EXCEEDED");
+  EXPECT_EQ(r.solve.status, SolveStatus::max_iterations);
+  EXPECT_EQ(r.solve.iterations(), 2);
+  EXPECT_TRUE(r.solve.trajectory.ok());  // the final controls are still re-simulated
+}
+
+TEST(Ipopt, OptionErrorsNameTheOptionAndItsSource) {
+  auto message = [](const IpoptOption& o) {
+    try {
+      validate_ipopt_options({o});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string unknown = message({"tolerance", "1e-8", "scene.json", "/solver/ipopt/tolerance"});
+  EXPECT_NE(unknown.find("scene.json"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("/solver/ipopt/tolerance"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("unknown Ipopt option"), std::string::npos) << unknown;
+  EXPECT_NE(message({"tol", "small", "", "--ipopt-option"}).find("takes a number"), std::string::npos);
+  EXPECT_NE(message({"max_iter", "2.5", "", "--ipopt-option"}).find("takes an integer"), std::string::npos);
+  EXPECT_NE(message({"hessian_approximation", "bfgs", "", "--ipopt-option"}).find("limited-memory"), std::string::npos);
+  EXPECT_NE(message({"tol", "-1", "", "--ipopt-option"}).find("out of range"), std::string::npos);
+  EXPECT_EQ(message({"tol", "1e-9", "", "--ipopt-option"}), "no error");
+}
+
+}  // namespace
+}  // namespace fling::testing
