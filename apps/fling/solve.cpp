@@ -51,6 +51,9 @@ IpoptSolverOptions ipopt_options(const SolveArgs& args, const Scene& scene) {
   IpoptSolverOptions o;
   if (args.max_iterations >= 0) o.max_iterations = args.max_iterations;
   o.scale_by_force = !args.ipopt_gradient_scaling;
+  FLING_CHECK(args.hessian == "gauss_newton" || args.hessian == "full", args.scene, "--hessian", args.hessian,
+              "Ipopt takes gauss_newton (the paper's) or full (the exact Hessian of the Lagrangian)");
+  o.hessian = args.hessian == "full" ? CollocationHessian::exact : CollocationHessian::gauss_newton;
   for (const SolverOptionSpec& s : scene.spec.solver.ipopt) o.options.push_back({s.name, s.value, args.scene, s.field});
   for (const std::string& text : args.ipopt_options) {
     const size_t eq = text.find('=');
@@ -118,7 +121,8 @@ void run_solve(const SolveArgs& args) {
                         {"final_constraint_violation", ir.final_violation},
                         {"rollout_state_distance", ir.rollout_state_distance},
                         {"rollout", r.trajectory.ok() ? "ok" : r.trajectory.failure_message(problem.time_step())},
-                        {"constraint_scaling", ipopt.scale_by_force ? "force_scale" : "gradient-based"}};
+                        {"constraint_scaling", ipopt.scale_by_force ? "force_scale" : "gradient-based"},
+                        {"hessian", ipopt.hessian == CollocationHessian::exact ? "exact" : "gauss_newton"}};
     nlohmann::json given = nlohmann::json::object();
     for (const IpoptOption& o : ipopt.options) given[o.name] = o.value;
     summary["ipopt"]["options"] = given;
@@ -245,7 +249,8 @@ void add_solve(CLI::App& app) {
   cmd->add_option("--initial", args->initial, "initial guess: a joint trajectory CSV (default: the scene's controls, or hold)");
   cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
   cmd->add_option("--hessian", args->hessian,
-                  "Newton's Hessian: gauss_newton (Eq. 11), full (Eq. 10, exact), hybrid (exact where positive definite)")
+                  "Newton's Hessian: gauss_newton (Eq. 11), full (Eq. 10, exact), hybrid (exact where positive definite); "
+                  "Ipopt's Hessian of the Lagrangian: gauss_newton or full")
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
   cmd->callback([args] { run_solve(*args); });

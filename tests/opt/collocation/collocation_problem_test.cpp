@@ -8,6 +8,7 @@
 
 #include "fling/core/finite_diff.hpp"
 #include "fling/opt/objective_derivatives.hpp"
+#include "support/pendulum_problem.hpp"
 #include "support/random.hpp"
 #include "support/whip_problem.hpp"
 
@@ -82,6 +83,30 @@ TEST_P(Collocation, GaussNewtonHessianIsTheObjectiveHessian) {
   EXPECT_TRUE(r.passes(1e-6)) << r.summary();
 }
 
+// ∇²L = σ∇²O + Σ_i ∇²(λ_iᵀg_i) against differences of ∇L = σ∇O + Jᵀλ, with random multipliers.
+TEST_P(Collocation, ExactLagrangianHessianMatchesFiniteDifferences) {
+  const Problem p = whip_problem(scheme(), 3);
+  const CollocationProblem cp(p, CollocationHessian::exact);
+  CollocationData data(cp);
+  const VecX z = perturbed_point(p, cp);
+  const VecX lambda = uniform_vector(cp.num_constraints(), -1, 1);
+  decode_variables(cp, z, data);
+  VecX values(cp.hessian_pattern().size());
+  ASSERT_TRUE(lagrangian_hessian_values(cp, data, 0.5, lambda, values));
+  const MatX analytic = dense(cp.num_variables(), cp.num_variables(), cp.hessian_pattern(), values, true);
+  auto lagrangian_gradient = [&](const VecX& w) {
+    CollocationData d(cp);
+    decode_variables(cp, w, d);
+    VecX grad(cp.num_variables()), jac(cp.jacobian_pattern().size());
+    objective_gradient(cp, d, grad);
+    jacobian_values(cp, d, jac);
+    const MatX J = dense(cp.num_constraints(), cp.num_variables(), cp.jacobian_pattern(), jac, false);
+    return VecX(0.5 * grad + J.transpose() * lambda);
+  };
+  const FdReport r = check_jacobian(lagrangian_gradient, z, analytic, {.step = 1e-6});
+  EXPECT_TRUE(r.passes(1e-6)) << r.summary();
+}
+
 TEST_P(Collocation, ARolloutSatisfiesTheConstraints) {
   const Problem p = whip_problem(scheme(), 6);
   const CollocationProblem cp(p);
@@ -99,6 +124,45 @@ TEST_P(Collocation, ARolloutSatisfiesTheConstraints) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, Collocation, ::testing::Values("bdf1", "bdf2"));
+
+// The pendulum's cable is the one energy whose ∇ₓW is nonlinear in the anchors: d2g_xu ≠ 0.
+TEST(Collocation, PendulumJacobianAndExactHessianMatchFiniteDifferences) {
+  const Problem p = pendulum_problem(3, Vec3(0.05, -0.03, 0.02), 1e-2);
+  const CollocationProblem cp(p, CollocationHessian::exact);
+  const VecX z = perturbed_point(p, cp);
+  const VecX lambda = uniform_vector(cp.num_constraints(), -1, 1);
+  auto jacobian = [&](const VecX& w) {
+    CollocationData d(cp);
+    decode_variables(cp, w, d);
+    VecX jac(cp.jacobian_pattern().size());
+    jacobian_values(cp, d, jac);
+    return dense(cp.num_constraints(), cp.num_variables(), cp.jacobian_pattern(), jac, false);
+  };
+  auto g = [&](const VecX& w) {
+    CollocationData d(cp);
+    decode_variables(cp, w, d);
+    VecX out(cp.num_constraints());
+    EXPECT_TRUE(constraint_values(cp, d, out));
+    return out;
+  };
+  const FdReport rj = check_jacobian(g, z, jacobian(z), {.step = 1e-6});
+  EXPECT_TRUE(rj.passes(1e-6)) << rj.summary();
+  CollocationData data(cp);
+  decode_variables(cp, z, data);
+  VecX values(cp.hessian_pattern().size());
+  ASSERT_TRUE(lagrangian_hessian_values(cp, data, 1.0, lambda, values));
+  auto lagrangian_gradient = [&](const VecX& w) {
+    CollocationData d(cp);
+    decode_variables(cp, w, d);
+    VecX grad(cp.num_variables());
+    objective_gradient(cp, d, grad);
+    return VecX(grad + jacobian(w).transpose() * lambda);
+  };
+  const FdReport rh = check_jacobian(lagrangian_gradient, z,
+                                     dense(cp.num_variables(), cp.num_variables(), cp.hessian_pattern(), values, true),
+                                     {.step = 1e-6});
+  EXPECT_TRUE(rh.passes(1e-6)) << rh.summary();
+}
 
 }  // namespace
 }  // namespace fling::testing

@@ -19,7 +19,8 @@ const VecX& lagged_state(const Problem& p, const CollocationData& data, int i, i
 
 }  // namespace
 
-CollocationProblem::CollocationProblem(const Problem& problem) : problem_(problem) {
+CollocationProblem::CollocationProblem(const Problem& problem, CollocationHessian hessian)
+    : problem_(problem), hessian_kind_(hessian) {
   FLING_CHECK(problem.num_steps >= 1, "", "steps", std::to_string(problem.num_steps), "collocation needs a step");
   FLING_CHECK(static_cast<int>(problem.initial_history.size()) >= problem.model->scheme().history_size(), "",
               "initial_history", std::to_string(problem.initial_history.size()), "too short for the scheme");
@@ -65,6 +66,17 @@ CollocationProblem::CollocationProblem(const Problem& problem) : problem_(proble
             if (control_offset(a) + r >= control_offset(b) + c)
               lower.emplace_back(control_offset(a) + r, control_offset(b) + c, 1.0);
   }
+  if (hessian == CollocationHessian::exact) {
+    for (int i = 0; i < n; ++i) {
+      for (int c = 0; c < A.outerSize(); ++c)
+        for (SpMat::InnerIterator it(A, c); it; ++it)
+          if (it.row() >= c) lower.emplace_back(state_offset(i + 1) + static_cast<int>(it.row()), state_offset(i + 1) + c, 1.0);
+      for (int c = 0; c < nc; ++c) {
+        for (int r : anchor_rows_) lower.emplace_back(control_offset(i) + c, state_offset(i + 1) + r, 1.0);
+        for (int r = c; r < nc; ++r) lower.emplace_back(control_offset(i) + r, control_offset(i) + c, 1.0);
+      }
+    }
+  }
   hessian_slots_.resize(num_variables(), num_variables());
   hessian_slots_.setFromTriplets(lower.begin(), lower.end(), [](double a, double) { return a; });
   hessian_slots_.makeCompressed();
@@ -89,6 +101,7 @@ CollocationData::CollocationData(const CollocationProblem& cp)
       controls(MatX::Zero(cp.num_steps(), cp.num_controls())),
       anchors(cp.num_steps()),
       dg_dx(cp.problem().model->pattern().hessian_structure()),
+      curvature(cp.problem().model->pattern().hessian_structure()),
       residual(VecX::Zero(cp.num_dofs())),
       points(*cp.problem().points),
       control(*cp.problem().model, *cp.problem().points) {}
@@ -201,6 +214,44 @@ bool gauss_newton_hessian_values(const CollocationProblem& cp, const Collocation
   for (size_t s = 0; s < pattern.size(); ++s)
     if (pattern[s].row >= nX && pattern[s].col >= nX)
       values[static_cast<Eigen::Index>(s)] += objective_factor * d.d2O_dU2(pattern[s].row - nX, pattern[s].col - nX);
+  return inside;
+}
+
+bool lagrangian_hessian_values(const CollocationProblem& cp, CollocationData& data, double objective_factor,
+                               const Eigen::Ref<const VecX>& lambda, Eigen::Ref<VecX> values) {
+  assert(cp.hessian() == CollocationHessian::exact);
+  bool inside = gauss_newton_hessian_values(cp, data, objective_factor, values);
+  const Problem& p = cp.problem();
+  const StepModel& model = *p.model;
+  const int nx = cp.num_dofs(), nc = cp.num_controls();
+  auto add = [&](int row, int col, double value) {
+    const int slot = cp.hessian_slot(row, col);
+    if (slot < 0) {
+      inside = inside && value == 0.0;
+      return;
+    }
+    values[slot] += value;
+  };
+  VecX lambda_i(nx);
+  for (int i = 0; i < cp.num_steps(); ++i) {
+    lambda_i = lambda.segment(static_cast<Eigen::Index>(i) * nx, nx);
+    const VecX& x = data.states[i + 1];
+    const int xo = cp.state_offset(i + 1), uo = cp.control_offset(i);
+    // λ_iᵀg_i is nonlinear only in x_{i+1} and u_i (the inertia is linear): T_i, d2g_xu, d2g_uu.
+    assemble_hessian_directional(model.system(), model.pattern(), x, data.anchors[i], lambda_i, data.curvature, data.scratch);
+    for (int c = 0; c < data.curvature.outerSize(); ++c)
+      for (SpMat::InnerIterator it(data.curvature, c); it; ++it)
+        if (it.row() >= c) add(xo + static_cast<int>(it.row()), xo + c, it.value());
+    robot_points_forward(*p.points, data.controls.row(i).transpose(), data.points);
+    robot_points_jacobian(*p.points, data.points);
+    control_jacobian(model, x, data.points, data.control);
+    control_second_derivatives(model, *p.points, x, lambda_i, data.points, data.control);
+    for (int c = 0; c < nc; ++c) {
+      for (int r = 0; r < nx; ++r)
+        if (data.control.d2g_xu(r, c) != 0.0) add(uo + c, xo + r, data.control.d2g_xu(r, c));
+      for (int r = c; r < nc; ++r) add(uo + r, uo + c, data.control.d2g_uu(r, c));
+    }
+  }
   return inside;
 }
 

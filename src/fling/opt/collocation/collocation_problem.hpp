@@ -16,10 +16,17 @@
 
 namespace fling {
 
+/// Which Hessian of the Lagrangian L = σO + Σ_i λ_iᵀ g_i the pattern is laid out for.
+enum class CollocationHessian {
+  gauss_newton,  ///< σ∇²O only: the constraints' curvature dropped (the paper's choice); PSD when ∇²O is
+  exact,         ///< σ∇²O + Σ_i ∇²(λ_iᵀ g_i): T_i, d2g_xu and d2g_uu of each step (docs/derivatives.md)
+};
+
 class CollocationProblem {
  public:
   /// Throws InputError when the problem is inconsistent (no steps, a robot without the system's anchors).
-  explicit CollocationProblem(const Problem& problem);
+  /// `problem` must outlive this object.
+  explicit CollocationProblem(const Problem& problem, CollocationHessian hessian = CollocationHessian::gauss_newton);
 
   const Problem& problem() const { return problem_; }
   int num_steps() const { return problem_.num_steps; }
@@ -38,15 +45,19 @@ class CollocationProblem {
   /// that the anchors reach (the rows of ∂(∇ₓW)/∂a's pattern) × all n_c columns.
   const std::vector<SparseEntry>& jacobian_pattern() const { return jacobian_; }
   /// The lower triangle (row ≥ col) of the Hessian of the Lagrangian's pattern: the objective terms'
-  /// curvature, from their stencils (X–X and X–U as the terms emit them, U–U as dense n_c blocks).
+  /// curvature, from their stencils (X–X and X–U as the terms emit them, U–U as dense n_c blocks); for the
+  /// exact Hessian also, per step, ∇²W's pattern in (x_{i+1}, x_{i+1}), the anchor rows × n_c in
+  /// (u_i, x_{i+1}) and a dense n_c block in (u_i, u_i).
   const std::vector<SparseEntry>& hessian_pattern() const { return hessian_; }
   /// The rows of ∂(∇ₓW)/∂a's pattern: where ∂g_i/∂u_i can be nonzero.
   const std::vector<int>& anchor_rows() const { return anchor_rows_; }
+  CollocationHessian hessian() const { return hessian_kind_; }
   /// Value index of the Hessian pattern entry (row, col), row ≥ col, or −1 when it is not in the pattern.
   int hessian_slot(int row, int col) const;
 
  private:
   const Problem& problem_;
+  CollocationHessian hessian_kind_;
   std::vector<SparseEntry> jacobian_, hessian_;
   std::vector<int> anchor_rows_;
   SpMat hessian_slots_;  ///< slot + 1 at each lower-triangle pattern entry
@@ -60,6 +71,7 @@ struct CollocationData {
   MatX controls;             ///< n × n_c decoded from z
   std::vector<VecX> anchors;  ///< a(u_i) per step
   SpMat dg_dx;               ///< ∂g_i/∂x_{i+1}, the model's pattern
+  SpMat curvature;           ///< T_i = ∂²(λ_iᵀg_i)/∂x_{i+1}², the same pattern
   VecX residual;             ///< one step's g
   RobotPointsData points;
   ControlDerivativesData control;
@@ -90,6 +102,13 @@ void objective_gradient(const CollocationProblem& cp, const CollocationData& dat
 /// (a term that breaks the fixed-pattern rule). Requires decode_variables.
 bool gauss_newton_hessian_values(const CollocationProblem& cp, const CollocationData& data, double objective_factor,
                                  Eigen::Ref<VecX> values);
+
+/// The exact Hessian of the Lagrangian σ∇²O + Σ_i ∇²(λ_iᵀ g_i) in hessian_pattern() order. Requires a
+/// CollocationProblem made with CollocationHessian::exact and decode_variables. Returns false as
+/// gauss_newton_hessian_values does.
+/// @param lambda the constraints' multipliers, #constraints (λ_i at i·#x)
+bool lagrangian_hessian_values(const CollocationProblem& cp, CollocationData& data, double objective_factor,
+                               const Eigen::Ref<const VecX>& lambda, Eigen::Ref<VecX> values);
 
 /// max |g| and ‖g‖₂ (N) of the constraint values.
 struct ConstraintViolation {

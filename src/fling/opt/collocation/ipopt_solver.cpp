@@ -138,9 +138,10 @@ class CollocationNlp : public Ipopt::TNLP {
     return v.allFinite();
   }
 
-  /// The Gauss–Newton Hessian of the Lagrangian: σ ∇²O; the multipliers' constraint curvature is dropped.
-  bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index, const Number*, bool, Index nele_hess,
-              Index* iRow, Index* jCol, Number* values) override {
+  /// The Hessian of the Lagrangian: Gauss–Newton σ∇²O (the multipliers' constraint curvature dropped), or
+  /// exact.
+  bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index m, const Number* lambda, bool,
+              Index nele_hess, Index* iRow, Index* jCol, Number* values) override {
     if (!values) {
       const auto& p = cp_.hessian_pattern();
       for (size_t e = 0; e < p.size(); ++e) iRow[e] = p[e].row, jCol[e] = p[e].col;
@@ -148,7 +149,10 @@ class CollocationNlp : public Ipopt::TNLP {
     }
     decode(n, x, new_x);
     Eigen::Map<VecX> v(values, nele_hess);
-    return gauss_newton_hessian_values(cp_, data_, obj_factor, v) && v.allFinite();
+    const bool ok = cp_.hessian() == CollocationHessian::exact
+                        ? lagrangian_hessian_values(cp_, data_, obj_factor, Eigen::Map<const VecX>(lambda, m), v)
+                        : gauss_newton_hessian_values(cp_, data_, obj_factor, v);
+    return ok && v.allFinite();
   }
 
   void finalize_solution(Ipopt::SolverReturn s, Index n, const Number* x, const Number*, const Number*, Index,
@@ -222,8 +226,10 @@ void configure(Ipopt::IpoptApplication& app, const IpoptSolverOptions& options) 
   o.SetIntegerValue("print_level", 0);
   o.SetStringValue("sb", "yes");  // no banner
   o.SetIntegerValue("max_iter", options.max_iterations);
-  o.SetNumericValue("tol", 1e-10);
-  o.SetNumericValue("constr_viol_tol", 1e-10);
+  // tol applies to the scaled problem: g / f_ref has a round-off floor of about 1e-10 on small systems
+  // (f_ref ≈ 6e-3 N for the tests' 20-node rod), so 1e-9; the unscaled violation to 1e-9 N.
+  o.SetNumericValue("tol", 1e-9);
+  o.SetNumericValue("constr_viol_tol", 1e-9);
   o.SetStringValue("mu_strategy", "adaptive");
   o.SetStringValue("nlp_scaling_method", options.scale_by_force ? "user-scaling" : "gradient-based");
   for (const IpoptOption& option : options.options) ipopt_detail::set_option(app, option);
@@ -258,7 +264,7 @@ IpoptResult solve_ipopt(const Problem& problem, const MatX& U0, const IpoptSolve
     out.ipopt_status = "Initialize failed";
     return out;
   }
-  const CollocationProblem cp(problem);
+  const CollocationProblem cp(problem, options.hessian);
   Ipopt::SmartPtr<CollocationNlp> nlp =
       new CollocationNlp(cp, collocation_variables(cp, r.trajectory.states, U0), options.scale_by_force, start, on_iteration);
   const Ipopt::ApplicationReturnStatus app_status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));

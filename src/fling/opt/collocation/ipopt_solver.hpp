@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fling/opt/collocation/collocation_problem.hpp"
 #include "fling/opt/problem.hpp"
 #include "fling/opt/solve_result.hpp"
 
@@ -25,10 +26,13 @@ struct IpoptOption {
 
 struct IpoptSolverOptions {
   int max_iterations = 500;  ///< Ipopt's max_iter
+  /// The Hessian of the Lagrangian handed to Ipopt (unless hessian_approximation = limited-memory is set,
+  /// then Ipopt builds its own and never asks): Gauss–Newton (the paper's) or exact.
+  CollocationHessian hessian = CollocationHessian::gauss_newton;
   /// Divide g by the model's force scale (StepModel::force_scale, N) through Ipopt's user scaling: the
   /// constraints become dimensionless and of order one. Off: Ipopt's own gradient-based scaling.
   bool scale_by_force = true;
-  /// Our defaults for Ipopt (tol 1e-10, constr_viol_tol 1e-10 N, mu_strategy adaptive, print_level 0, sb yes),
+  /// Our defaults for Ipopt (tol 1e-9, constr_viol_tol 1e-9 N, mu_strategy adaptive, print_level 0, sb yes),
   /// then these in order: later entries win. Any Ipopt option; unknown names and ill-typed or out-of-range
   /// values are InputErrors naming file, field and value.
   std::vector<IpoptOption> options;
