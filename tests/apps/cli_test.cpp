@@ -134,6 +134,36 @@ TEST(Cli, SolvePendulumHitsItsTargetAndOutputsAgree) {
   EXPECT_NEAR(evaluated, s["objective"].get<double>(), 1e-9 * std::abs(evaluated));
 }
 
+TEST(Cli, SolvePendulumWithIpoptMeetsTheDynamicsAndReportsItsStatus) {
+  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_solve_ipopt";
+  std::filesystem::remove_all(dir);
+  const CliRun r = run("solve " + kScenes + "pendulum_hit_1.json --solver ipopt -q --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  EXPECT_EQ(s["solver"], "ipopt");
+  EXPECT_EQ(s["ipopt"]["status"], "SUCCESS") << s.dump(2);
+  EXPECT_EQ(s["status"], "converged_gradient");
+  EXPECT_LT(s["ipopt"]["rollout_state_distance"].get<double>(), 1e-8);
+  EXPECT_LT(s["ipopt"]["final_constraint_violation"].get<double>(), 1e-8);
+  EXPECT_LT(s["task"][0]["distance"].get<double>(), 1e-3);
+  EXPECT_NEAR(s["ipopt"]["collocation_objective"].get<double>(), s["objective"].get<double>(), 1e-8 * s["objective"].get<double>());
+  std::ifstream csv(dir / "convergence.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("constraint_violation,constraint_violation_norm,dual_infeasibility"), std::string::npos) << header;
+  for (const char* f : {"controls.csv", "mesh.pvd", "robot.pvd", "states.csv"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+}
+
+TEST(Cli, UnknownIpoptOptionIsOneLineNamingIt) {
+  const CliRun r = run("solve " + kScenes + "pendulum_hit_1.json --solver ipopt -q --ipopt-option tolerance=1 --out " +
+                       (std::filesystem::temp_directory_path() / "fling_cli_bad_ipopt").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--ipopt-option"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("tolerance=1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("unknown Ipopt option"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+}
+
 TEST(Cli, EvaluatePrintsTermsAndTheGradient) {
   const CliRun e = run("evaluate " + kScenes + "pendulum_hit_1.json --gradient");
   ASSERT_EQ(e.code, 0) << e.output;
