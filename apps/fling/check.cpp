@@ -6,6 +6,9 @@
 #include "commands.hpp"
 #include "fling/scene/scene.hpp"
 #include "fling/scene/scene_problem.hpp"
+#ifdef FLING_WITH_IPOPT
+#include "fling/opt/collocation/ipopt_solver.hpp"
+#endif
 #include <algorithm>
 #include <vector>
 
@@ -54,6 +57,16 @@ void add_check(CLI::App& app) {
         if (std::find(names.begin(), names.end(), e.name) == names.end()) names.push_back(e.name);
       for (const auto& n : names) std::printf(" %s", n.c_str());
       std::printf("\n");
+    }
+    if (!scene.spec.solver.ipopt.empty()) {
+#ifdef FLING_WITH_IPOPT
+      std::vector<IpoptOption> options;
+      for (const SolverOptionSpec& o : scene.spec.solver.ipopt) options.push_back({o.name, o.value, *scene_path, o.field});
+      validate_ipopt_options(options);  // names, types and ranges, by Ipopt's own registry
+      std::printf("  solver/ipopt: %zu Ipopt option(s), all valid\n", options.size());
+#else
+      std::printf("  solver/ipopt: %zu option(s), not checked (built without Ipopt)\n", scene.spec.solver.ipopt.size());
+#endif
     }
     if (scene.spec.initial_state == InitialState::equilibrium)
       std::printf("  initial state: static equilibrium (%d Newton iterations)\n", scene.equilibrium_iterations);

@@ -11,7 +11,9 @@ namespace ipopt_detail {
 namespace {
 
 InputError option_error(const IpoptOption& o, const std::string& message) {
-  return InputError(o.file, o.field, o.name + "=" + o.value, message);
+  // A scene's field already names the option (/solver/ipopt/tol); a command-line flag does not.
+  const bool named = o.field.size() > o.name.size() && o.field.ends_with("/" + o.name);
+  return InputError(o.file, o.field, named ? o.value : o.name + "=" + o.value, message);
 }
 
 }  // namespace
