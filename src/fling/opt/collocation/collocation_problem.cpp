@@ -145,7 +145,7 @@ bool constraint_values(const CollocationProblem& cp, CollocationData& data, Eige
   const int nx = cp.num_dofs();
   for (int i = 0; i < cp.num_steps(); ++i) {
     p.model->system().gradient(data.states[i + 1], data.anchors[i], data.residual);
-    auto gi = g.segment(static_cast<Eigen::Index>(i) * nx, nx);
+    Eigen::Ref<VecX> gi = g.segment(static_cast<Eigen::Index>(i) * nx, nx);
     gi = data.residual;
     for (int l = 0; l <= scheme.history_size(); ++l)
       gi.array() += (scheme.c[l] / h2) * mass.array() * lagged_state(p, data, i, l).array();
