@@ -51,7 +51,8 @@ IpoptSolverOptions ipopt_options(const SolveArgs& args, const Scene& scene) {
   IpoptSolverOptions o;
   if (args.max_iterations >= 0) o.max_iterations = args.max_iterations;
   o.scale_by_force = !args.ipopt_gradient_scaling;
-  FLING_CHECK(args.hessian == "gauss_newton" || args.hessian == "full", args.scene, "--hessian", args.hessian,
+  // Newton's switching variants have no collocation counterpart; any other default means Gauss–Newton.
+  FLING_CHECK(args.hessian != "hybrid", args.scene, "--hessian", args.hessian,
               "Ipopt takes gauss_newton (the paper's) or full (the exact Hessian of the Lagrangian)");
   o.hessian = args.hessian == "full" ? CollocationHessian::exact : CollocationHessian::gauss_newton;
   for (const SolverOptionSpec& s : scene.spec.solver.ipopt) o.options.push_back({s.name, s.value, args.scene, s.field});
