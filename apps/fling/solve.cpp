@@ -11,6 +11,9 @@
 #include "commands.hpp"
 #include "fling/core/error.hpp"
 #include "fling/opt/ddp_solver.hpp"
+#ifdef FLING_WITH_IPOPT
+#include "fling/opt/collocation/ipopt_solver.hpp"
+#endif
 #include "fling/opt/newton_solver.hpp"
 #include "fling/scene/scene_problem.hpp"
 #include "results.hpp"
@@ -25,26 +28,57 @@ struct SolveArgs {
   std::string initial;
   int max_iterations = -1;
   std::string hessian = "adaptive";
+  std::vector<std::string> ipopt_options;  ///< "name=value", after the scene's
+  bool ipopt_gradient_scaling = false;
   bool quiet = false;
 };
 
 void write_convergence_csv(const std::string& path, const std::vector<IterationLog>& log) {
   std::ofstream f(path);
   if (!f) throw InputError(path, "", "", "cannot write the convergence log");
-  f << "iteration,objective,gradient_norm,lambda,alpha,rollouts,seconds,rollout_seconds,derivative_seconds,solve_seconds,transition_seconds\n";
+  f << "iteration,objective,gradient_norm,lambda,alpha,rollouts,seconds,rollout_seconds,derivative_seconds,solve_seconds,"
+       "transition_seconds,constraint_violation,constraint_violation_norm,dual_infeasibility\n";
   f.precision(17);
   for (const IterationLog& l : log)
     f << l.iteration << ',' << l.objective << ',' << l.gradient_norm << ',' << l.lambda << ',' << l.alpha << ','
       << l.rollouts << ',' << l.seconds << ',' << l.rollout_seconds << ',' << l.derivative_seconds << ','
-      << l.solve_seconds << ',' << l.transition_seconds << '\n';
+      << l.solve_seconds << ',' << l.transition_seconds << ',' << l.constraint_violation << ','
+      << l.constraint_violation_norm << ',' << l.dual_infeasibility << '\n';
 }
+
+#ifdef FLING_WITH_IPOPT
+/// The scene's "solver/ipopt" options, then the command line's (later ones win in Ipopt).
+IpoptSolverOptions ipopt_options(const SolveArgs& args, const Scene& scene) {
+  IpoptSolverOptions o;
+  if (args.max_iterations >= 0) o.max_iterations = args.max_iterations;
+  o.scale_by_force = !args.ipopt_gradient_scaling;
+  // Newton's switching variants have no collocation counterpart; any other default means Gauss–Newton.
+  FLING_CHECK(args.hessian != "hybrid", args.scene, "--hessian", args.hessian,
+              "Ipopt takes gauss_newton (the paper's) or full (the exact Hessian of the Lagrangian)");
+  o.hessian = args.hessian == "full" ? CollocationHessian::exact : CollocationHessian::gauss_newton;
+  for (const SolverOptionSpec& s : scene.spec.solver.ipopt) o.options.push_back({s.name, s.value, args.scene, s.field});
+  for (const std::string& text : args.ipopt_options) {
+    const size_t eq = text.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("", "--ipopt-option", text, "expected name=value, e.g. --ipopt-option tol=1e-9");
+    o.options.push_back({text.substr(0, eq), text.substr(eq + 1), "", "--ipopt-option"});
+  }
+  validate_ipopt_options(o.options);  // fail before any simulation
+  return o;
+}
+#endif
 
 void run_solve(const SolveArgs& args) {
   const Scene scene = load_scene(args.scene);
   const Objective objective = scene_objective(scene);
   const Problem problem = build_problem(scene, objective);
-  FLING_CHECK(args.solver == "newton" || args.solver == "ilqr" || args.solver == "ddp", args.scene, "--solver",
-              args.solver, "unknown solver (newton, ilqr, ddp)");
+  FLING_CHECK(args.solver == "newton" || args.solver == "ilqr" || args.solver == "ddp" || args.solver == "ipopt",
+              args.scene, "--solver", args.solver, "unknown solver (newton, ilqr, ddp, ipopt)");
+#ifdef FLING_WITH_IPOPT
+  const IpoptSolverOptions ipopt = args.solver == "ipopt" ? ipopt_options(args, scene) : IpoptSolverOptions{};
+#else
+  FLING_CHECK(args.solver != "ipopt", args.scene, "--solver", args.solver, "this fling was built without Ipopt (FLING_WITH_IPOPT=OFF)");
+#endif
   bool held = false;
   const MatX U0 = scene_controls(scene, args.initial, held);  // the initial guess: the scene's controls, or hold
   NewtonSolverOptions options;
@@ -65,6 +99,12 @@ void run_solve(const SolveArgs& args) {
                  held ? "hold the initial configuration" : "the scene's controls");
   const auto progress = [&](const IterationLog& l) {
     if (args.quiet) return;
+    if (args.solver == "ipopt") {  // collocation: the iterates violate the dynamics until convergence
+      std::fprintf(stderr, "  iter %3d  O = %.6e  max|g| = %.3e N  |g| = %.3e N  inf_du = %.3e  alpha = %.3g  %.2f s\n",
+                   l.iteration, l.objective, l.constraint_violation, l.constraint_violation_norm, l.dual_infeasibility,
+                   l.alpha, l.seconds);
+      return;
+    }
     const double per = l.iteration > 0 ? l.seconds / l.iteration : 0.0;
     std::fprintf(stderr, "  iter %3d  O = %.6e  |dO/dU| = %.3e  lambda = %.1e  alpha = %.3g  rollouts %2d  %.2f s",
                  l.iteration, l.objective, l.gradient_norm, l.lambda, l.alpha, l.rollouts, l.seconds);
@@ -72,12 +112,32 @@ void run_solve(const SolveArgs& args) {
     std::fprintf(stderr, "\n");
   };
   const std::clock_t cpu_start = std::clock();
-  const SolveResult r = args.solver == "newton" ? solve_newton(problem, U0, options, progress)
-                                                : solve_ilqr(problem, U0, ilqr, progress);
+  nlohmann::json summary;
+  SolveResult r;
+  if (args.solver == "newton") {
+    r = solve_newton(problem, U0, options, progress);
+  } else if (args.solver == "ipopt") {
+#ifdef FLING_WITH_IPOPT
+    IpoptResult ir = solve_ipopt(problem, U0, ipopt, progress);
+    r = std::move(ir.solve);
+    // Ipopt's own (X, U) against the single-shooting rollout of its controls: equal at convergence.
+    summary["ipopt"] = {{"status", ir.ipopt_status},
+                        {"collocation_objective", ir.collocation_objective},
+                        {"final_constraint_violation", ir.final_violation},
+                        {"rollout_state_distance", ir.rollout_state_distance},
+                        {"rollout", r.trajectory.ok() ? "ok" : r.trajectory.failure_message(problem.time_step())},
+                        {"constraint_scaling", ipopt.scale_by_force ? "force_scale" : "gradient-based"},
+                        {"hessian", ipopt.hessian == CollocationHessian::exact ? "exact" : "gauss_newton"}};
+    nlohmann::json given = nlohmann::json::object();
+    for (const IpoptOption& o : ipopt.options) given[o.name] = o.value;
+    summary["ipopt"]["options"] = given;
+#endif
+  } else {
+    r = solve_ilqr(problem, U0, ilqr, progress);
+  }
   // Process CPU time (all threads): on a shared machine more repeatable than wall time.
   const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
 
-  nlohmann::json summary;
   summary["scene"] = scene.spec.name;
   summary["scene_file"] = args.scene;
   summary["solver"] = args.solver;
@@ -102,10 +162,16 @@ void run_solve(const SolveArgs& args) {
   // Newton: derivatives = S and the Gauss–Newton Hessian, linear_solve = the dense Cholesky; iLQR/DDP:
   // derivatives = the linearization and the gradient, of which f_x_f_u = Eq. 30 for every stage;
   // backward_pass = the Riccati sweep; rollout = the forward passes.
-  summary["seconds_per_iteration"] = {{"total", seconds / iters}, {"rollout", rollout / iters},
-                                      {"derivatives", derivatives / iters},
-                                      {args.solver == "newton" ? "linear_solve" : "backward_pass", linear / iters}};
-  if (args.solver != "newton") summary["seconds_per_iteration"]["f_x_f_u"] = transitions / iters;
+  if (args.solver == "ipopt")  // Ipopt's time is its own (evaluations, KKT factorizations): no split
+    summary["seconds_per_iteration"] = {{"total", seconds / iters}};
+  else
+    summary["seconds_per_iteration"] = {{"total", seconds / iters}, {"rollout", rollout / iters},
+                                        {"derivatives", derivatives / iters},
+                                        {args.solver == "newton" ? "linear_solve" : "backward_pass", linear / iters}};
+  if (args.solver == "ilqr" || args.solver == "ddp") summary["seconds_per_iteration"]["f_x_f_u"] = transitions / iters;
+  if (!r.log.empty())
+    summary["final_constraint_violation"] = {{"max", r.log.back().constraint_violation},
+                                             {"norm", r.log.back().constraint_violation_norm}};
   summary["rollouts"] = rollouts;
   nlohmann::json terms = nlohmann::json::object();
   for (size_t i = 0; i < r.term_values.size() && i < problem.term_names.size(); ++i) {
@@ -185,12 +251,18 @@ void add_solve(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("solve", "Optimize the robot's joint trajectory for the scene's objective");
   cmd->add_option("scene", args->scene, "scene file (.json) with a robot and an objective")->required();
   cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
-  cmd->add_option("--solver", args->solver, "newton, ilqr or ddp")->capture_default_str();
+  cmd->add_option("--solver", args->solver, "newton, ilqr, ddp or ipopt (direct collocation)")->capture_default_str();
+  cmd->add_option("--ipopt-option", args->ipopt_options,
+                  "an Ipopt option name=value (repeatable; after the scene's \"solver\": {\"ipopt\": {...}}), "
+                  "e.g. hessian_approximation=limited-memory");
+  cmd->add_flag("--ipopt-gradient-scaling", args->ipopt_gradient_scaling,
+                "Ipopt: its gradient-based scaling instead of dividing g by the model's force scale");
   cmd->add_option("--initial", args->initial, "initial guess: a joint trajectory CSV (default: the scene's controls, or hold)");
   cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
   cmd->add_option("--hessian", args->hessian,
                   "Newton's Hessian: gauss_newton (Eq. 11), full (Eq. 10, exact), hybrid (exact where positive definite), "
-                  "adaptive (Gauss-Newton until a step needs alpha <= 1/4, then hybrid)")
+                  "adaptive (Gauss-Newton until a step needs alpha <= 1/4, then hybrid); "
+                  "Ipopt's Hessian of the Lagrangian: gauss_newton (also for adaptive) or full")
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
   cmd->callback([args] { run_solve(*args); });

@@ -223,6 +223,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
     const ObjectiveDerivatives d = objective_derivatives(problem, trajectory_ref(problem, result.trajectory, result.controls), false);
     log.iteration = iteration;
     log.objective = result.objective;
+    record_dynamics_residual(result.trajectory, log);
     log.gradient_norm = adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU).norm();
     const bool done = log.gradient_norm <= options.gradient_tolerance || iteration == options.max_iterations;
     std::vector<StageTransition> transitions;
@@ -291,6 +292,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         if (alpha == 1.0 && previous - value <= options.relative_decrease * std::abs(previous)) {
           log.iteration = iteration + 1;
           log.objective = value;
+          record_dynamics_residual(result.trajectory, log);
           log.gradient_norm = total_gradient(problem, result.trajectory, result.controls).norm();
           log.seconds = since(start);
           result.log.push_back(log);
