@@ -5,3 +5,12 @@ foreach(src ${FLING_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE fling benchmark::benchmark fling_warnings)
 endforeach()
+
+# The solver figures (Figs. 3, 5, 8, 9) as CSV: a plain program, run by run.sh, never by ctest.
+file(GLOB FLING_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cpp)
+add_executable(fling_sweep ${FLING_SWEEP_SOURCES})
+target_link_libraries(fling_sweep PRIVATE fling fling_warnings)
+if(FLING_WITH_IPOPT)  # the option of the top-level CMakeLists (the target may be defined after us)
+  target_link_libraries(fling_sweep PRIVATE fling_ipopt)
+endif()
+target_compile_definitions(fling_sweep PRIVATE FLING_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+#include "sweep_plan.hpp"
+
+#include <algorithm>
+
+namespace fling {
+namespace {
+
+SolverSetting solver(const std::string& name, int iterations) {
+  SolverSetting s;
+  s.solver = name;
+  s.max_iterations = iterations;
+  return s;
+}
+
+bool wanted(const std::vector<std::string>& figures, const std::string& f) {
+  return std::find(figures.begin(), figures.end(), f) != figures.end();
+}
+
+}  // namespace
+
+std::vector<SweepPoint> sweep_plan(bool full, const std::vector<std::string>& figures) {
+  std::vector<SweepPoint> plan;
+  if (wanted(figures, "fig3")) {
+    // Time per iteration is what is compared, so a few iterations suffice; the cloths are the costly ones.
+    const std::vector<int> horizons = full ? std::vector<int>{10, 20, 40, 80, 120, 160} : std::vector<int>{10, 20, 40};
+    const int iterations = full ? 5 : 2;
+    for (const char* scene : {"pendulum_hit_1", "whip_1", "cloth_toss_1arm", "cloth_toss_2arm"})
+      for (const char* name : {"newton", "ddp"})
+        for (int n_t : horizons) plan.push_back({"fig3", scene, n_t, solver(name, iterations)});
+  }
+  if (wanted(figures, "fig5")) {
+    for (const char* scene : {"pendulum_hit_1", "whip_1"}) {
+      const int iterations = full ? 60 : (std::string(scene) == "whip_1" ? 8 : 20);
+      for (double lambda : {1e-5, 1e-4, 1e-3, 1e-2, 1e-1}) {
+        SolverSetting s = solver("ddp", iterations);
+        s.lambda = lambda;
+        s.adaptive = false;
+        plan.push_back({"fig5", scene, 0, s});
+      }
+      plan.push_back({"fig5", scene, 0, solver("ddp", iterations)});  // adaptive from the default λ
+    }
+  }
+  if (wanted(figures, "fig8")) {
+    std::vector<std::string> scenes = {"pendulum_hit_1", "whip_1"};
+    if (full) scenes.push_back("cloth_toss_1arm");
+    for (const std::string& scene : scenes) {
+      const int iterations = full ? 60 : (scene == "whip_1" ? 10 : 25);
+      for (const char* name : {"newton", "ddp"}) plan.push_back({"fig8", scene, 0, solver(name, iterations)});
+    }
+  }
+  if (wanted(figures, "fig9")) {
+    // The reduced whip: whip_1 over the same 1 s in 20 steps instead of 40.
+    std::vector<std::string> names = {"newton", "ddp"};
+    if (have_ipopt()) names.push_back("ipopt");
+    for (const std::string& name : names) {
+      SolverSetting s = solver(name, name == "ipopt" ? (full ? 500 : 150) : (full ? 60 : 20));
+      s.track_violation = true;
+      plan.push_back({"fig9", "whip_1", 20, s});
+    }
+  }
+  return plan;
+}
+
+}  // namespace fling

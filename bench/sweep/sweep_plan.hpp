@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// What the sweep runs for each of the paper's figures (Figs. 3, 5, 8, 9), quick or full.
+#include <string>
+#include <vector>
+
+#include "solver_run.hpp"
+
+namespace fling {
+
+struct SweepPoint {
+  std::string figure;  ///< fig3 | fig5 | fig8 | fig9
+  std::string scene;   ///< file name in scenes/, without .json
+  int steps = 0;       ///< n_t; 0 = the scene's own
+  SolverSetting setting;
+  /// fig3: a point that ran out of time or memory makes the larger n_t of the same scene and solver
+  /// pointless; they are recorded as skipped.
+  std::string series() const { return figure + "/" + scene + "/" + setting.solver; }
+};
+
+/// Every point of the figures in `figures` (e.g. {"fig3", "fig8"}), in run order.
+std::vector<SweepPoint> sweep_plan(bool full, const std::vector<std::string>& figures);
+
+}  // namespace fling
