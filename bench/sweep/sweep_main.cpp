@@ -111,8 +111,9 @@ int run(const Args& args) {
     std::vector<std::string> last;  // the last iteration's fields
     std::string first_objective, solver_status;
     const auto prefix = [&] {
-      return machine + "," + point.figure + "," + point.scene + "," + s.solver + "," + num(s.lambda) + "," +
-             (s.adaptive ? "1" : "0") + "," + sizes;
+      const bool stagewise = s.solver == "ddp" || s.solver == "ilqr";  // λ and its schedule are theirs only
+      return machine + "," + point.figure + "," + point.scene + "," + s.solver + "," +
+             (stagewise ? num(s.lambda) + "," + (s.adaptive ? "1" : "0") : std::string(",")) + "," + sizes;
     };
     std::fprintf(stderr, "[%d/%zu] %s %s n_t=%d %s λ=%g%s ... ", index, plan.size(), point.figure.c_str(),
                  point.scene.c_str(), point.steps, s.solver.c_str(), s.lambda, s.adaptive ? " (adaptive)" : "");
