@@ -57,8 +57,12 @@ def fig3(d, points, iterations, md):
     for r in iterations:
         by_point[(r["scene"], r["solver"], r["n_t"])].append(r)
     scenes = list(dict.fromkeys(p["scene"] for p in pts))
-    fig, axes = plt.subplots(1, len(scenes), figsize=(4.2 * len(scenes), 3.8), squeeze=False)
-    for ax, scene in zip(axes[0], scenes):
+    cols = min(2, len(scenes))
+    rows_ = (len(scenes) + cols - 1) // cols
+    fig, axes = plt.subplots(rows_, cols, figsize=(5.2 * cols, 3.6 * rows_), squeeze=False)
+    for ax in axes.flat[len(scenes):]:
+        ax.set_visible(False)
+    for ax, scene in zip(axes.flat, scenes):
         for solver in dict.fromkeys(p["solver"] for p in pts if p["scene"] == scene):
             color, marker = SOLVER_STYLE.get(solver, ("k", "."))
             rows = [p for p in pts if p["scene"] == scene and p["solver"] == solver]
@@ -76,11 +80,16 @@ def fig3(d, points, iterations, md):
         ax.set_title(f"{SCENE_TITLE.get(scene, scene)}\n{sub}", fontsize=9)
         ax.set_xscale("log", base=2)
         ax.set_yscale("log")
+        horizons = sorted({int(p["n_t"]) for p in pts if p["scene"] == scene})
+        ax.set_xticks(horizons)
+        ax.set_xticklabels([str(h) for h in horizons])
+        ax.minorticks_off()
         ax.set_xlabel("n_t")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0][0].set_ylabel("seconds per iteration")
+    for row in axes:
+        row[0].set_ylabel("seconds per iteration")
     axes[0][0].legend(fontsize=7)
-    fig.suptitle("Fig. 3: time per iteration vs horizon (same duration, h = T / n_t)", fontsize=10)
+    fig.suptitle("Fig. 3: time per iteration vs horizon (same duration, h = T / n_t; ✗ = stopped)", fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(d, "fig3.png"), dpi=110)
     plt.close(fig)

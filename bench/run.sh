@@ -4,12 +4,17 @@
 # a side file <stamp>-<mode>.machine.txt (CPU, cores, build type, date, commit, load), and prints a short
 # table. Not part of `make test`.
 #
-#   bash bench/run.sh BUILD_DIR          quick (~3.5 min on 2 cores): every physics benchmark, steps and
-#                                        rollouts up to 1k nodes, factorizations at 5k nodes
+#   bash bench/run.sh BUILD_DIR          quick: every physics benchmark, steps and rollouts up to 1k nodes,
+#                                        factorizations at 5k nodes, the solver parts at 68 and 1k nodes,
+#                                        and the solver figures' quick sweep (fling_sweep, bench/plot.py)
 #   bash bench/run.sh BUILD_DIR --full   everything, up to the 10k-node rollouts of every backend and
-#                                        scheme (about 1.5 h on 2 cores with the reference BLAS)
+#                                        scheme and the long sweeps (hours on 2 cores)
+#
+# The sweep writes bench/results/<stamp>-<mode>-sweep/ (points.csv, fig3/5/8/9.csv, the PNGs, tables.md).
 #
 # Environment: REPS (repetitions of the fast benchmarks, default 3; medians are reported),
+# FIGURES (the sweep's figures, default fig3,fig5,fig8,fig9; empty: no sweep), SWEEP_ARGS (more arguments
+# for fling_sweep, e.g. "--budget 30"),
 # OMP_NUM_THREADS (default: all cores), OMP_WAIT_POLICY (default passive: on a shared machine, libgomp's
 # spinning idle workers otherwise steal the core the factorization runs on; see docs/benchmarks.md).
 set -euo pipefail
@@ -22,7 +27,7 @@ mode=quick
 [[ $# -le 2 && ( -z ${2:-} || ${2:-} == --full ) ]] || usage
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-for b in bench_physics bench_linear_solver bench_step; do
+for b in bench_physics bench_linear_solver bench_step bench_solvers fling_sweep; do
   [[ -x $build/bench/$b ]] || { echo "missing $build/bench/$b: cmake --build $build --target $b" >&2; exit 1; }
 done
 
@@ -73,8 +78,28 @@ else
   run bench_step step_large 1 '/(51x10x10|101x10x10)/'
 fi
 [[ -x $build/bench/bench_fk ]] && run bench_fk fk "$reps" '.' --benchmark_min_time=0.1
-[[ -x $build/bench/bench_solvers ]] && run bench_solvers solvers "$reps" '.' --benchmark_min_time=0.2
+run bench_solvers solvers_68 "$reps" 'along:17/' --benchmark_min_time=0.2
+run bench_solvers solvers_1k 1 'along:41/'
+[[ $mode == full ]] && run bench_solvers solvers_10k 1 'along:101/'
 
 echo "loadavg_end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$base.machine.txt"
 python3 "$here/summarize.py" "$base.csv" "${runs[@]}"
 echo "wrote $base.csv and $base.machine.txt"
+
+figures=${FIGURES-fig3,fig5,fig8,fig9}
+if [[ -n $figures ]]; then
+  sweep=$base-sweep
+  # shellcheck disable=SC2086  # SWEEP_ARGS is a list of arguments
+  "$build/bench/fling_sweep" --out "$sweep" --figures "$figures" $([[ $mode == full ]] && echo --full) ${SWEEP_ARGS:-}
+  echo "loadavg_end_sweep: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$base.machine.txt"
+  # Debian's python3-matplotlib belongs to /usr/bin/python3, which another python3 on PATH may shadow.
+  py=""
+  for candidate in python3 /usr/bin/python3; do
+    if "$candidate" -c 'import matplotlib' 2>/dev/null; then py=$candidate; break; fi
+  done
+  if [[ -n $py ]]; then
+    "$py" "$here/plot.py" "$sweep"
+  else
+    echo "no matplotlib (scripts/install-deps.sh installs python3-matplotlib): CSVs only in $sweep" >&2
+  fi
+fi

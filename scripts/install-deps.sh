@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
   coinor-libipopt-dev
+  python3-matplotlib
   libopenblas0-pthread python3
   chromium
 )

@@ -3,6 +3,7 @@
 // setting) runs in its own child process with a time budget and a memory limit; see docs/benchmarks.md.
 //
 //   fling_sweep [--full] [--out DIR] [--figures fig3,fig5,fig8,fig9] [--budget S] [--memory-gb G]
+//               [--scenes a,b] [--horizons 10,20,…] [--iterations N]
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -24,6 +25,7 @@ struct Args {
   std::vector<std::string> figures = {"fig3", "fig5", "fig8", "fig9"};
   double budget = 0;  // s per point; 0: per-figure default
   double memory_gb = 8;
+  PlanOverrides overrides;
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -46,9 +48,13 @@ Args parse(int argc, char** argv) {
     else if (arg == "--figures") a.figures = split(value(), ',');
     else if (arg == "--budget") a.budget = std::stod(value());
     else if (arg == "--memory-gb") a.memory_gb = std::stod(value());
+    else if (arg == "--scenes") a.overrides.scenes = split(value(), ',');
+    else if (arg == "--iterations") a.overrides.iterations = std::stoi(value());
+    else if (arg == "--horizons")
+      for (const std::string& n : split(value(), ',')) a.overrides.horizons.push_back(std::stoi(n));
     else throw std::runtime_error("unknown argument " + arg +
                                   " (usage: fling_sweep [--full] [--out DIR] [--figures fig3,fig5,fig8,fig9] "
-                                  "[--budget S] [--memory-gb G])");
+                                  "[--budget S] [--memory-gb G] [--scenes a,b] [--horizons 10,20] [--iterations N])");
   }
   return a;
 }
@@ -98,7 +104,7 @@ int run(const Args& args) {
   std::map<std::string, std::unique_ptr<CsvTable>> iterations;
   std::map<std::string, std::string> given_up;  // series → why its larger n_t are skipped
 
-  const std::vector<SweepPoint> plan = sweep_plan(args.full, args.figures);
+  const std::vector<SweepPoint> plan = sweep_plan(args.full, args.figures, args.overrides);
   int index = 0;
   for (const SweepPoint& point : plan) {
     ++index;

@@ -19,21 +19,25 @@ bool wanted(const std::vector<std::string>& figures, const std::string& f) {
 
 }  // namespace
 
-std::vector<SweepPoint> sweep_plan(bool full, const std::vector<std::string>& figures) {
+std::vector<SweepPoint> sweep_plan(bool full, const std::vector<std::string>& figures, const PlanOverrides& overrides) {
   std::vector<SweepPoint> plan;
+  const auto scenes_or = [&](std::vector<std::string> defaults) {
+    return overrides.scenes.empty() ? defaults : overrides.scenes;
+  };
   if (wanted(figures, "fig3")) {
     // Time per iteration is what is compared, so a few iterations suffice; the cloths are the costly ones.
     // iLQR beside DDP: the stagewise counterpart of Gauss–Newton (no tensor terms, one backward pass unless
     // Q_uu needs a larger λ), so Newton vs iLQR compares the two factorizations of the same model.
-    const std::vector<int> horizons = full ? std::vector<int>{10, 20, 40, 80, 120, 160} : std::vector<int>{10, 20, 40};
+    std::vector<int> horizons = full ? std::vector<int>{10, 20, 40, 80, 120, 160} : std::vector<int>{10, 20, 40};
+    if (!overrides.horizons.empty()) horizons = overrides.horizons;
     const int iterations = full ? 5 : 2;
-    for (const char* scene : {"pendulum_hit_1", "whip_1", "cloth_toss_1arm", "cloth_toss_2arm"})
+    for (const std::string& scene : scenes_or({"pendulum_hit_1", "whip_1", "cloth_toss_1arm", "cloth_toss_2arm"}))
       for (const char* name : {"newton", "ilqr", "ddp"})
         for (int n_t : horizons) plan.push_back({"fig3", scene, n_t, solver(name, iterations)});
   }
   if (wanted(figures, "fig5")) {
-    for (const char* scene : {"pendulum_hit_1", "whip_1"}) {
-      const int iterations = full ? 60 : (std::string(scene) == "whip_1" ? 5 : 30);
+    for (const std::string& scene : scenes_or({"pendulum_hit_1", "whip_1"})) {
+      const int iterations = full ? 60 : (scene == "whip_1" ? 5 : 30);
       for (double lambda : {1e-5, 1e-4, 1e-3, 1e-2, 1e-1}) {
         SolverSetting s = solver("ddp", iterations);
         s.lambda = lambda;
@@ -46,7 +50,7 @@ std::vector<SweepPoint> sweep_plan(bool full, const std::vector<std::string>& fi
   if (wanted(figures, "fig8")) {
     std::vector<std::string> scenes = {"pendulum_hit_1", "whip_1"};
     if (full) scenes.push_back("cloth_toss_1arm");
-    for (const std::string& scene : scenes) {
+    for (const std::string& scene : scenes_or(scenes)) {
       const int iterations = full ? 60 : (scene == "whip_1" ? 10 : 30);
       for (const char* name : {"newton", "ddp"}) plan.push_back({"fig8", scene, 0, solver(name, iterations)});
     }
@@ -61,6 +65,8 @@ std::vector<SweepPoint> sweep_plan(bool full, const std::vector<std::string>& fi
       plan.push_back({"fig9", "whip_1", 20, s});
     }
   }
+  if (overrides.iterations > 0)
+    for (SweepPoint& p : plan) p.setting.max_iterations = overrides.iterations;
   return plan;
 }
 

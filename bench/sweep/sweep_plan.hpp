@@ -18,7 +18,15 @@ struct SweepPoint {
   std::string series() const { return figure + "/" + scene + "/" + setting.solver; }
 };
 
+/// Command-line replacements of the plan's defaults (empty / 0: keep them), to run the analysis on other
+/// scenes or horizons.
+struct PlanOverrides {
+  std::vector<std::string> scenes;  ///< fig3, fig5 and fig8 scenes (names in scenes/, without .json)
+  std::vector<int> horizons;        ///< fig3's n_t
+  int iterations = 0;               ///< every point's max_iterations
+};
+
 /// Every point of the figures in `figures` (e.g. {"fig3", "fig8"}), in run order.
-std::vector<SweepPoint> sweep_plan(bool full, const std::vector<std::string>& figures);
+std::vector<SweepPoint> sweep_plan(bool full, const std::vector<std::string>& figures, const PlanOverrides& overrides = {});
 
 }  // namespace fling
