@@ -91,7 +91,7 @@ void run_point(const SweepPoint& point, const std::function<void(const std::stri
 }
 
 double default_budget(const std::string& figure, bool full) {
-  if (figure == "fig3") return full ? 1200 : 60;
+  if (figure == "fig3") return full ? 1200 : 120;
   return full ? 3600 : 300;
 }
 
