@@ -95,12 +95,12 @@ def fig3(d, points, iterations, md):
     plt.close(fig)
 
     md.append("### Fig. 3: seconds per iteration\n")
-    md.append("| scene | n_t | n_s | n_c | n_z | solver | status | its | CPU s/it | wall s/it | wall s/it in rollouts | wall s/it in derivatives + solve |")
-    md.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    md.append("| scene | n_t | n_s | n_c | n_z | solver | status | its | CPU s/it | wall s/it | wall s/it in rollouts | wall s/it in derivatives + solve | peak RSS MB |")
+    md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for p in pts:
         roll, lin = per_iteration_split(by_point[(p["scene"], p["solver"], p["n_t"])])
         md.append(f"| {p['scene']} | {p['n_t']} | {p['n_s']} | {p['n_c']} | {p['n_z']} | {p['solver']} | {p['status']} | "
-                  f"{p['iterations']} | {fmt(p['cpu_per_iteration'])} | {fmt(p['wall_per_iteration'])} | {fmt(roll)} | {fmt(lin)} |")
+                  f"{p['iterations']} | {fmt(p['cpu_per_iteration'])} | {fmt(p['wall_per_iteration'])} | {fmt(roll)} | {fmt(lin)} | {fmt(p['max_rss_mb'])} |")
     md.append("")
 
 

@@ -3,7 +3,7 @@
 // setting) runs in its own child process with a time budget and a memory limit; see docs/benchmarks.md.
 //
 //   fling_sweep [--full] [--out DIR] [--figures fig3,fig5,fig8,fig9] [--budget S] [--memory-gb G]
-//               [--scenes a,b] [--horizons 10,20,…] [--iterations N]
+//               [--scenes a,b] [--solvers newton,ilqr,ddp,ipopt] [--horizons 10,20,…] [--iterations N]
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -49,12 +49,13 @@ Args parse(int argc, char** argv) {
     else if (arg == "--budget") a.budget = std::stod(value());
     else if (arg == "--memory-gb") a.memory_gb = std::stod(value());
     else if (arg == "--scenes") a.overrides.scenes = split(value(), ',');
+    else if (arg == "--solvers") a.overrides.solvers = split(value(), ',');
     else if (arg == "--iterations") a.overrides.iterations = std::stoi(value());
     else if (arg == "--horizons")
       for (const std::string& n : split(value(), ',')) a.overrides.horizons.push_back(std::stoi(n));
     else throw std::runtime_error("unknown argument " + arg +
                                   " (usage: fling_sweep [--full] [--out DIR] [--figures fig3,fig5,fig8,fig9] "
-                                  "[--budget S] [--memory-gb G] [--scenes a,b] [--horizons 10,20] [--iterations N])");
+                                  "[--budget S] [--memory-gb G] [--scenes a,b] [--solvers a,b] [--horizons 10,20] [--iterations N])");
   }
   return a;
 }

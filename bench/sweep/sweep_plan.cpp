@@ -65,6 +65,8 @@ std::vector<SweepPoint> sweep_plan(bool full, const std::vector<std::string>& fi
       plan.push_back({"fig9", "whip_1", 20, s});
     }
   }
+  if (!overrides.solvers.empty())
+    std::erase_if(plan, [&](const SweepPoint& p) { return !wanted(overrides.solvers, p.setting.solver); });
   if (overrides.iterations > 0)
     for (SweepPoint& p : plan) p.setting.max_iterations = overrides.iterations;
   return plan;

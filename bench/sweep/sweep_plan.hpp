@@ -24,6 +24,7 @@ struct PlanOverrides {
   std::vector<std::string> scenes;  ///< fig3, fig5 and fig8 scenes (names in scenes/, without .json)
   std::vector<int> horizons;        ///< fig3's n_t
   int iterations = 0;               ///< every point's max_iterations
+  std::vector<std::string> solvers;  ///< keep only these solvers' points
 };
 
 /// Every point of the figures in `figures` (e.g. {"fig3", "fig8"}), in run order.
