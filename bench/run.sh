@@ -12,7 +12,8 @@
 #
 # The sweep writes bench/results/<stamp>-<mode>-sweep/ (points.csv, fig3/5/8/9.csv, the PNGs, tables.md).
 #
-# Environment: REPS (repetitions of the fast benchmarks, default 3; medians are reported),
+# Environment: REPS (repetitions of the fast benchmarks, default 3; medians are reported), MICRO (0: skip the
+# Google Benchmark part, run only the sweep),
 # FIGURES (the sweep's figures, default fig3,fig5,fig8,fig9; empty: no sweep), SWEEP_ARGS (more arguments
 # for fling_sweep, e.g. "--budget 30"),
 # OMP_NUM_THREADS (default: all cores), OMP_WAIT_POLICY (default passive: on a shared machine, libgomp's
@@ -68,6 +69,7 @@ run() {
 }
 
 small='/(17x2x2|41x5x5)/'
+if [[ ${MICRO:-1} != 0 ]]; then
 run bench_physics physics "$reps" '.' --benchmark_min_time=0.1
 run bench_linear_solver solver_small "$reps" "$small"
 run bench_step step_small "$reps" "$small"
@@ -85,6 +87,7 @@ run bench_solvers solvers_1k 1 'along:41/'
 echo "loadavg_end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$base.machine.txt"
 python3 "$here/summarize.py" "$base.csv" "${runs[@]}"
 echo "wrote $base.csv and $base.machine.txt"
+fi
 
 figures=${FIGURES-fig3,fig5,fig8,fig9}
 if [[ -n $figures ]]; then
@@ -92,6 +95,7 @@ if [[ -n $figures ]]; then
   # shellcheck disable=SC2086  # SWEEP_ARGS is a list of arguments
   "$build/bench/fling_sweep" --out "$sweep" --figures "$figures" $([[ $mode == full ]] && echo --full) ${SWEEP_ARGS:-}
   echo "loadavg_end_sweep: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$base.machine.txt"
+  echo "date_end_sweep: $(date -Iseconds)" >> "$base.machine.txt"
   # Debian's python3-matplotlib belongs to /usr/bin/python3, which another python3 on PATH may shadow.
   py=""
   for candidate in python3 /usr/bin/python3; do
