@@ -32,6 +32,8 @@ def main():
     ap.add_argument("--solvers", default="newton,ddp")
     ap.add_argument("--scenes", default=",".join(SCENES))
     ap.add_argument("--table", default=None, help="write the Markdown table here (default: OUT/experiments.md)")
+    ap.add_argument("--collect", action="store_true",
+                    help="do not solve: tabulate the summaries already in OUT (missing ones: 'not run')")
     args = ap.parse_args()
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     fling = os.path.join(args.build, "fling")
@@ -40,11 +42,17 @@ def main():
         for solver in args.solvers.split(","):
             out = os.path.join(args.out, f"{scene}_{solver}")
             cmd = [fling, "solve", os.path.join(root, "scenes", scene + ".json"), "--solver", solver, "--out", out, "-q"]
-            print(f"[experiments] {scene} / {solver} ...", file=sys.stderr, flush=True)
-            start = time.time()
-            run = subprocess.run(cmd, capture_output=True, text=True)
-            wall = time.time() - start
             summary_path = os.path.join(out, "summary.json")
+            if args.collect:
+                if not os.path.exists(summary_path):
+                    rows.append((scene, solver, "not run", "", "", "", "", "", ""))
+                    continue
+                run, wall = subprocess.CompletedProcess(cmd, 0, "", ""), float("nan")
+            else:
+                print(f"[experiments] {scene} / {solver} ...", file=sys.stderr, flush=True)
+                start = time.time()
+                run = subprocess.run(cmd, capture_output=True, text=True)
+                wall = time.time() - start
             if run.returncode != 0 or not os.path.exists(summary_path):
                 print(run.stdout + run.stderr, file=sys.stderr)
                 rows.append((scene, solver, "failed", "", "", "", "", "", ""))
