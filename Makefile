@@ -21,7 +21,7 @@ DEMO_SCENE ?= scenes/whip_1.json
 
 demo: build
 	./$(BUILD)/fling solve $(DEMO_SCENE) --out $(DEMO_OUT)
-	@echo "make demo: results in $(DEMO_OUT)/ (summary.json, controls.csv, joint_trajectory.json, convergence.csv, mesh.pvd, robot.pvd)"
+	@echo "make demo: results in $(DEMO_OUT)/ — open $(DEMO_OUT)/index.html in a browser; summary.json, controls.csv, joint_trajectory.json, convergence.csv, mesh.pvd, robot.pvd"
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
