@@ -13,24 +13,13 @@
 
 #include "fling/io/csv.hpp"
 
+#include "support/cli_run.hpp"
+
 namespace {
 
-struct CliRun {
-  int code;
-  std::string output;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(FLING_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 512> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
-
-const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
+using fling::testing::CliRun;
+using fling::testing::kScenes;
+CliRun run(const std::string& args) { return fling::testing::run_cli(args); }
 
 TEST(Cli, SimulateWritesParaViewCsvAndSummary) {
   const auto dir = std::filesystem::temp_directory_path() / "fling_cli_simulate";

@@ -290,14 +290,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         log.rollout_seconds = since(t0) - backward_seconds;
         // A tiny decrease means convergence only for a full step: a damped one may just be short.
         if (alpha == 1.0 && previous - value <= options.relative_decrease * std::abs(previous)) {
-          log.iteration = iteration + 1;
-          log.objective = value;
-          record_dynamics_residual(result.trajectory, log);
-          log.gradient_norm = total_gradient(problem, result.trajectory, result.controls).norm();
-          log.seconds = since(start);
-          result.log.push_back(log);
-          if (on_iteration) on_iteration(log);
-          result.status = SolveStatus::converged_objective;
+          finish_converged(problem, iteration + 1, start, result, log, on_iteration);
           return result;
         }
         break;

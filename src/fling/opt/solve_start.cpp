@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "fling/core/error.hpp"
+#include "fling/opt/linearization.hpp"
 
 namespace fling {
 
@@ -25,6 +26,18 @@ bool start_solve(const Problem& problem, const MatX& U0, SolveResult& result, It
   }
   result.objective = objective_value(problem, trajectory_ref(problem, result.trajectory, U0), &result.term_values);
   return true;
+}
+
+void finish_converged(const Problem& problem, int iteration, std::chrono::steady_clock::time_point start,
+                      SolveResult& result, IterationLog& log, const std::function<void(const IterationLog&)>& on_iteration) {
+  log.iteration = iteration;
+  log.objective = result.objective;
+  record_dynamics_residual(result.trajectory, log);
+  log.gradient_norm = total_gradient(problem, result.trajectory, result.controls).norm();
+  log.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.log.push_back(log);
+  if (on_iteration) on_iteration(log);
+  result.status = SolveStatus::converged_objective;
 }
 
 }  // namespace fling

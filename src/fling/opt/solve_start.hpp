@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <chrono>
+#include <functional>
+
 #include "fling/opt/problem.hpp"
 #include "fling/opt/solve_result.hpp"
 
@@ -10,5 +13,11 @@ namespace fling {
 /// rollout fields of `log`. Returns false — with status initial_rollout_failed and the log entry recorded —
 /// when that rollout fails.
 bool start_solve(const Problem& problem, const MatX& U0, SolveResult& result, IterationLog& log);
+
+/// The common end of a single-shooting solver whose accepted step decreased O by less than its tolerance:
+/// completes `log` for the accepted iterate (its iteration number, objective, dynamics residual, gradient
+/// norm and time since `start`), records and reports it, and sets status converged_objective.
+void finish_converged(const Problem& problem, int iteration, std::chrono::steady_clock::time_point start,
+                      SolveResult& result, IterationLog& log, const std::function<void(const IterationLog&)>& on_iteration);
 
 }  // namespace fling
