@@ -26,9 +26,6 @@ void IlqrOptions::validate(const std::string& where) const {
 
 namespace {
 
-/// A predicted decrease this small relative to O is round-off: a failing line search there is convergence.
-constexpr double kRoundOffDecrease = 1e-12;
-
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 

@@ -24,7 +24,9 @@ void NewtonSolverOptions::validate(const std::string& where) const {
   FLING_CHECK(hessian == NewtonHessian::gauss_newton || hessian == NewtonHessian::full ||
                   hessian == NewtonHessian::hybrid || hessian == NewtonHessian::adaptive,
               "", where + "/hessian", std::to_string(static_cast<int>(hessian)), "must be gauss_newton, full, hybrid or adaptive");
-  FLING_CHECK(lambda_min > 0, "", where + "/lambda_min", std::to_string(lambda_min), "must be positive");
+  FLING_CHECK(lambda_min > 0 && lambda_max > lambda_min, "", where + "/lambda_min", std::to_string(lambda_min),
+              "needs 0 < lambda_min < lambda_max");
+  FLING_CHECK(lambda_factor > 1, "", where + "/lambda_factor", std::to_string(lambda_factor), "must be > 1");
 }
 
 namespace {
@@ -101,36 +103,44 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       return result;
     }
 
-    // Direction: (H + λI) d = −∇, λ from the schedule.
-    t0 = Clock::now();
+    // Direction (H + λI) d = −∇ and backtracking line search; every candidate is a rollout, a failed rollout
+    // a rejected candidate. When no step is accepted, retry from the same derivatives with a larger λ
+    // (Levenberg–Marquardt): a shorter step turned towards −∇, until λ reaches lambda_max·s.
     const double scale = std::max(H.diagonal().cwiseAbs().mean(), 1e-300);
-    lambda = lambda / 10.0 < options.lambda_min * scale ? 0.0 : lambda / 10.0;
-    Eigen::LLT<MatX> llt;
-    for (;;) {
-      MatX Hl = H;
-      Hl.diagonal().array() += lambda;
-      llt.compute(Hl);
-      if (llt.info() == Eigen::Success) break;
-      lambda = std::max(options.lambda_min * scale, 10.0 * lambda);
-    }
-    const VecX direction = llt.solve(-gradient);
-    const double slope = gradient.dot(direction);
-    const double solve_seconds = since(t0);
-
-    // Backtracking line search: every candidate is a rollout; a failed rollout is a rejected candidate.
-    t0 = Clock::now();
+    const double lambda_floor = options.lambda_min * scale;
+    if (lambda < lambda_floor) lambda = 0.0;
     const VecX u = flatten(result.controls);
-    double alpha = 1.0;
+    double solve_seconds = 0.0;
+    double slope = 0.0;
     int rollouts = 0;
     bool accepted = false;
-    for (int halving = 0; halving < options.max_line_search; ++halving, alpha *= 0.5) {
-      const MatX candidate = unflatten(u + alpha * direction, result.controls.rows(), result.controls.cols());
-      Trajectory traj = simulate(problem, candidate, true);
-      ++rollouts;
-      if (!traj.ok()) continue;
-      std::vector<double> terms;
-      const double value = objective_value(problem, trajectory_ref(problem, traj, candidate), &terms);
-      if (value <= result.objective + options.armijo * alpha * slope) {
+    t0 = Clock::now();
+    for (;;) {
+      const auto ts = Clock::now();
+      Eigen::LLT<MatX> llt;
+      for (;;) {
+        MatX Hl = H;
+        Hl.diagonal().array() += lambda;
+        llt.compute(Hl);
+        if (llt.info() == Eigen::Success) break;
+        lambda = std::max(lambda_floor, options.lambda_factor * lambda);
+      }
+      const VecX direction = llt.solve(-gradient);
+      slope = gradient.dot(direction);
+      solve_seconds += since(ts);
+      // A predicted decrease at round-off level of O: nothing left to gain (a line search would only accept
+      // noise). With λ ≤ s the damped prediction is a fair lower bound of the undamped one.
+      if (lambda <= scale && -slope <= kRoundOffDecrease * std::abs(result.objective)) break;
+
+      double alpha = 1.0;
+      for (int halving = 0; halving < options.max_line_search; ++halving, alpha *= 0.5) {
+        const MatX candidate = unflatten(u + alpha * direction, result.controls.rows(), result.controls.cols());
+        Trajectory traj = simulate(problem, candidate, true);
+        ++rollouts;
+        if (!traj.ok()) continue;
+        std::vector<double> terms;
+        const double value = objective_value(problem, trajectory_ref(problem, traj, candidate), &terms);
+        if (value > result.objective + options.armijo * alpha * slope) continue;
         const double previous = result.objective;
         result.controls = candidate;
         result.trajectory = std::move(traj);
@@ -144,18 +154,26 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         log.exact_hessian = exact;
         log.rollouts = rollouts;
         log.solve_seconds = solve_seconds;
-        log.rollout_seconds = since(t0);
-        // A tiny decrease means convergence only for a full step: a damped one may just be short.
-        if (alpha == 1.0 && previous - value <= options.relative_decrease * std::abs(previous)) {
+        log.rollout_seconds = since(t0) - solve_seconds;
+        // The next λ: smaller after a full step, larger after a strongly damped one (the quadratic model
+        // overshot: contact, or curvature Gauss–Newton does not see).
+        if (alpha == 1.0) lambda /= options.lambda_factor;
+        else if (alpha <= 0.25) lambda = std::max(lambda_floor, options.lambda_factor * lambda);
+        // A tiny decrease means convergence only for a full, undamped step: a damped one may just be short.
+        if (alpha == 1.0 && log.lambda <= lambda_floor && previous - value <= options.relative_decrease * std::abs(previous)) {
           finish_converged(problem, iteration + 1, start, result, log, on_iteration);
           return result;
         }
         break;
       }
+      const bool round_off = -slope <= kRoundOffDecrease * std::abs(result.objective);
+      if (accepted || round_off || lambda * options.lambda_factor * options.lambda_factor > options.lambda_max * scale)
+        break;
+      lambda = std::max(lambda_floor, options.lambda_factor * options.lambda_factor * lambda);
     }
     if (!accepted) {
       // A predicted decrease at round-off level of O means there is nothing left to gain: converged.
-      result.status = -slope <= 1e-12 * std::abs(result.objective) ? SolveStatus::converged_objective
+      result.status = -slope <= kRoundOffDecrease * std::abs(result.objective) ? SolveStatus::converged_objective
                                                                    : SolveStatus::line_search_failed;
       return result;
     }
