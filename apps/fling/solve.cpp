@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include <chrono>
+#include <csignal>
 #include <ctime>
 #include <cstdio>
 #include <fstream>
@@ -10,6 +11,7 @@
 
 #include "commands.hpp"
 #include "fling/core/error.hpp"
+#include "fling/core/interrupt.hpp"
 #include "fling/opt/ddp_solver.hpp"
 #ifdef FLING_WITH_IPOPT
 #include "fling/opt/collocation/ipopt_solver.hpp"
@@ -96,7 +98,9 @@ void run_solve(const SolveArgs& args) {
     std::fprintf(stderr, "fling solve: %s — %s, %d steps × %d joints = %d variables, %d nodes; initial guess: %s\n",
                  scene.spec.name.c_str(), args.solver.c_str(), problem.num_steps, problem.num_controls(),
                  problem.num_steps * problem.num_controls(), scene.mesh.num_nodes(),
-                 held ? "hold the initial configuration" : "the scene's controls");
+                 held                  ? "hold the initial configuration"
+                 : args.initial.empty() ? "the scene's controls"
+                                        : args.initial.c_str());
   const auto progress = [&](const IterationLog& l) {
     if (args.quiet) return;
     if (args.solver == "ipopt") {  // collocation: the iterates violate the dynamics until convergence
@@ -111,6 +115,15 @@ void run_solve(const SolveArgs& args) {
     if (l.iteration > 0) std::fprintf(stderr, "  (%.2f s/iter, at most %.0f s more)", per, per * (options.max_iterations - l.iteration));
     std::fprintf(stderr, "\n");
   };
+  // Ctrl-C (or SIGTERM) ends the solve after the current iteration and still writes every result; a second
+  // one kills as usual.
+  const auto on_signal = [](int sig) {
+    request_stop();
+    std::signal(sig, SIG_DFL);
+  };
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (!args.quiet) std::fprintf(stderr, "  (Ctrl-C stops after the current iteration and writes the best iterate)\n");
   const std::clock_t cpu_start = std::clock();
   nlohmann::json summary;
   SolveResult r;
@@ -135,6 +148,9 @@ void run_solve(const SolveArgs& args) {
   } else {
     r = solve_ilqr(problem, U0, ilqr, progress);
   }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (stop_requested() && !args.quiet) std::fprintf(stderr, "fling solve: interrupted, writing the best iterate\n");
   // Process CPU time (all threads): on a shared machine more repeatable than wall time.
   const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
 

@@ -9,6 +9,7 @@
 
 #include "fling/opt/newton_solver.hpp"
 #include "fling/core/finite_diff.hpp"
+#include "fling/core/interrupt.hpp"
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/stage_layout.hpp"
 #include "fling/opt/stage_transition.hpp"
@@ -118,6 +119,21 @@ void expect_same_optimum(const Problem& p, const std::string& name) {
     EXPECT_TRUE(is_converged(b.status)) << name << " " << solver << ": " << to_string(b.status);
     EXPECT_NEAR(b.objective, a.objective, 1e-6 * a.objective) << name << " " << solver;
     EXPECT_LT((a.controls - b.controls).cwiseAbs().maxCoeff(), 1e-6) << name << " " << solver;
+  }
+}
+
+TEST(IlqrAndDdp, StopAtTheNextIterationWhenInterrupted) {
+  for (const bool second_order : {false, true}) {
+    IlqrOptions options;
+    options.second_order = second_order;
+    const Problem p = smooth_pendulum_problem();
+    const SolveResult r = solve_ilqr(p, hold(p), options, [](const IterationLog& l) {
+      if (l.iteration == 1) request_stop();  // as Ctrl-C in `fling solve` does
+    });
+    clear_stop_request();
+    EXPECT_EQ(r.status, SolveStatus::interrupted);
+    EXPECT_EQ(r.iterations(), 1);
+    EXPECT_LT(r.objective, r.log.front().objective);
   }
 }
 

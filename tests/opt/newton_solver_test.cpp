@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include "fling/core/finite_diff.hpp"
+#include "fling/core/interrupt.hpp"
 #include "fling/opt/gauss_newton.hpp"
 #include "fling/opt/linearization.hpp"
 #include "support/pendulum_problem.hpp"
 #include "support/random.hpp"
+#include "support/whip_problem.hpp"
 #include "support/robot_systems.hpp"
 #include "support/test_objective_terms.hpp"
 
@@ -83,6 +85,42 @@ TEST(NewtonSolver, KeepsTheBestIterateWhenStoppedEarly) {
   EXPECT_LT(r.objective, r.log.front().objective);
   Trajectory again = simulate(p, r.controls, false);
   EXPECT_NEAR(objective_value(p, trajectory_ref(p, again, r.controls)), r.objective, 1e-12 * r.objective);
+}
+
+TEST(NewtonSolver, StopsAtTheNextIterationWhenInterrupted) {
+  const Problem p = pendulum_problem(15, Vec3(0.05, 0.0, 0.0), 1e-3);
+  const SolveResult r = solve_newton(p, hold_controls(p), {}, [](const IterationLog& l) {
+    if (l.iteration == 1) request_stop();  // as Ctrl-C in `fling solve` does
+  });
+  clear_stop_request();
+  EXPECT_EQ(r.status, SolveStatus::interrupted);
+  EXPECT_EQ(r.iterations(), 1);
+  EXPECT_LT(r.objective, r.log.front().objective);
+}
+
+TEST(NewtonSolver, RaisesLambdaWhereTheLineSearchWouldOnlyShortenTheStep) {
+  // With a single candidate per line search (α = 1 only) every rejected step must be cured by a larger λ
+  // (Levenberg–Marquardt). On this pendulum the cable goes slack for part of the swing (its energy is only
+  // C¹), the Gauss–Newton steps overshoot and neither variant converges — measured: the default line search
+  // creeps to the 100-iteration cap at O = 2.0826e-4, λ alone gets to 2.0791e-4 in 60 and stops
+  // at a kink (line_search_failed). What is asserted: λ alone makes the same progress with full steps.
+  const Problem p = pendulum_problem(10, Vec3(0.02, -0.008, 0.006), 0.1);
+  NewtonSolverOptions full_steps;
+  full_steps.max_line_search = 1;
+  const SolveResult a = solve_newton(p, hold_controls(p));
+  const SolveResult b = solve_newton(p, hold_controls(p), full_steps);
+  int damped = 0;
+  for (const IterationLog& l : b.log) {
+    if (l.iteration > 0) {
+      EXPECT_EQ(l.alpha, 1.0);
+    }
+    damped += l.lambda > 0;
+  }
+  std::printf("[newton] alpha = 1 only: %d iterations (%d with lambda > 0), %s, O = %.10e; line search: %d iterations, %s, "
+              "O = %.10e\n", b.iterations(), damped, std::string(to_string(b.status)).c_str(), b.objective,
+              a.iterations(), std::string(to_string(a.status)).c_str(), a.objective);
+  EXPECT_GT(damped, 0);
+  EXPECT_LE(b.objective, a.objective * (1 + 1e-6));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fling/core/error.hpp"
+#include "fling/core/interrupt.hpp"
 #include "fling/opt/solve_start.hpp"
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/objective_derivatives.hpp"
@@ -25,6 +26,10 @@ void IlqrOptions::validate(const std::string& where) const {
 }
 
 namespace {
+
+/// Halvings of α per line search while the adaptive λ can still grow (α ≥ 1/64); the last one uses
+/// max_line_search.
+constexpr int kDampedHalvings = 7;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -238,6 +243,10 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
                                                                       : SolveStatus::max_iterations;
       return result;
     }
+    if (stop_requested()) {
+      result.status = SolveStatus::interrupted;
+      return result;
+    }
 
     // Backward pass and line search; when no step is accepted, retry from the same iterate (same
     // linearization) with a larger λ — more conservative steps — and without the tensor terms.
@@ -258,12 +267,22 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
       }
       result.feedback_gains = bp.K;
       backward_seconds += since(tb);
+      // A predicted decrease at round-off level of O: nothing left to gain (a line search would only accept
+      // noise).
+      if (lambda <= options.lambda && -bp.dV1 <= kRoundOffDecrease * std::abs(result.objective)) {
+        result.status = SolveStatus::converged_objective;
+        return result;
+      }
 
+      // While λ can still grow, a few halvings: a larger λ changes the step and its gains, a tiny α only
+      // shortens it.
+      const bool last_attempt = !options.adaptive || lambda * options.lambda_factor > options.lambda_max;
+      const int halvings = last_attempt ? options.max_line_search : std::min(options.max_line_search, kDampedHalvings);
       double alpha = 1.0;
       bool accepted = false;
       Trajectory candidate;
       MatX candidate_U;
-      for (int halving = 0; halving < options.max_line_search; ++halving, alpha *= 0.5) {
+      for (int halving = 0; halving < halvings; ++halving, alpha *= 0.5) {
         ++rollouts;
         if (!forward_pass(problem, layout, result.trajectory, result.controls, bp, alpha, candidate, candidate_U)) continue;
         std::vector<double> terms;
@@ -278,15 +297,16 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         result.term_values = std::move(terms);
         accepted = true;
         tensor_terms = options.second_order && alpha == 1.0;
-        if (options.adaptive) lambda = std::max(lambda / options.lambda_factor, options.lambda_min);
         log = IterationLog{};
         log.lambda = lambda;
+        if (options.adaptive) lambda = std::max(lambda / options.lambda_factor, options.lambda_min);
         log.alpha = alpha;
         log.rollouts = rollouts;
         log.solve_seconds = backward_seconds;
         log.rollout_seconds = since(t0) - backward_seconds;
-        // A tiny decrease means convergence only for a full step: a damped one may just be short.
-        if (alpha == 1.0 && previous - value <= options.relative_decrease * std::abs(previous)) {
+        // A tiny decrease means convergence only for a full step with at most the initial λ: a damped one may
+        // just be short.
+        if (alpha == 1.0 && log.lambda <= options.lambda && previous - value <= options.relative_decrease * std::abs(previous)) {
           finish_converged(problem, iteration + 1, start, result, log, on_iteration);
           return result;
         }
@@ -298,11 +318,11 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         return result;
       }
       tensor_terms = false;
-      if (!options.adaptive || lambda * options.lambda_factor > options.lambda_max) {
+      if (last_attempt) {
         result.status = SolveStatus::line_search_failed;
         return result;
       }
-      lambda *= options.lambda_factor;
+      lambda = std::max(lambda * options.lambda_factor, options.lambda_min);
     }
   }
 }

@@ -17,13 +17,15 @@ namespace fling {
 struct IlqrOptions {
   bool second_order = false;  ///< DDP: include the tensor terms of Eq. 19 (else iLQR)
   int max_iterations = 100;
-  double relative_decrease = 1e-9;   ///< converged when an accepted step decreased O by ≤ this·|O|
+  /// converged when a full step with λ ≤ the initial λ decreased O by ≤ this·|O|
+  double relative_decrease = 1e-9;
   double gradient_tolerance = 1e-9;  ///< converged when ‖dO/dU‖₂ ≤ this (adjoint gradient, as Newton's)
   int max_line_search = 30;          ///< halvings of α
   double armijo = 1e-4;              ///< accept when the actual decrease ≥ armijo × the expected one
   /// λ added to Q_uu. Fixed (the paper's; Fig. 5 sweeps it) or adaptive (Levenberg–Marquardt style, as in
   /// the DDP literature): ÷ lambda_factor after an accepted step, × lambda_factor when Q_uu is not positive
-  /// definite or the line search fails, within [lambda_min, lambda_max].
+  /// definite or the line search fails, within [lambda_min, lambda_max]. While λ can grow, the line search
+  /// stops at α = 1/64 (a larger λ changes the step and its gains; a tiny α only shortens it).
   double lambda = 1e-6;
   bool adaptive = true;
   double lambda_factor = 10.0;

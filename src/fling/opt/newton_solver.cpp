@@ -2,10 +2,12 @@
 #include "fling/opt/newton_solver.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "fling/core/error.hpp"
+#include "fling/core/interrupt.hpp"
 #include "fling/opt/solve_start.hpp"
 #include "fling/opt/full_newton_hessian.hpp"
 #include "fling/opt/gauss_newton.hpp"
@@ -30,6 +32,10 @@ void NewtonSolverOptions::validate(const std::string& where) const {
 }
 
 namespace {
+
+/// Halvings of α per line search while λ can still grow (α ≥ 1/64); the last one, at lambda_max, uses
+/// max_line_search.
+constexpr int kDampedHalvings = 7;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -98,8 +104,8 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       result.status = SolveStatus::converged_gradient;
       return result;
     }
-    if (iteration == options.max_iterations) {
-      result.status = SolveStatus::max_iterations;
+    if (iteration == options.max_iterations || stop_requested()) {
+      result.status = iteration == options.max_iterations ? SolveStatus::max_iterations : SolveStatus::interrupted;
       return result;
     }
 
@@ -132,8 +138,11 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       // noise). With λ ≤ s the damped prediction is a fair lower bound of the undamped one.
       if (lambda <= scale && -slope <= kRoundOffDecrease * std::abs(result.objective)) break;
 
+      // While λ can still grow, a few halvings: a larger λ turns the step, a tiny α only shortens it.
+      const bool last_attempt = lambda * options.lambda_factor * options.lambda_factor > options.lambda_max * scale;
+      const int halvings = last_attempt ? options.max_line_search : std::min(options.max_line_search, kDampedHalvings);
       double alpha = 1.0;
-      for (int halving = 0; halving < options.max_line_search; ++halving, alpha *= 0.5) {
+      for (int halving = 0; halving < halvings; ++halving, alpha *= 0.5) {
         const MatX candidate = unflatten(u + alpha * direction, result.controls.rows(), result.controls.cols());
         Trajectory traj = simulate(problem, candidate, true);
         ++rollouts;
@@ -158,7 +167,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         // The next λ: smaller after a full step, larger after a strongly damped one (the quadratic model
         // overshot: contact, or curvature Gauss–Newton does not see).
         if (alpha == 1.0) lambda /= options.lambda_factor;
-        else if (alpha <= 0.25) lambda = std::max(lambda_floor, options.lambda_factor * lambda);
+        else if (alpha <= 0.25) lambda = std::clamp(options.lambda_factor * lambda, lambda_floor, options.lambda_max * scale);
         // A tiny decrease means convergence only for a full, undamped step: a damped one may just be short.
         if (alpha == 1.0 && log.lambda <= lambda_floor && previous - value <= options.relative_decrease * std::abs(previous)) {
           finish_converged(problem, iteration + 1, start, result, log, on_iteration);
@@ -167,8 +176,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         break;
       }
       const bool round_off = -slope <= kRoundOffDecrease * std::abs(result.objective);
-      if (accepted || round_off || lambda * options.lambda_factor * options.lambda_factor > options.lambda_max * scale)
-        break;
+      if (accepted || round_off || last_attempt) break;
       lambda = std::max(lambda_floor, options.lambda_factor * options.lambda_factor * lambda);
     }
     if (!accepted) {

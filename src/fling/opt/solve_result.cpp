@@ -16,6 +16,7 @@ std::string_view to_string(SolveStatus status) {
     case SolveStatus::converged_acceptable: return "converged_acceptable";
     case SolveStatus::infeasible: return "infeasible";
     case SolveStatus::solver_error: return "solver_error";
+    case SolveStatus::interrupted: return "interrupted";
   }
   return "?";
 }

@@ -18,6 +18,7 @@ enum class SolveStatus {
   converged_acceptable,  ///< Ipopt: stopped at its "acceptable" (looser) tolerances
   infeasible,            ///< Ipopt: converged to a point of locally minimal constraint violation
   solver_error,          ///< Ipopt: a numerical or internal failure (its own status says which)
+  interrupted,           ///< stop_requested() (core/interrupt.hpp), e.g. Ctrl-C: the best iterate so far
 };
 std::string_view to_string(SolveStatus status);
 bool is_converged(SolveStatus status);
