@@ -30,6 +30,7 @@ struct SolveArgs {
   std::string hessian = "adaptive";
   std::vector<std::string> ipopt_options;  ///< "name=value", after the scene's
   bool ipopt_gradient_scaling = false;
+  double ipopt_proximal = 0;
   bool quiet = false;
 };
 
@@ -52,6 +53,7 @@ IpoptSolverOptions ipopt_options(const SolveArgs& args, const Scene& scene) {
   IpoptSolverOptions o;
   if (args.max_iterations >= 0) o.max_iterations = args.max_iterations;
   o.scale_by_force = !args.ipopt_gradient_scaling;
+  o.proximal.initial = args.ipopt_proximal;
   // Newton's switching variants have no collocation counterpart; any other default means Gauss–Newton.
   FLING_CHECK(args.hessian != "hybrid", args.scene, "--hessian", args.hessian,
               "Ipopt takes gauss_newton (the paper's) or full (the exact Hessian of the Lagrangian)");
@@ -100,9 +102,9 @@ void run_solve(const SolveArgs& args) {
   const auto progress = [&](const IterationLog& l) {
     if (args.quiet) return;
     if (args.solver == "ipopt") {  // collocation: the iterates violate the dynamics until convergence
-      std::fprintf(stderr, "  iter %3d  O = %.6e  max|g| = %.3e N  |g| = %.3e N  inf_du = %.3e  alpha = %.3g  %.2f s\n",
+      std::fprintf(stderr, "  iter %3d  O = %.6e  max|g| = %.3e N  |g| = %.3e N  inf_du = %.3e  alpha = %.3g  lambda = %.1e  %.2f s\n",
                    l.iteration, l.objective, l.constraint_violation, l.constraint_violation_norm, l.dual_infeasibility,
-                   l.alpha, l.seconds);
+                   l.alpha, l.lambda, l.seconds);
       return;
     }
     const double per = l.iteration > 0 ? l.seconds / l.iteration : 0.0;
@@ -127,6 +129,7 @@ void run_solve(const SolveArgs& args) {
                         {"rollout_state_distance", ir.rollout_state_distance},
                         {"rollout", r.trajectory.ok() ? "ok" : r.trajectory.failure_message(problem.time_step())},
                         {"constraint_scaling", ipopt.scale_by_force ? "force_scale" : "gradient-based"},
+                        {"proximal_initial", ipopt.proximal.initial},
                         {"hessian", ipopt.hessian == CollocationHessian::exact ? "exact" : "gauss_newton"}};
     nlohmann::json given = nlohmann::json::object();
     for (const IpoptOption& o : ipopt.options) given[o.name] = o.value;
@@ -257,6 +260,10 @@ void add_solve(CLI::App& app) {
                   "e.g. hessian_approximation=limited-memory");
   cmd->add_flag("--ipopt-gradient-scaling", args->ipopt_gradient_scaling,
                 "Ipopt: its gradient-based scaling instead of dividing g by the model's force scale");
+  cmd->add_option("--ipopt-proximal", args->ipopt_proximal,
+                  "Ipopt: start an adaptive proximal term rho*I on the Hessian at this rho (0: off; 1 solves "
+                  "whip_1_reduced, see docs/collocation.md); also sets mumps_pivtol=1e-2")
+      ->capture_default_str();
   cmd->add_option("--initial", args->initial, "initial guess: a joint trajectory CSV (default: the scene's controls, or hold)");
   cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
   cmd->add_option("--hessian", args->hessian,

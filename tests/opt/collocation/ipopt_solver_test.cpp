@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "fling/core/error.hpp"
@@ -54,6 +55,33 @@ TEST(Ipopt, ReachesNewtonsAndDdpsOptimumOnASmallWhip) {
   // The single-shooting iterates meet the dynamics throughout; Ipopt's start is the rollout too.
   for (const IterationLog& l : a.log) EXPECT_LT(l.constraint_violation, 1e-8);
   EXPECT_LT(c.solve.log.front().constraint_violation, 1e-8);
+}
+
+// The proximal term changes the steps, not the problem: the same optimum as without it.
+TEST(Ipopt, TheProximalTermKeepsTheOptimum) {
+  const Problem p = whip_problem(BdfScheme::bdf2(), 8);
+  IpoptSolverOptions proximal;
+  proximal.proximal.initial = 1.0;
+  const IpoptResult plain = solve_ipopt(p, hold_controls(p));
+  const IpoptResult damped = solve_ipopt(p, hold_controls(p), proximal);
+  print("ipopt (gauss-newton)", plain.solve);
+  print("ipopt proximal", damped.solve);
+  ASSERT_EQ(plain.ipopt_status, "SUCCESS");
+  ASSERT_TRUE(damped.ipopt_status == "SUCCESS" || damped.ipopt_status == "STOP_AT_ACCEPTABLE_POINT") << damped.ipopt_status;
+  EXPECT_NEAR(damped.solve.objective, plain.solve.objective, 1e-6 * plain.solve.objective);
+  EXPECT_LT(damped.final_violation, 1e-8);
+  EXPECT_TRUE(std::isfinite(damped.solve.log.back().lambda));
+}
+
+TEST(Ipopt, ProximalWeightShrinksAfterGoodStepsAndGrowsOtherwise) {
+  const IpoptProximal p;  // decrease 0.5, increase 3, minimum 1e-8, violation 1 (× f_ref)
+  const double f = 0.02;
+  EXPECT_DOUBLE_EQ(next_proximal_weight(p, 1.0, 1.0, 0.01, 0.0, f), 0.5);   // full step, max|g| below f_ref
+  EXPECT_DOUBLE_EQ(next_proximal_weight(p, 1.0, 1.0, 0.5, 1.0, f), 0.5);    // full step, max|g| fell
+  EXPECT_DOUBLE_EQ(next_proximal_weight(p, 1.0, 1.0, 0.05, 0.01, f), 3.0);  // full step, max|g| grew past f_ref
+  EXPECT_DOUBLE_EQ(next_proximal_weight(p, 1.0, 0.5, 0.0, 0.0, f), 3.0);    // a shortened step
+  EXPECT_DOUBLE_EQ(next_proximal_weight(p, 1.5e-8, 1.0, 0.0, 0.0, f), 0.0);  // below the minimum: off
+  EXPECT_DOUBLE_EQ(next_proximal_weight(p, 0.0, 0.25, 0.0, 0.0, f), 1e-8);   // and back on at the minimum
 }
 
 TEST(Ipopt, SolvesWithBdf1AndTheLimitedMemoryHessian) {

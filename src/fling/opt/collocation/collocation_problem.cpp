@@ -66,6 +66,8 @@ CollocationProblem::CollocationProblem(const Problem& problem, CollocationHessia
             if (control_offset(a) + r >= control_offset(b) + c)
               lower.emplace_back(control_offset(a) + r, control_offset(b) + c, 1.0);
   }
+  // The whole diagonal, so that a regularization of any variable has a slot.
+  for (int j = 0; j < num_variables(); ++j) lower.emplace_back(j, j, 1.0);
   if (hessian == CollocationHessian::exact) {
     for (int i = 0; i < n; ++i) {
       for (int c = 0; c < A.outerSize(); ++c)

@@ -65,10 +65,13 @@ SolveStatus to_solve_status(Ipopt::SolverReturn s) {
 /// (Ipopt then shortens the step) where the iterate leaves the energy's domain.
 class CollocationNlp : public Ipopt::TNLP {
  public:
-  CollocationNlp(const CollocationProblem& cp, VecX z0, bool scale_by_force, Clock::time_point start,
-                 const std::function<void(const IterationLog&)>& on_iteration)
+  CollocationNlp(const CollocationProblem& cp, VecX z0, bool scale_by_force, const IpoptProximal& proximal,
+                 Clock::time_point start, const std::function<void(const IterationLog&)>& on_iteration)
       : cp_(cp), data_(cp), z_(std::move(z0)), scratch_(cp.num_variables()), scale_(scale_by_force),
-        start_(start), on_iteration_(on_iteration) {}
+        proximal_(proximal), rho_(proximal.initial), start_(start), on_iteration_(on_iteration) {
+    if (rho_ > 0)
+      for (int j = 0; j < cp.num_variables(); ++j) diagonal_slots_.push_back(cp.hessian_slot(j, j));
+  }
 
   std::vector<IterationLog> log;
   VecX final_z;
@@ -152,6 +155,7 @@ class CollocationNlp : public Ipopt::TNLP {
     const bool ok = cp_.hessian() == CollocationHessian::exact
                         ? lagrangian_hessian_values(cp_, data_, obj_factor, Eigen::Map<const VecX>(lambda, m), v)
                         : gauss_newton_hessian_values(cp_, data_, obj_factor, v);
+    for (int s : diagonal_slots_) v[s] += obj_factor * rho_;
     return ok && v.allFinite();
   }
 
@@ -198,6 +202,12 @@ class CollocationNlp : public Ipopt::TNLP {
     } else if (mode == Ipopt::RegularMode) {
       l.constraint_violation = inf_pr;
     }
+    if (mode == Ipopt::RegularMode && iter > 0 && proximal_.initial > 0) {
+      const double before = log.empty() ? 0.0 : log.back().constraint_violation;
+      rho_ = next_proximal_weight(proximal_, rho_, alpha_pr, l.constraint_violation, before,
+                                  cp_.problem().model->force_scale());
+      l.lambda = rho_;  // the regularization of the next step (Ipopt's own stays 0 with the strict pivoting)
+    }
     l.solve_seconds = l.seconds - (log.empty() ? 0.0 : log.back().seconds);
     log.push_back(l);
     if (on_iteration_) on_iteration_(l);
@@ -215,6 +225,9 @@ class CollocationNlp : public Ipopt::TNLP {
   VecX z_, scratch_;
   bool scale_;
   bool decoded_ = false;
+  IpoptProximal proximal_;
+  double rho_;                      ///< the proximal weight of the next Hessian
+  std::vector<int> diagonal_slots_;  ///< the Hessian pattern's slot of each (j, j), when proximal
   Clock::time_point start_;
   const std::function<void(const IterationLog&)>& on_iteration_;
   Ipopt::TNLPAdapter* adapter_ = nullptr;  ///< owned by Ipopt, alive during OptimizeTNLP
@@ -232,6 +245,9 @@ void configure(Ipopt::IpoptApplication& app, const IpoptSolverOptions& options) 
   o.SetNumericValue("constr_viol_tol", 1e-9);
   o.SetStringValue("mu_strategy", "adaptive");
   o.SetStringValue("nlp_scaling_method", options.scale_by_force ? "user-scaling" : "gradient-based");
+  // MUMPS's default 1e-6 gets the inertia of the whip's KKT matrix wrong (its reduced Hessian's smallest
+  // eigenvalue is ~1e-9 of the matrix's entries), so Ipopt adds δ_w ≈ 1–100 where none is needed.
+  if (options.proximal.initial > 0) o.SetNumericValue("mumps_pivtol", 1e-2);
   for (const IpoptOption& option : options.options) ipopt_detail::set_option(app, option);
 }
 
@@ -245,10 +261,22 @@ double max_node_distance(const std::vector<VecX>& a, const std::vector<VecX>& b)
 
 }  // namespace
 
+double next_proximal_weight(const IpoptProximal& p, double rho, double alpha, double violation,
+                            double previous_violation, double force_scale) {
+  const bool good = alpha == 1.0 && violation <= std::max(previous_violation, p.violation * force_scale);
+  const double next = good ? rho * p.decrease : std::max(rho * p.increase, p.minimum);
+  return next < p.minimum ? 0.0 : next;
+}
+
 IpoptResult solve_ipopt(const Problem& problem, const MatX& U0, const IpoptSolverOptions& options,
                         const std::function<void(const IterationLog&)>& on_iteration) {
   FLING_CHECK(options.max_iterations >= 0, "", "solver/max_iterations", std::to_string(options.max_iterations),
               "must be >= 0");
+  const IpoptProximal& px = options.proximal;
+  FLING_CHECK(px.initial >= 0 && px.minimum > 0 && px.decrease > 0 && px.decrease < 1 && px.increase > 1 &&
+                  px.violation >= 0,
+              "", "--ipopt-proximal", std::to_string(px.initial),
+              "needs initial >= 0, minimum > 0, 0 < decrease < 1 < increase, violation >= 0");
   const auto start = Clock::now();
   IpoptResult out;
   SolveResult& r = out.solve;
@@ -266,7 +294,8 @@ IpoptResult solve_ipopt(const Problem& problem, const MatX& U0, const IpoptSolve
   }
   const CollocationProblem cp(problem, options.hessian);
   Ipopt::SmartPtr<CollocationNlp> nlp =
-      new CollocationNlp(cp, collocation_variables(cp, r.trajectory.states, U0), options.scale_by_force, start, on_iteration);
+      new CollocationNlp(cp, collocation_variables(cp, r.trajectory.states, U0), options.scale_by_force,
+                         options.proximal, start, on_iteration);
   const Ipopt::ApplicationReturnStatus app_status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(nlp)));
   r.log = nlp->log;
   if (nlp->final_z.size() != cp.num_variables()) {

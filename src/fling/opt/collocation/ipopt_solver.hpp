@@ -24,6 +24,25 @@ struct IpoptOption {
   std::string field;  ///< e.g. "/solver/ipopt/tol" or "--ipopt-option"
 };
 
+/// A proximal (Levenberg–Marquardt) term ρσI on every variable of the Hessian of the Lagrangian handed to
+/// Ipopt: it shortens the step, not the problem (the KKT conditions, hence the solution, are those without
+/// it). Ipopt has no trust region, and with the Gauss–Newton Hessian of a long rod whip the full SQP step
+/// leaves the dynamics' region of linearity (docs/collocation.md); ρ adapts after every iteration
+/// (next_proximal_weight). With it on, MUMPS pivots for stability (mumps_pivtol 1e-2, before the caller's
+/// options) so that Ipopt's own inertia correction, which otherwise fires spuriously, stays off.
+struct IpoptProximal {
+  double initial = 0;      ///< ρ at the start; 0: off
+  double decrease = 0.5;   ///< factor after a good step: α = 1 and max|g| ≤ max(previous max|g|, violation·f_ref)
+  double increase = 3;     ///< factor after any other step
+  double minimum = 1e-8;   ///< a smaller ρ becomes 0; an increase restarts from here
+  double violation = 1;    ///< the tolerated max|g| growth, in units of the model's force scale f_ref
+};
+
+/// ρ for the next iteration after a step of length alpha that moved max|g| (N) from previous_violation to
+/// violation.
+double next_proximal_weight(const IpoptProximal& p, double rho, double alpha, double violation,
+                            double previous_violation, double force_scale);
+
 struct IpoptSolverOptions {
   int max_iterations = 500;  ///< Ipopt's max_iter
   /// The Hessian of the Lagrangian handed to Ipopt (unless hessian_approximation = limited-memory is set,
@@ -32,6 +51,7 @@ struct IpoptSolverOptions {
   /// Divide g by the model's force scale (StepModel::force_scale, N) through Ipopt's user scaling: the
   /// constraints become dimensionless and of order one. Off: Ipopt's own gradient-based scaling.
   bool scale_by_force = true;
+  IpoptProximal proximal;  ///< off by default
   /// Our defaults for Ipopt (tol 1e-9, constr_viol_tol 1e-9 N, mu_strategy adaptive, print_level 0, sb yes),
   /// then these in order: later entries win. Any Ipopt option; unknown names and ill-typed or out-of-range
   /// values are InputErrors naming file, field and value.
