@@ -144,6 +144,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "unknown field"},
         BadScene{"ipopt_option_not_a_value", scene_with("\"solver\": {\"ipopt\": {\"tol\": [1e-9]}}"),
                  "/solver/ipopt/tol", "a number, a string or a boolean"},
+        BadScene{"negative_ipopt_proximal", scene_with("\"solver\": {\"ipopt_proximal\": -1}"),
+                 "/solver/ipopt_proximal", "must be >= 0"},
         BadScene{"keyframes_out_of_order",
                  scene_with("\"handles\": [{\"name\": \"g\", \"keyframes\": [{\"time\": 0, \"position\": [0, 0, 0]}, "
                             "{\"time\": 0, \"position\": [1, 0, 0]}]}]"),
@@ -167,6 +169,9 @@ TEST(Scene, IpoptOptionsKeepTheirTextAndTheirField) {
   EXPECT_EQ(find("max_iter").value, "50");
   EXPECT_EQ(find("hessian_approximation").value, "limited-memory");
   EXPECT_EQ(find("accept_every_trial_step").value, "yes");
+  EXPECT_EQ(s.solver.ipopt_proximal, 0.0);  // off unless given
+  const std::string with_proximal = write_temp("ipopt_proximal.json", scene_with("\"solver\": {\"ipopt_proximal\": 1.5}"));
+  EXPECT_EQ(read_scene(with_proximal).solver.ipopt_proximal, 1.5);
 }
 
 TEST(Scene, MissingSceneFileIsAnError) {

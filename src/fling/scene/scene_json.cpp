@@ -213,6 +213,10 @@ SolverSpec read_solver(const JsonObject& o) {
       spec.ipopt.push_back({name, text, ipopt.field(name)});
     }
   }
+  if (o.has("ipopt_proximal")) {
+    spec.ipopt_proximal = o.number("ipopt_proximal");
+    if (spec.ipopt_proximal < 0) throw o.error("ipopt_proximal", "must be >= 0 (0: off)");
+  }
   o.finish();
   return spec;
 }

@@ -94,6 +94,8 @@ struct SolverOptionSpec {
 struct SolverSpec {
   /// Ipopt's own options for `fling solve --solver ipopt` (validated against Ipopt's registry there).
   std::vector<SolverOptionSpec> ipopt;
+  /// ρ₀ of fling's adaptive proximal term on the collocation Hessian (IpoptProximal; 0: off).
+  double ipopt_proximal = 0;
 };
 
 struct SceneSpec {

@@ -11,6 +11,7 @@
 #include "fling/core/error.hpp"
 #include "fling/opt/ddp_solver.hpp"
 #include "fling/opt/newton_solver.hpp"
+#include "fling/core/interrupt.hpp"
 #include "support/pendulum_problem.hpp"
 #include "support/whip_problem.hpp"
 
@@ -108,6 +109,18 @@ TEST(Ipopt, ReportsAnIterationCapHonestly) {
   EXPECT_EQ(r.solve.status, SolveStatus::max_iterations);
   EXPECT_EQ(r.solve.iterations(), 2);
   EXPECT_TRUE(r.solve.trajectory.ok());  // the final controls are still re-simulated
+}
+
+TEST(Ipopt, StopsAtTheNextIterationWhenInterrupted) {
+  const Problem p = whip_problem(BdfScheme::bdf2(), 6);
+  const IpoptResult r = solve_ipopt(p, hold_controls(p), {}, [](const IterationLog& l) {
+    if (l.iteration == 2) request_stop();  // as Ctrl-C in `fling solve` does
+  });
+  clear_stop_request();
+  EXPECT_EQ(r.ipopt_status, "USER_REQUESTED_STOP");
+  EXPECT_EQ(r.solve.status, SolveStatus::interrupted);
+  EXPECT_EQ(r.solve.iterations(), 2);
+  EXPECT_TRUE(r.solve.trajectory.ok());
 }
 
 TEST(Ipopt, OptionErrorsNameTheOptionAndItsSource) {

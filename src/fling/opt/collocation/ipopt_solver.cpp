@@ -8,11 +8,15 @@
 #include <IpOrigIpoptNLP.hpp>
 #include <IpTNLP.hpp>
 #include <IpTNLPAdapter.hpp>
+#include <dlfcn.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 #include "fling/core/error.hpp"
+#include "fling/core/interrupt.hpp"
 #include "fling/opt/collocation/collocation_problem.hpp"
 #include "fling/opt/collocation/ipopt_options.hpp"
 #include "fling/opt/solve_start.hpp"
@@ -57,6 +61,7 @@ SolveStatus to_solve_status(Ipopt::SolverReturn s) {
     case Ipopt::RESTORATION_FAILURE:
     case Ipopt::STOP_AT_TINY_STEP: return SolveStatus::line_search_failed;
     case Ipopt::LOCAL_INFEASIBILITY: return SolveStatus::infeasible;
+    case Ipopt::USER_REQUESTED_STOP: return SolveStatus::interrupted;  // stop_requested()
     default: return SolveStatus::solver_error;
   }
 }
@@ -211,7 +216,7 @@ class CollocationNlp : public Ipopt::TNLP {
     l.solve_seconds = l.seconds - (log.empty() ? 0.0 : log.back().seconds);
     log.push_back(l);
     if (on_iteration_) on_iteration_(l);
-    return true;
+    return !stop_requested();
   }
 
  private:
@@ -259,6 +264,33 @@ double max_node_distance(const std::vector<VecX>& a, const std::vector<VecX>& b)
   return d;
 }
 
+/// MUMPS's BLAS on one thread for the solve, unless the user chose (OPENBLAS_NUM_THREADS): with Debian's
+/// threaded OpenBLAS, on two cores, half of an 8-iteration whip probe was system time (11.2 s user +
+/// 10.8 s sys, against 8.8 + 2.4 s on one thread). Found at run time: any other BLAS is left alone.
+class SingleThreadedBlas {
+ public:
+  SingleThreadedBlas() {
+    if (std::getenv("OPENBLAS_NUM_THREADS")) return;
+    set_ = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    const auto get = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+    if (!set_ || !get) {
+      set_ = nullptr;
+      return;
+    }
+    previous_ = get();
+    set_(1);
+  }
+  ~SingleThreadedBlas() {
+    if (set_) set_(previous_);
+  }
+  SingleThreadedBlas(const SingleThreadedBlas&) = delete;
+  SingleThreadedBlas& operator=(const SingleThreadedBlas&) = delete;
+
+ private:
+  void (*set_)(int) = nullptr;
+  int previous_ = 1;
+};
+
 }  // namespace
 
 double next_proximal_weight(const IpoptProximal& p, double rho, double alpha, double violation,
@@ -278,6 +310,7 @@ IpoptResult solve_ipopt(const Problem& problem, const MatX& U0, const IpoptSolve
               "", "--ipopt-proximal", std::to_string(px.initial),
               "needs initial >= 0, minimum > 0, 0 < decrease < 1 < increase, violation >= 0");
   const auto start = Clock::now();
+  const SingleThreadedBlas single_threaded_blas;
   IpoptResult out;
   SolveResult& r = out.solve;
   IterationLog first;
