@@ -307,7 +307,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         // A tiny decrease means convergence only for a full step with at most the initial λ: a damped one may
         // just be short.
         if (alpha == 1.0 && log.lambda <= options.lambda && previous - value <= options.relative_decrease * std::abs(previous)) {
-          finish_converged(problem, iteration + 1, start, result, log, on_iteration);
+          finish_solve(problem, iteration + 1, start, SolveStatus::converged_objective, result, log, on_iteration);
           return result;
         }
         break;

@@ -170,7 +170,14 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         else if (alpha <= 0.25) lambda = std::clamp(options.lambda_factor * lambda, lambda_floor, options.lambda_max * scale);
         // A tiny decrease means convergence only for a full, undamped step: a damped one may just be short.
         if (alpha == 1.0 && log.lambda <= lambda_floor && previous - value <= options.relative_decrease * std::abs(previous)) {
-          finish_converged(problem, iteration + 1, start, result, log, on_iteration);
+          finish_solve(problem, iteration + 1, start, SolveStatus::converged_objective, result, log, on_iteration);
+          return result;
+        }
+        // At the largest λ a tiny decrease is all there is: O is not smooth here (measured on
+        // cloth_toss_2arm: a 1e-7 rad perturbation makes the sheet buckle in some step, O jumps by 40 %),
+        // and the next iterations would only repeat this step. Stop rather than crawl.
+        if (last_attempt && previous - value <= options.relative_decrease * std::abs(previous)) {
+          finish_solve(problem, iteration + 1, start, SolveStatus::line_search_failed, result, log, on_iteration);
           return result;
         }
         break;

@@ -28,8 +28,8 @@ bool start_solve(const Problem& problem, const MatX& U0, SolveResult& result, It
   return true;
 }
 
-void finish_converged(const Problem& problem, int iteration, std::chrono::steady_clock::time_point start,
-                      SolveResult& result, IterationLog& log, const std::function<void(const IterationLog&)>& on_iteration) {
+void finish_solve(const Problem& problem, int iteration, std::chrono::steady_clock::time_point start, SolveStatus status,
+                  SolveResult& result, IterationLog& log, const std::function<void(const IterationLog&)>& on_iteration) {
   log.iteration = iteration;
   log.objective = result.objective;
   record_dynamics_residual(result.trajectory, log);
@@ -37,7 +37,7 @@ void finish_converged(const Problem& problem, int iteration, std::chrono::steady
   log.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.log.push_back(log);
   if (on_iteration) on_iteration(log);
-  result.status = SolveStatus::converged_objective;
+  result.status = status;
 }
 
 }  // namespace fling

@@ -17,10 +17,11 @@ constexpr double kRoundOffDecrease = 1e-12;
 /// when that rollout fails.
 bool start_solve(const Problem& problem, const MatX& U0, SolveResult& result, IterationLog& log);
 
-/// The common end of a single-shooting solver whose accepted step decreased O by less than its tolerance:
-/// completes `log` for the accepted iterate (its iteration number, objective, dynamics residual, gradient
-/// norm and time since `start`), records and reports it, and sets status converged_objective.
-void finish_converged(const Problem& problem, int iteration, std::chrono::steady_clock::time_point start,
-                      SolveResult& result, IterationLog& log, const std::function<void(const IterationLog&)>& on_iteration);
+/// The common end of a single-shooting solver that stops right after an accepted step (its decrease of O
+/// below tolerance: converged_objective, or a stall): completes `log` for the accepted iterate (its
+/// iteration number, objective, dynamics residual, gradient norm and time since `start`), records and
+/// reports it, and sets the status.
+void finish_solve(const Problem& problem, int iteration, std::chrono::steady_clock::time_point start, SolveStatus status,
+                  SolveResult& result, IterationLog& log, const std::function<void(const IterationLog&)>& on_iteration);
 
 }  // namespace fling
