@@ -8,7 +8,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <csignal>
 #include <vector>
 
 #include "fling/io/csv.hpp"
@@ -125,6 +128,46 @@ TEST(Cli, SolvePendulumHitsItsTargetAndOutputsAgree) {
   ASSERT_EQ(e.code, 0) << e.output;
   const double evaluated = std::stod(e.output.substr(e.output.find("objective,") + 10));
   EXPECT_NEAR(evaluated, s["objective"].get<double>(), 1e-9 * std::abs(evaluated));
+}
+
+TEST(Cli, CtrlCEndsASolveAndStillWritesTheBestIterate) {
+  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_interrupt";
+  std::filesystem::remove_all(dir);
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const std::string scene = kScenes + "whip_1.json";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    dup2(fds[1], STDERR_FILENO);
+    close(fds[0]);
+    execl(FLING_CLI_PATH, FLING_CLI_PATH, "solve", scene.c_str(), "--out", dir.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fds[1]);
+  // Read the progress; once the first iteration is reported, send SIGINT as a terminal's Ctrl-C does.
+  std::string output;
+  bool sent = false;
+  std::array<char, 256> buffer{};
+  for (ssize_t n; (n = read(fds[0], buffer.data(), buffer.size())) > 0;) {
+    output.append(buffer.data(), static_cast<size_t>(n));
+    if (!sent && output.find("iter   1") != std::string::npos) sent = kill(pid, SIGINT) == 0;
+  }
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(sent) << output;
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping: " << output;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << output;  // not converged
+  EXPECT_NE(output.find("interrupted"), std::string::npos) << output;
+  const nlohmann::json s = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  EXPECT_EQ(s["status"], "interrupted");
+  EXPECT_GE(s["iterations"].get<int>(), 1);
+  EXPECT_LT(s["objective"].get<double>(), s["initial_objective"].get<double>());
+  for (const char* f : {"controls.csv", "joint_trajectory.json", "convergence.csv", "mesh.pvd"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
 }
 
 TEST(Cli, SolveWritesARosJointTrajectoryThatAgreesWithControlsCsv) {
