@@ -191,8 +191,9 @@ TEST(Cli, SolveWritesARosJointTrajectoryThatAgreesWithControlsCsv) {
     const auto v = p["velocities"].get<std::vector<double>>();
     for (int j = 0; j < csv.num_joints(); ++j) {
       EXPECT_NEAR(q[j], csv.positions(i, j), 1e-12) << i << " " << j;
-      if (i > 0 && i + 1 < csv.num_samples())  // central differences of the positions
+      if (i > 0 && i + 1 < csv.num_samples()) {  // central differences of the positions
         EXPECT_NEAR(v[j], (csv.positions(i + 1, j) - csv.positions(i - 1, j)) / (2 * h), 1e-9) << i << " " << j;
+      }
     }
   }
   EXPECT_EQ(ros["points"][0]["velocities"], nlohmann::json(std::vector<double>(7, 0.0)));  // starts at rest
