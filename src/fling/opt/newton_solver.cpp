@@ -130,6 +130,10 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         llt.compute(Hl);
         if (llt.info() == Eigen::Success) break;
         lambda = std::max(lambda_floor, options.lambda_factor * lambda);
+        if (!(lambda <= options.lambda_max * scale)) {  // also a NaN in H: no λ makes it positive definite
+          result.status = SolveStatus::line_search_failed;
+          return result;
+        }
       }
       const VecX direction = llt.solve(-gradient);
       slope = gradient.dot(direction);
