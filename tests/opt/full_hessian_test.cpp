@@ -47,12 +47,7 @@ TEST_P(FullHessian, MatchesFiniteDifferencesOfTheAdjointGradientWhereGaussNewton
   const CarriedSystem c = fc.system();
   const BdfScheme scheme = fc.bdf2 ? BdfScheme::bdf2() : BdfScheme::bdf1();
   const int steps = 4;
-  Problem p;
-  p.model = std::make_shared<const StepModel>(c.system, scheme, fc.time_step);
-  p.points = c.points;
-  p.initial_history = history_at_rest(c.x0, scheme);
-  p.initial_controls = c.u0;
-  p.num_steps = steps;
+  Problem p = carried_problem(c, scheme, fc.time_step, steps);
   const int nc = p.num_controls();
   MatX U(steps, nc);
   for (int k = 0; k < steps; ++k) U.row(k) = (c.u0 + uniform_vector(nc, -0.03, 0.03)).transpose();
@@ -103,12 +98,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(FullHessian, IsGaussNewtonWhenTheAdjointIsZero) {
   const CarriedSystem c = yumi_tcp_pendulum();
-  Problem p;
-  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf2(), 0.02);
-  p.points = c.points;
-  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf2());
-  p.initial_controls = c.u0;
-  p.num_steps = 3;
+  Problem p = carried_problem(c, BdfScheme::bdf2(), 0.02, 3);
   p.terms.push_back(test_control_term(1, 0, 1e-2, 0.0));  // no state term: ∂O/∂X = 0, λ = 0
   const MatX U = hold_controls(p);
   Trajectory traj = simulate(p, U, true);

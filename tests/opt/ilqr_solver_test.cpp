@@ -77,12 +77,7 @@ TEST(Ilqr, SolvesTheLinearQuadraticCaseInOneIteration) {
 
 Problem bar_problem() {
   const CarriedSystem c = yumi_gripped_bar();
-  Problem p;
-  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf2(), 0.02);
-  p.points = c.points;
-  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf2());
-  p.initial_controls = c.u0;
-  p.num_steps = 6;
+  Problem p = carried_problem(c, BdfScheme::bdf2(), 0.02, 6);
   const int last = c.system.num_nodes() - 1;
   p.terms.push_back(test_node_term(last, 6, c.x0.segment<3>(3 * last) + Vec3(0.02, 0.01, 0.01), 100, 0.0));
   for (int k = 0; k < p.num_steps; ++k) p.terms.push_back(test_control_term(k, last, 1e-1, 0.0));
@@ -151,12 +146,7 @@ namespace {
 TEST(StageTransition, MatchesFiniteDifferencesOfTheStepSolve) {
   const CarriedSystem c = yumi_gripped_bar();
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
-    Problem p;
-    p.model = std::make_shared<const StepModel>(c.system, scheme, 0.01);
-    p.points = c.points;
-    p.initial_history = history_at_rest(c.x0, scheme);
-    p.initial_controls = c.u0;
-    p.num_steps = 4;
+    Problem p = carried_problem(c, scheme, 0.01, 4);
     p.terms.push_back(test_node_term(0, 4, c.x0.head<3>(), 1, 0));
     MatX U(4, p.num_controls());
     for (int k = 0; k < 4; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.03, 0.03) * (k + 1)).transpose();
@@ -199,12 +189,7 @@ namespace {
 TEST(StageTransition, CurvatureMatchesSecondDifferencesOfTheStepSolve) {
   for (const CarriedSystem& c : {yumi_gripped_bar(), yumi_tcp_pendulum()})
     for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
-      Problem p;
-      p.model = std::make_shared<const StepModel>(c.system, scheme, 0.01);
-      p.points = c.points;
-      p.initial_history = history_at_rest(c.x0, scheme);
-      p.initial_controls = c.u0;
-      p.num_steps = 3;
+      Problem p = carried_problem(c, scheme, 0.01, 3);
       p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
       MatX U(3, p.num_controls());
       for (int k = 0; k < 3; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.05, 0.05) * (k + 1)).transpose();
@@ -253,12 +238,7 @@ namespace {
 TEST(StageTransition, StructuredRiccatiProductsEqualDenseOnes) {
   const CarriedSystem c = yumi_gripped_bar();
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
-    Problem p;
-    p.model = std::make_shared<const StepModel>(c.system, scheme, 0.01);
-    p.points = c.points;
-    p.initial_history = history_at_rest(c.x0, scheme);
-    p.initial_controls = c.u0;
-    p.num_steps = 3;
+    Problem p = carried_problem(c, scheme, 0.01, 3);
     p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
     for (int k = 0; k < 3; ++k) p.terms.push_back(test_control_term(k, 0, 1.0, 0.0));  // two control lags
     MatX U(3, p.num_controls());

@@ -22,12 +22,7 @@ TEST(GaussNewton, IsTheExactHessianWhereTheAdjointVanishes) {
   // vanish and Gauss–Newton is the exact Hessian of O(U).
   const CarriedSystem c = yumi_gripped_bar();
   const int steps = 3;
-  Problem p;
-  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf1(), 0.01);
-  p.points = c.points;
-  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf1());
-  p.initial_controls = c.u0;
-  p.num_steps = steps;
+  Problem p = carried_problem(c, BdfScheme::bdf1(), 0.01, steps);
   MatX U(steps, p.num_controls());
   for (int k = 0; k < steps; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.02, 0.02)).transpose();
   const Trajectory base = simulate(p, U, false);
@@ -133,12 +128,7 @@ TEST(GaussNewton, FromTheRowsOfSEqualsTheFullProduct) {
   const CarriedSystem c = yumi_gripped_bar();
   const int steps = 4;
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
-    Problem p;
-    p.model = std::make_shared<const StepModel>(c.system, scheme, 0.01);
-    p.points = c.points;
-    p.initial_history = history_at_rest(c.x0, scheme);
-    p.initial_controls = c.u0;
-    p.num_steps = steps;
+    Problem p = carried_problem(c, scheme, 0.01, steps);
     const int last = c.system.num_nodes() - 1;
     p.terms.push_back(test_node_term(last, steps, c.x0.segment<3>(3 * last) + Vec3(0.02, 0, 0), 100, 20));
     p.terms.push_back(test_node_term(1, 2, c.x0.segment<3>(3) + Vec3(0, 0.01, 0), 10, 0));

@@ -8,12 +8,7 @@ namespace fling::testing {
 
 Problem pendulum_problem(int steps, const Vec3& target_offset, double smoothing, std::vector<VecX>* reference) {
   const CarriedSystem c = yumi_tcp_pendulum();
-  Problem p;
-  p.model = std::make_shared<const StepModel>(c.system, BdfScheme::bdf2(), 0.02);
-  p.points = c.points;
-  p.initial_history = history_at_rest(c.x0, BdfScheme::bdf2());
-  p.initial_controls = c.u0;
-  p.num_steps = steps;
+  Problem p = carried_problem(c, BdfScheme::bdf2(), 0.02, steps);
   // Where the bob is at the end when the arm holds still, plus the offset: a target the arm can reach.
   const Trajectory still = simulate(p, hold_controls(p), false);
   if (reference) *reference = still.states;

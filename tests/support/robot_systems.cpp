@@ -7,10 +7,21 @@
 #include "fling/physics/cable_energy.hpp"
 #include "fling/physics/coupling_energy.hpp"
 #include "fling/physics/gravity_energy.hpp"
+#include "fling/sim/rollout.hpp"
 #include "support/robot_cases.hpp"
 #include "support/systems.hpp"
 
 namespace fling::testing {
+
+Problem carried_problem(const CarriedSystem& c, const BdfScheme& scheme, double h, int steps) {
+  Problem p;
+  p.model = std::make_shared<const StepModel>(c.system, scheme, h);
+  p.points = c.points;
+  p.initial_history = history_at_rest(c.x0, scheme);
+  p.initial_controls = c.u0;
+  p.num_steps = steps;
+  return p;
+}
 namespace {
 
 const Vec3 kGravity(0, 0, -9.81);

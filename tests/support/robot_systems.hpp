@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "fling/opt/problem.hpp"
 #include "fling/physics/mechanical_system.hpp"
 #include "fling/robot/robot_points.hpp"
 
@@ -21,6 +22,10 @@ struct CarriedSystem {
 };
 
 inline void PrintTo(const CarriedSystem& c, std::ostream* os) { *os << c.name; }
+
+/// A trajectory problem on a carried system, without objective terms: `steps` steps of `scheme` at time
+/// step h from rest at x0, the controls starting at u0.
+Problem carried_problem(const CarriedSystem& c, const BdfScheme& scheme, double h, int steps);
 
 /// An elastic bar (5×2×2 nodes, 0.2 m, the paper's material, gravity) centred on the YuMi's left TCP at the
 /// neutral configuration, both end faces coupled (Eq. 3, w = 1e4 N/m) to points of yumi_tcp_l that coincide
