@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Solves the paper's Table I scenes with each solver and writes the measured table (Markdown) that
 docs/experiments.md shows.  Usage: scripts/experiments.py BUILD_DIR OUT_DIR [--solvers newton,ddp]
-[--scenes a,b] [--table FILE]. Each solve's outputs stay in OUT_DIR/<scene>_<solver>/."""
+[--scenes a,b] [--table FILE]. Each solve's outputs stay in OUT_DIR/<scene>_<solver>/, its progress log in
+OUT_DIR/<scene>_<solver>.log."""
 import argparse
 import json
 import os
@@ -41,7 +42,8 @@ def main():
     for scene in args.scenes.split(","):
         for solver in args.solvers.split(","):
             out = os.path.join(args.out, f"{scene}_{solver}")
-            cmd = [fling, "solve", os.path.join(root, "scenes", scene + ".json"), "--solver", solver, "--out", out, "-q"]
+            cmd = [fling, "solve", os.path.join(root, "scenes", scene + ".json"), "--solver", solver, "--out", out]
+            log_path = out + ".log"  # the solve's progress (iteration, objective, elapsed, estimate): tail -f it
             summary_path = os.path.join(out, "summary.json")
             if args.collect:
                 if not os.path.exists(summary_path):
@@ -49,12 +51,19 @@ def main():
                     continue
                 run, wall = subprocess.CompletedProcess(cmd, 0, "", ""), float("nan")
             else:
-                print(f"[experiments] {scene} / {solver} ...", file=sys.stderr, flush=True)
+                print(f"[experiments] {scene} / {solver} ... (progress: {log_path})", file=sys.stderr, flush=True)
+                os.makedirs(args.out, exist_ok=True)
+                if os.path.exists(summary_path):
+                    os.remove(summary_path)  # never tabulate a previous run's result
                 start = time.time()
-                run = subprocess.run(cmd, capture_output=True, text=True)
+                with open(log_path, "w") as log:
+                    run = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, text=True)
                 wall = time.time() - start
+                if run.returncode != 0 and os.path.exists(summary_path):
+                    run = subprocess.CompletedProcess(cmd, 0, "", "")  # not converged: still a result
             if run.returncode != 0 or not os.path.exists(summary_path):
-                print(run.stdout + run.stderr, file=sys.stderr)
+                if not args.collect:
+                    print(open(log_path).read(), file=sys.stderr)
                 rows.append((scene, solver, "failed", "", "", "", "", "", ""))
                 continue
             s = json.load(open(summary_path))
