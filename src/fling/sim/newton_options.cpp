@@ -21,6 +21,7 @@ std::string_view to_string(StepStatus status) {
     case StepStatus::max_iterations: return "max_iterations";
     case StepStatus::line_search_failed: return "line_search_failed";
     case StepStatus::invalid_start: return "invalid_start";
+    case StepStatus::unstable_solution: return "unstable_solution";
   }
   return "?";
 }

@@ -26,7 +26,17 @@ struct NewtonOptions {
   void validate(const std::string& where = "newton") const;
 };
 
-enum class StepStatus { converged, max_iterations, line_search_failed, invalid_start };
+enum class StepStatus {
+  converged,
+  max_iterations,
+  line_search_failed,
+  invalid_start,
+  /// Converged, but the exact Hessian at the solution is not positive definite (a saddle or degenerate
+  /// minimum of the incremental potential: an unstable equilibrium, e.g. a sheet at its buckling point), so
+  /// the step's implicit-function-theorem derivatives do not exist. Only when the factorization at the
+  /// solution was asked for (an optimizer's rollout); a plain simulation reports such a step converged.
+  unstable_solution,
+};
 std::string_view to_string(StepStatus status);
 
 }  // namespace fling

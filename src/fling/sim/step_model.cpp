@@ -100,6 +100,7 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
         U.hessian(data.x, HessianMode::exact, data, 0.0);
         data.factor_valid = data.factor->factorize(data.dg_dx);
         data.factor_exact_at_x = data.factor_valid;
+        if (!data.factor_valid) data.status = StepStatus::unstable_solution;
       }
       return data.status;
     }
