@@ -2,6 +2,8 @@
 // The step residual, its Jacobian and the Newton solver on small elastic systems.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include "fling/core/finite_diff.hpp"
 #include "fling/mesh/box_mesh.hpp"
 #include "fling/sim/rollout.hpp"
@@ -95,6 +97,46 @@ TEST(Step, IterationCapIsReportedAndTheBestIterateKept) {
   EXPECT_EQ(t.failed_step, 0);
   EXPECT_EQ(t.steps[0].status, StepStatus::max_iterations);
   EXPECT_NE(t.failure_message(0.025).find("step 0"), std::string::npos);
+}
+
+TEST(Step, ConvergedAtAnUnstableEquilibriumIsNotDifferentiable) {
+  // A slender bar (0.4 m, 2×2 nodes across 2 cm) shortened end to end by 2.5 cm, no gravity, a long step
+  // (h = 1 s: inertia ≪ stiffness). From the straight start Newton stays straight and converges to the
+  // straight compressed state: past the discrete bar's buckling load, so a saddle of the incremental
+  // potential (measured: smallest eigenvalue of ∂g/∂x −0.15 N/m; 2.0 cm: +0.08, positive definite; from
+  // 2.8 cm on Newton leaves the saddle and does not converge in 50 iterations).
+  const TetMesh mesh = box_mesh(12, 2, 2, Vec3(0.4, 0.02, 0.02));
+  ElasticBodySpec spec;
+  spec.gravity = Vec3::Zero();
+  spec.clamped = nodes_at_min_x(mesh);
+  const double x_max = mesh.rest.col(0).maxCoeff();
+  for (int i = 0; i < mesh.num_nodes(); ++i)
+    if (mesh.rest(i, 0) >= x_max - 1e-9) spec.clamped.push_back(i);
+  VecX anchors = rest_anchors(mesh, spec);
+  for (size_t j = 0; j < spec.clamped.size(); ++j)
+    if (mesh.rest(spec.clamped[j], 0) >= x_max - 1e-9) anchors[3 * j] -= 0.025;
+  StepModel model(elastic_body(mesh, spec), BdfScheme::bdf1(), 1.0);
+  const VecX x0 = flatten(mesh.rest);
+  const History hist = history_at_rest(x0, model.scheme());
+  const std::vector<const VecX*> ptrs = {&hist[0], &hist[1]};
+
+  StepData plain(model);
+  ASSERT_EQ(solve_step(model, ptrs, anchors, plain, false), StepStatus::converged);
+  StepData kept(model);
+  EXPECT_EQ(solve_step(model, ptrs, anchors, kept, true), StepStatus::unstable_solution);
+  EXPECT_LE(kept.residual_norm, model.options().tolerance * model.force_scale());  // it did converge
+  EXPECT_FALSE(kept.factor_exact_at_x);
+  const Eigen::SelfAdjointEigenSolver<MatX> eigen{MatX(kept.dg_dx)};
+  EXPECT_LT(eigen.eigenvalues()(0), 0.0);  // independently: ∂g/∂x is indefinite there
+
+  // A rollout that keeps its factors (an optimizer's) fails at that step; a plain simulation does not.
+  const std::vector<VecX> step_anchors(1, anchors);
+  EXPECT_TRUE(rollout(model, hist, step_anchors).ok());
+  RolloutOptions keep;
+  keep.keep_step_data = true;
+  const Trajectory t = rollout(model, hist, step_anchors, keep);
+  EXPECT_EQ(t.failed_step, 0);
+  EXPECT_NE(t.failure_message(1.0).find("unstable_solution"), std::string::npos) << t.failure_message(1.0);
 }
 
 }  // namespace
