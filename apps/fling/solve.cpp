@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -32,8 +33,7 @@ struct SolveArgs {
   std::string hessian = "adaptive";
   std::vector<std::string> ipopt_options;  ///< "name=value", after the scene's
   bool ipopt_gradient_scaling = false;
-  double ipopt_proximal = 0;
-  bool ipopt_proximal_given = false;  ///< else the scene's solver/ipopt_proximal
+  std::optional<double> ipopt_proximal;  ///< else the scene's solver/ipopt_proximal
   bool quiet = false;
 };
 
@@ -56,7 +56,7 @@ IpoptSolverOptions ipopt_options(const SolveArgs& args, const Scene& scene) {
   IpoptSolverOptions o;
   if (args.max_iterations >= 0) o.max_iterations = args.max_iterations;
   o.scale_by_force = !args.ipopt_gradient_scaling;
-  o.proximal.initial = args.ipopt_proximal_given ? args.ipopt_proximal : scene.spec.solver.ipopt_proximal;
+  o.proximal.initial = args.ipopt_proximal.value_or(scene.spec.solver.ipopt_proximal);
   // Newton's switching variants have no collocation counterpart; any other default means Gauss–Newton.
   FLING_CHECK(args.hessian != "hybrid", args.scene, "--hessian", args.hessian,
               "Ipopt takes gauss_newton (the paper's) or full (the exact Hessian of the Lagrangian)");
@@ -277,7 +277,7 @@ void add_solve(CLI::App& app) {
                   "e.g. hessian_approximation=limited-memory");
   cmd->add_flag("--ipopt-gradient-scaling", args->ipopt_gradient_scaling,
                 "Ipopt: its gradient-based scaling instead of dividing g by the model's force scale");
-  CLI::Option* proximal = cmd->add_option("--ipopt-proximal", args->ipopt_proximal,
+  cmd->add_option("--ipopt-proximal", args->ipopt_proximal,
                   "Ipopt: start an adaptive proximal term rho*I on the Hessian at this rho (0: off; default: the "
                   "scene's \"solver\": {\"ipopt_proximal\": rho}, else off; see docs/collocation.md); also sets "
                   "mumps_pivtol=1e-2");
@@ -289,10 +289,7 @@ void add_solve(CLI::App& app) {
                   "Ipopt's Hessian of the Lagrangian: gauss_newton (also for adaptive) or full")
       ->capture_default_str();
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
-  cmd->callback([args, proximal] {
-    args->ipopt_proximal_given = proximal->count() > 0;
-    run_solve(*args);
-  });
+  cmd->callback([args] { run_solve(*args); });
 }
 
 }  // namespace fling::cli

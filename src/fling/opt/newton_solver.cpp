@@ -117,7 +117,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     if (lambda < lambda_floor) lambda = 0.0;
     const VecX u = flatten(result.controls);
     double solve_seconds = 0.0;
-    double slope = 0.0;
+    bool nothing_left = false;
     int rollouts = 0;
     bool accepted = false;
     t0 = Clock::now();
@@ -136,11 +136,12 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         }
       }
       const VecX direction = llt.solve(-gradient);
-      slope = gradient.dot(direction);
+      const double slope = gradient.dot(direction);
       solve_seconds += since(ts);
       // A predicted decrease at round-off level of O: nothing left to gain (a line search would only accept
       // noise). With λ ≤ s the damped prediction is a fair lower bound of the undamped one.
-      if (lambda <= scale && -slope <= kRoundOffDecrease * std::abs(result.objective)) break;
+      nothing_left = lambda <= scale && -slope <= kRoundOffDecrease * std::abs(result.objective);
+      if (nothing_left) break;
 
       // While λ can still grow, a few halvings: a larger λ turns the step, a tiny α only shortens it.
       const bool last_attempt = lambda * options.lambda_factor * options.lambda_factor > options.lambda_max * scale;
@@ -173,27 +174,24 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         if (alpha == 1.0) lambda /= options.lambda_factor;
         else if (alpha <= 0.25) lambda = std::clamp(options.lambda_factor * lambda, lambda_floor, options.lambda_max * scale);
         // A tiny decrease means convergence only for a full, undamped step: a damped one may just be short.
-        if (alpha == 1.0 && log.lambda <= lambda_floor && previous - value <= options.relative_decrease * std::abs(previous)) {
-          finish_solve(problem, iteration + 1, start, SolveStatus::converged_objective, result, log, on_iteration);
-          return result;
-        }
         // At the largest λ a tiny decrease is all there is: O is not smooth here (measured on
         // cloth_toss_2arm: a 1e-7 rad perturbation makes the sheet buckle in some step, O jumps by 40 %),
-        // and the next iterations would only repeat this step. Stop rather than crawl.
-        if (last_attempt && previous - value <= options.relative_decrease * std::abs(previous)) {
-          finish_solve(problem, iteration + 1, start, SolveStatus::line_search_failed, result, log, on_iteration);
+        // and the next iterations would only repeat this step — stop rather than crawl.
+        const bool tiny = previous - value <= options.relative_decrease * std::abs(previous);
+        const bool undamped_full_step = alpha == 1.0 && log.lambda <= lambda_floor;
+        if (tiny && (undamped_full_step || last_attempt)) {
+          finish_solve(problem, iteration + 1, start,
+                       undamped_full_step ? SolveStatus::converged_objective : SolveStatus::line_search_failed, result,
+                       log, on_iteration);
           return result;
         }
         break;
       }
-      const bool round_off = -slope <= kRoundOffDecrease * std::abs(result.objective);
-      if (accepted || round_off || last_attempt) break;
+      if (accepted || last_attempt) break;
       lambda = std::max(lambda_floor, options.lambda_factor * options.lambda_factor * lambda);
     }
     if (!accepted) {
-      // A predicted decrease at round-off level of O means there is nothing left to gain: converged.
-      result.status = -slope <= kRoundOffDecrease * std::abs(result.objective) ? SolveStatus::converged_objective
-                                                                   : SolveStatus::line_search_failed;
+      result.status = nothing_left ? SolveStatus::converged_objective : SolveStatus::line_search_failed;
       return result;
     }
   }

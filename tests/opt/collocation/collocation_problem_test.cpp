@@ -25,6 +25,15 @@ MatX dense(int rows, int cols, const std::vector<SparseEntry>& pattern, const Ve
 }
 
 /// A point off the dynamics: the rollout of wiggled controls, then every state perturbed.
+/// g(z), decoded afresh: the function the constraint Jacobian is checked against.
+VecX constraints_at(const CollocationProblem& cp, const VecX& z) {
+  CollocationData d(cp);
+  decode_variables(cp, z, d);
+  VecX out(cp.num_constraints());
+  EXPECT_TRUE(constraint_values(cp, d, out));
+  return out;
+}
+
 VecX perturbed_point(const Problem& p, const CollocationProblem& cp) {
   MatX U(p.num_steps, p.num_controls());
   for (int k = 0; k < p.num_steps; ++k)
@@ -49,13 +58,7 @@ TEST_P(Collocation, ConstraintJacobianMatchesFiniteDifferences) {
   VecX values(cp.jacobian_pattern().size());
   jacobian_values(cp, data, values);
   const MatX analytic = dense(cp.num_constraints(), cp.num_variables(), cp.jacobian_pattern(), values, false);
-  auto g = [&](const VecX& w) {
-    CollocationData d(cp);
-    decode_variables(cp, w, d);
-    VecX out(cp.num_constraints());
-    EXPECT_TRUE(constraint_values(cp, d, out));
-    return out;
-  };
+  auto g = [&](const VecX& w) { return constraints_at(cp, w); };
   const FdReport r = check_jacobian(g, z, analytic, {.step = 1e-6});
   EXPECT_TRUE(r.passes(1e-6)) << r.summary();
   // The control block is where the robot enters: it must be there and be checked.
@@ -138,13 +141,7 @@ TEST(Collocation, PendulumJacobianAndExactHessianMatchFiniteDifferences) {
     jacobian_values(cp, d, jac);
     return dense(cp.num_constraints(), cp.num_variables(), cp.jacobian_pattern(), jac, false);
   };
-  auto g = [&](const VecX& w) {
-    CollocationData d(cp);
-    decode_variables(cp, w, d);
-    VecX out(cp.num_constraints());
-    EXPECT_TRUE(constraint_values(cp, d, out));
-    return out;
-  };
+  auto g = [&](const VecX& w) { return constraints_at(cp, w); };
   const FdReport rj = check_jacobian(g, z, jacobian(z), {.step = 1e-6});
   EXPECT_TRUE(rj.passes(1e-6)) << rj.summary();
   CollocationData data(cp);
