@@ -46,8 +46,9 @@ void add_check(CLI::App& app) {
                     h.link.c_str(), p.x(), p.y(), p.z());
       }
     }
-    std::printf("  integrator: %s, h = %g s, %d steps (%g s); linear solver %s\n", scene.spec.scheme.name.c_str(),
-                scene.spec.time_step, scene.spec.steps, scene.spec.steps * scene.spec.time_step,
+    std::printf("  integrator: %s, h = %g s, %d steps (%g s), damping %g 1/s; linear solver %s\n",
+                scene.spec.scheme.name.c_str(), scene.spec.time_step, scene.spec.steps,
+                scene.spec.steps * scene.spec.time_step, scene.spec.damping,
                 std::string(model.linear_solver_name()).c_str());
     if (scene.spec.objective) {
       const Objective objective = scene_objective(scene);  // builds it: objective errors surface here too

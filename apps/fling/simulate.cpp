@@ -53,7 +53,7 @@ void run_simulate(const SimulateArgs& args) {
   bool ok = true;
   if (args.explicit_euler) {
     const VecX& x0 = scene.initial_history[0];
-    const ExplicitEulerResult r = explicit_euler_rollout(model.system(), x0, VecX::Zero(x0.size()), anchors, h);
+    const ExplicitEulerResult r = explicit_euler_rollout(model.system(), x0, VecX::Zero(x0.size()), anchors, h, spec.damping);
     states = r.states;
     ok = !r.blew_up;
     summary["status"] = r.blew_up ? "blew_up" : "ok";
@@ -92,6 +92,7 @@ void run_simulate(const SimulateArgs& args) {
   summary["scene_file"] = args.scene;
   summary["integrator"] = args.explicit_euler ? "explicit_euler" : spec.scheme.name;
   summary["time_step"] = h;
+  summary["damping"] = spec.damping;
   summary["steps_requested"] = spec.steps;
   summary["steps_done"] = static_cast<int>(states.size()) - 1;
   summary["nodes"] = scene.mesh.num_nodes();

@@ -30,6 +30,8 @@ std::vector<GradientCase> gradient_cases() {
     cases.push_back({"bar_coupling_" + scheme.name, yumi_gripped_bar(), scheme, false});
     cases.push_back({"bar_coupling_contact_" + scheme.name, yumi_gripped_bar(), scheme, true});
     cases.push_back({"pendulum_cable_" + scheme.name, yumi_tcp_pendulum(), scheme, false});
+    // Mass-proportional damping changes every c_j (make_problem's h = 0.01).
+    cases.push_back({"bar_coupling_contact_damped_" + scheme.name, yumi_gripped_bar(), scheme.with_damping(5.0, 0.01), true});
   }
   return cases;
 }

@@ -115,6 +115,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"non_positive_step", scene_with("\"integrator\": {\"time_step\": -0.01}"), "/integrator/time_step",
                  "must be positive"},
         BadScene{"zero_steps", scene_with("\"integrator\": {\"steps\": 0}"), "/integrator/steps", "at least 1"},
+        BadScene{"negative_damping", scene_with("\"integrator\": {\"damping\": -1}"), "/integrator/damping",
+                 "must be a finite number >= 0"},
         BadScene{"unknown_scheme", scene_with("\"integrator\": {\"scheme\": \"rk4\"}"), "/integrator/scheme", "rk4"},
         BadScene{"missing_mesh_file", scene_with("", R"({"mesh": {"file": "nope.msh"}, "density": 1,
                    "material": {"shear_modulus": 1, "bulk_modulus": 1}})"),

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "fling/core/error.hpp"
 #include "fling/core/finite_diff.hpp"
 #include "fling/mesh/box_mesh.hpp"
 #include "fling/sim/rollout.hpp"
@@ -70,6 +71,42 @@ TEST_P(StepSchemes, ProjectedHessianNewtonReachesTheSameState) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Bdf, StepSchemes, ::testing::Values("bdf1", "bdf2"));
+
+TEST(Step, DampedStepSolvesMassTimesAccelerationPlusDampingPlusForces) {
+  // A moving history (x_{i−j} = x0 + j·d): damping acts on the scheme's own backward-difference velocity.
+  SmallBar s;
+  const double h = 0.025, zeta = 4.0;
+  for (const BdfScheme& plain : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+    const BdfScheme scheme = plain.with_damping(zeta, h);
+    StepModel model(elastic_body(s.mesh, s.spec), scheme, h);
+    const VecX x0 = flatten(s.mesh.rest);
+    const VecX d = VecX::Constant(x0.size(), 0.004);
+    History hist;
+    for (int j = 0; j < scheme.history_size(); ++j) hist.push_back(x0 - j * d);
+    std::vector<const VecX*> ptrs;
+    for (const auto& x : hist) ptrs.push_back(&x);
+    const VecX anchors = rest_anchors(s.mesh, s.spec);
+    StepData data(model);
+    ASSERT_EQ(solve_step(model, ptrs, anchors, data, true), StepStatus::converged) << plain.name;
+
+    // g(x) = M (ẍ + ζ ẋ) + ∇W with the textbook stencils, independent of the folded coefficients.
+    const std::vector<double>& c = plain.c;
+    const std::vector<double> b = plain.name == "bdf1" ? std::vector<double>{1, -1} : std::vector<double>{1.5, -2, 0.5};
+    auto residual = [&](const VecX& x) -> VecX {
+      VecX acc = c[0] * x, vel = b[0] * x;
+      for (int j = 1; j < static_cast<int>(c.size()); ++j) acc += c[j] * hist[j - 1];
+      for (int j = 1; j < static_cast<int>(b.size()); ++j) vel += b[j] * hist[j - 1];
+      VecX g;
+      model.system().gradient(x, anchors, g);
+      return model.mass_diagonal().cwiseProduct(acc / (h * h) + zeta * vel / h) + g;
+    };
+    EXPECT_LE(residual(data.x).norm(), 1e-8 * model.force_scale()) << plain.name;
+    const FdReport r = check_jacobian(residual, data.x, MatX(data.dg_dx));
+    EXPECT_TRUE(r.passes(1e-6)) << plain.name << ": " << r.summary();
+  }
+  EXPECT_THROW(BdfScheme::bdf2().with_damping(-1.0, h), InputError);
+  EXPECT_THROW(BdfScheme::bdf2().with_damping(1.0, h).with_damping(1.0, h), InputError);
+}
 
 TEST(Step, InvertingGuessFallsBackAndNeverAcceptsInversion) {
   SmallBar s;

@@ -58,5 +58,42 @@ TEST(FreeFall, FollowsTheDiscreteSolutionExactlyAndHalfGTSquaredToFirstOrder) {
   }
 }
 
+// With mass-proportional damping ζ the body falls rigidly towards the terminal velocity g/ζ:
+//   z(t) − z(0) = −(g/ζ)(t − (1 − e^{−ζt})/ζ).
+// A constant velocity makes every backward difference exact, so the discrete terminal velocity is g/ζ
+// exactly at any h; the displacement converges to the analytic curve at first order (the at-rest start).
+double damped_fall(const BdfScheme& plain, double zeta, double h, double T, double& terminal_velocity) {
+  const TetMesh mesh = box_mesh(3, 2, 2, Vec3(0.1, 0.05, 0.05));
+  ElasticBodySpec spec;
+  const BdfScheme scheme = plain.with_damping(zeta, h);
+  StepModel model(elastic_body(mesh, spec), scheme, h);
+  const VecX x0 = flatten(mesh.rest);
+  const int n = static_cast<int>(std::lround(T / h));
+  const Trajectory traj = rollout(model, history_at_rest(x0, scheme), std::vector<VecX>(n, VecX()));
+  EXPECT_TRUE(traj.ok());
+  terminal_velocity = (traj.states[n - 1][2] - traj.states[n][2]) / h;
+  const double g = spec.gravity.norm();
+  const double analytic = (g / zeta) * (T - (1.0 - std::exp(-zeta * T)) / zeta);
+  return std::abs((x0[2] - traj.states[n][2]) - analytic);
+}
+
+TEST(FreeFall, WithDampingReachesTheExactTerminalVelocityAndTheAnalyticCurve) {
+  const double g = ElasticBodySpec{}.gravity.norm();
+  for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+    double v = 0, v2 = 0;
+    const double zeta = 4.0;
+    const double e1 = damped_fall(scheme, zeta, 0.01, 0.5, v);
+    const double e2 = damped_fall(scheme, zeta, 0.005, 0.5, v2);
+    double terminal = 0;
+    damped_fall(scheme, zeta, 0.02, 6.0, terminal);  // ζT = 24: e^{−24} ≈ 4e-11
+    std::printf("[damped fall] %s, zeta = %g 1/s: |z − analytic| at 0.5 s: %.3e m (h = 0.01), %.3e m (h = 0.005), "
+                "ratio %.2f; terminal velocity %.9f m/s (g/zeta = %.9f)\n",
+                scheme.name.c_str(), zeta, e1, e2, e1 / e2, terminal, g / zeta);
+    EXPECT_NEAR(terminal, g / zeta, 1e-6 * g / zeta) << scheme.name;
+    EXPECT_NEAR(e1 / e2, 2.0, 0.15) << scheme.name << ": error should halve with h (O(h))";
+    EXPECT_LT(e1, 0.02 * (g / zeta) * 0.5) << scheme.name;
+  }
+}
+
 }  // namespace
 }  // namespace fling::testing

@@ -266,7 +266,8 @@ Scene build_scene(const SceneSpec& spec) {
   }
 
   try {
-    scene.model = std::make_shared<const StepModel>(std::move(system), spec.scheme, spec.time_step, spec.newton);
+    scene.model = std::make_shared<const StepModel>(
+        std::move(system), spec.scheme.with_damping(spec.damping, spec.time_step), spec.time_step, spec.newton);
   } catch (const InputError& e) {
     throw e.located(spec.file);
   }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // JSON → SceneSpec. The only place (with apps/) that sees JSON.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -284,6 +285,8 @@ SceneSpec read_scene_unlocated(const std::string& path) {
     const JsonObject in = root.object("integrator");
     s.scheme = parse_bdf_scheme(in.string("scheme", s.scheme.name), in.field("scheme"));
     s.time_step = in.positive("time_step", s.time_step);
+    s.damping = in.number("damping", s.damping);
+    if (!(s.damping >= 0) || !std::isfinite(s.damping)) throw in.error("damping", "must be a finite number >= 0 (1/s)");
     s.steps = in.integer("steps", s.steps);
     if (s.steps < 1) throw in.error("steps", "must be at least 1");
     in.finish();

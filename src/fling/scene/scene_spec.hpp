@@ -111,7 +111,8 @@ struct SceneSpec {
   std::vector<HandleSpec> handles;
   std::vector<AttachmentSpec> attachments;
   std::vector<CableSpec> cables;
-  BdfScheme scheme = BdfScheme::bdf2();
+  BdfScheme scheme = BdfScheme::bdf2();  ///< undamped; the step model gets scheme.with_damping(damping, h)
+  double damping = 0.0;      ///< ζ, 1/s: mass-proportional damping force −ζ M ẋ (0: none)
   double time_step = 0.025;  ///< h, s
   int steps = 40;
   NewtonOptions newton;
