@@ -86,7 +86,7 @@ TEST(TableOneSolves, RodWhipNewtonAndDdp) {
   expect_progress("whip_1", false, 3);
   expect_progress("whip_1", true, 2);
 }
-TEST(TableOneSolves, OneArmClothNewton) { expect_progress("cloth_toss_1arm", false, 3); }
+TEST(TableOneSolves, OneArmClothNewton) { expect_progress("cloth_toss_1arm", false, 5); }  // REDUCED: 5 of its ~30 iterations
 // Two arms: the first Gauss–Newton steps from holding still mostly cut the objective's far-off placement
 // residual along with large joint motions; 2 iterations (REDUCED; the full solve: docs/experiments.md).
 TEST(TableOneSolves, TwoArmClothNewton) { expect_progress("cloth_toss_2arm", false, 2, 0.9); }

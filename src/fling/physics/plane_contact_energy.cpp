@@ -9,9 +9,13 @@ namespace fling {
 
 PenaltyValue contact_penalty(double p, double k, double delta) {
   if (p <= 0.0) return {0.0, 0.0, 0.0, 0.0};
-  if (p <= delta) return {k * p * p * p / (6.0 * delta), k * p * p / (2.0 * delta), k * p / delta, k / delta};
+  if (p <= delta) {
+    const double s = p / delta, s2 = s * s, s3 = s2 * s;
+    return {k * delta * delta * (0.25 * s3 * s - 0.1 * s3 * s2), k * delta * (s3 - 0.5 * s3 * s), k * (3.0 * s2 - 2.0 * s3),
+            (k / delta) * (6.0 * s - 6.0 * s2)};
+  }
   const double q = p - delta;
-  return {k * delta * delta / 6.0 + 0.5 * k * delta * q + 0.5 * k * q * q, k * (0.5 * delta + q), k, 0.0};
+  return {0.15 * k * delta * delta + 0.5 * k * delta * q + 0.5 * k * q * q, k * (0.5 * delta + q), k, 0.0};
 }
 
 PlaneContactEnergy::PlaneContactEnergy(const ContactPlane& plane, std::vector<int> nodes)

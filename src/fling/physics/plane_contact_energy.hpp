@@ -3,11 +3,15 @@
 /// Soft one-sided contact of nodes with a plane (table, ground), as a penalty on penetration depth
 /// p = max(0, d − n·x) (n the unit normal pointing out of the solid side, d the offset, n·x = d on the plane):
 ///
-///   e(p) = k p³ / (6δ)                         for 0 ≤ p ≤ δ,
-///   e(p) = k δ²/6 + k δ/2 (p − δ) + k/2 (p − δ)²   for p > δ,
+///   e(p) = k δ² (s⁴/4 − s⁵/10), s = p/δ,              for 0 ≤ p ≤ δ,
+///   e(p) = 0.15 k δ² + k δ/2 (p − δ) + k/2 (p − δ)²   for p > δ,
 ///
-/// so e'' = k·min(p/δ, 1): the energy is C² (continuous Hessian) and, beyond the transition depth δ, exactly
-/// the quadratic penalty k/2 p² shifted. k (N/m) is the stiffness per node; δ (m) the transition depth.
+/// so e'' = k·smoothstep(p/δ) = k (3s² − 2s³) inside the transition depth δ, k beyond: the energy is C³, and
+/// beyond δ exactly the quadratic penalty k/2 p² shifted. k (N/m) is the stiffness per node.
+/// Why C³ and not C²: a step's solution x(u) has x'' through e''', so the optimizer's objective O(u) has a
+/// continuous Hessian (what Newton's local convergence needs) only if e''' is continuous. With the former
+/// cubic start (e''' = k/δ inside, 0 outside) O's Hessian jumped wherever a node crossed p = 0 or p = δ in
+/// some step.
 #include <vector>
 
 #include "fling/physics/energy_term.hpp"
@@ -21,8 +25,7 @@ struct ContactPlane {
   double transition = 1e-3;     ///< δ, m
 };
 
-/// The penalty e(p) and its first three derivatives w.r.t. p (e''' = k/δ inside the transition, else 0;
-/// it jumps at p = 0 and p = δ, where e is only C²).
+/// The penalty e(p) and its first three derivatives w.r.t. p (all continuous; e'''' is bounded).
 struct PenaltyValue {
   double e, de, d2e, d3e;
 };
