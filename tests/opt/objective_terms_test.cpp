@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "fling/core/smooth_penalty.hpp"
 #include "fling/opt/objective.hpp"
 #include "fling/opt/terms/joint_acceleration_term.hpp"
 #include "fling/opt/terms/joint_limit_term.hpp"
@@ -88,6 +89,12 @@ TEST(ObjectiveTerms, JointLimitsPenalizeOnlyTheExcessOverTheMarginAndIgnoreConti
   const double f = 1.1 / t.time_step - 4.0;
   EXPECT_NEAR(JointLimitTerm(limits, 0.05, 1, 10.0, true).value(t.ref()),
               5.0 * (0.04 * 0.04 + 0.15 * 0.15 + f * f), 1e-9);
+  // With a transition τ: each excess costs smooth_penalty(|e|, w, τ) — 0.04 inside the ramp, 0.15 beyond.
+  const double tau = 0.1;
+  EXPECT_NEAR(JointLimitTerm(limits, 0.05, 1, 10.0, false, tau).value(t.ref()),
+              smooth_penalty(0.04, 10.0, tau).e + smooth_penalty(0.15, 10.0, tau).e, 1e-14);
+  EXPECT_LT(JointLimitTerm(limits, 0.05, 1, 10.0, false, tau).value(t.ref()),
+            JointLimitTerm(limits, 0.05, 1, 10.0, false).value(t.ref()));  // the ramp is softer than w/2 e²
 }
 
 TEST(Objective, SumsTermsAndReportsThemByName) {

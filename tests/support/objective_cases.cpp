@@ -114,6 +114,9 @@ std::vector<ObjectiveCase> all_objective_cases() {
       cases.push_back({"joint_limit" + c + s, std::make_shared<JointLimitTerm>(test_limits(nc), 0.05, k, 50.0, false), lt});
       cases.push_back({"joint_limit_velocity" + c + s,
                        std::make_shared<JointLimitTerm>(test_limits(nc), 0.05, k, 50.0, true), lt});
+      // A transition τ = 0.3 puts some excesses inside the smooth ramp, some beyond it.
+      cases.push_back({"joint_limit_smooth" + c + s,
+                       std::make_shared<JointLimitTerm>(test_limits(nc), 0.05, k, 50.0, true, 0.3), lt});
     }
   }
   return cases;

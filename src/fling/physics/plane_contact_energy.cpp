@@ -7,17 +7,6 @@
 
 namespace fling {
 
-PenaltyValue contact_penalty(double p, double k, double delta) {
-  if (p <= 0.0) return {0.0, 0.0, 0.0, 0.0};
-  if (p <= delta) {
-    const double s = p / delta, s2 = s * s, s3 = s2 * s;
-    return {k * delta * delta * (0.25 * s3 * s - 0.1 * s3 * s2), k * delta * (s3 - 0.5 * s3 * s), k * (3.0 * s2 - 2.0 * s3),
-            (k / delta) * (6.0 * s - 6.0 * s2)};
-  }
-  const double q = p - delta;
-  return {0.15 * k * delta * delta + 0.5 * k * delta * q + 0.5 * k * q * q, k * (0.5 * delta + q), k, 0.0};
-}
-
 PlaneContactEnergy::PlaneContactEnergy(const ContactPlane& plane, std::vector<int> nodes)
     : plane_(plane), nodes_(std::move(nodes)) {
   FLING_CHECK(std::abs(plane.normal.norm() - 1.0) < 1e-9, "", "contact/normal", "", "must be a unit vector");
@@ -27,13 +16,13 @@ PlaneContactEnergy::PlaneContactEnergy(const ContactPlane& plane, std::vector<in
 
 double PlaneContactEnergy::value(const VecX& x, const VecX& /*anchors*/) const {
   double sum = 0.0;
-  for (int i : nodes_) sum += contact_penalty(penetration(x, i), plane_.stiffness, plane_.transition).e;
+  for (int i : nodes_) sum += smooth_penalty(penetration(x, i), plane_.stiffness, plane_.transition).e;
   return sum;
 }
 
 void PlaneContactEnergy::add_gradient(const VecX& x, const VecX& /*anchors*/, VecX& g) const {
   for (int i : nodes_) {
-    const double de = contact_penalty(penetration(x, i), plane_.stiffness, plane_.transition).de;
+    const double de = smooth_penalty(penetration(x, i), plane_.stiffness, plane_.transition).de;
     if (de != 0.0) g.segment<3>(3 * i) -= de * plane_.normal;  // ∂p/∂x = −n
   }
 }
@@ -48,7 +37,7 @@ void PlaneContactEnergy::hessian_values(const VecX& x, const VecX& /*anchors*/, 
   // e'' ≥ 0, so the block e'' n nᵀ is already PSD: both modes agree.
   const Mat3 nnT = plane_.normal * plane_.normal.transpose();
   for (int i : nodes_) {
-    const double d2e = contact_penalty(penetration(x, i), plane_.stiffness, plane_.transition).d2e;
+    const double d2e = smooth_penalty(penetration(x, i), plane_.stiffness, plane_.transition).d2e;
     Eigen::Map<Mat3>{out} = d2e * nnT;
     out += 9;
   }
@@ -58,7 +47,7 @@ void PlaneContactEnergy::hessian_directional_values(const VecX& x, const VecX& /
                                                     double* out) const {
   const Mat3 nnT = plane_.normal * plane_.normal.transpose();
   for (int i : nodes_) {
-    const double d3e = contact_penalty(penetration(x, i), plane_.stiffness, plane_.transition).d3e;
+    const double d3e = smooth_penalty(penetration(x, i), plane_.stiffness, plane_.transition).d3e;
     Eigen::Map<Mat3>{out} = (-d3e * plane_.normal.dot(v.segment<3>(3 * i))) * nnT;
     out += 9;
   }

@@ -115,6 +115,8 @@ ObjectiveSpec read_objective(const JsonObject& o) {
     s.margin = l.number("margin", s.margin);
     if (s.margin < 0) throw l.error("margin", "must be non-negative");
     s.velocity = l.boolean("velocity", s.velocity);
+    s.transition = l.number("transition", s.transition);
+    if (!(s.transition >= 0)) throw l.error("transition", "must be non-negative (0: the plain quadratic, C1)");
     l.finish();
     spec.joint_limits = s;
   }

@@ -21,14 +21,16 @@ double excess(double x, double lo, double hi) {
 
 }  // namespace
 
-JointLimitTerm::JointLimitTerm(const ControlLimits& limits, double margin, int step, double weight, bool velocity)
+JointLimitTerm::JointLimitTerm(const ControlLimits& limits, double margin, int step, double weight, bool velocity,
+                               double transition)
     : lower_((limits.lower.array() + margin).matrix()),
       upper_((limits.upper.array() - margin).matrix()),
       velocity_limit_(limits.velocity),
       step_(step),
       weight_(weight),
-      velocity_(velocity) {
-  assert(step_ >= 0 && margin >= 0);
+      velocity_(velocity),
+      transition_(transition) {
+  assert(step_ >= 0 && margin >= 0 && transition >= 0);
   assert((lower_.array() <= upper_.array()).all());
 }
 
@@ -51,10 +53,18 @@ VecX JointLimitTerm::velocity_excess(const VecX& v) const {
   return f;
 }
 
+PenaltyValue JointLimitTerm::penalty(double excess) const {
+  PenaltyValue v = smooth_penalty(std::abs(excess), weight_, transition_);
+  if (excess < 0) v.de = -v.de;  // φ(|e|): odd first derivative, even second
+  return v;
+}
+
 double JointLimitTerm::value(const TrajectoryRef& t) const {
-  double e2 = position_excess(t.u(step_)).squaredNorm();
-  if (velocity_) e2 += velocity_excess((t.u(step_) - t.u(step_ - 1)) / t.time_step).squaredNorm();
-  return 0.5 * weight_ * e2;
+  double sum = 0.0;
+  for (double e : position_excess(t.u(step_))) sum += penalty(e).e;
+  if (velocity_)
+    for (double f : velocity_excess((t.u(step_) - t.u(step_ - 1)) / t.time_step)) sum += penalty(f).e;
+  return sum;
 }
 
 void JointLimitTerm::gradient(const TrajectoryRef& t, VecX& g) const {
@@ -62,12 +72,16 @@ void JointLimitTerm::gradient(const TrajectoryRef& t, VecX& g) const {
   const int n = layout.control_size;
   g = VecX::Zero(layout.size());
   const int now = layout.control_offset(step_);
-  g.segment(now, n) = weight_ * position_excess(t.u(step_));
+  const VecX e = position_excess(t.u(step_));
+  for (int c = 0; c < n; ++c) g[now + c] = penalty(e[c]).de;
   if (!velocity_) return;
-  const VecX wf = weight_ * velocity_excess((t.u(step_) - t.u(step_ - 1)) / t.time_step) / t.time_step;
-  g.segment(now, n) += wf;
+  const VecX f = velocity_excess((t.u(step_) - t.u(step_ - 1)) / t.time_step);
   const int before = layout.control_offset(step_ - 1);
-  if (before >= 0) g.segment(before, n) -= wf;
+  for (int c = 0; c < n; ++c) {
+    const double df = penalty(f[c]).de / t.time_step;
+    g[now + c] += df;
+    if (before >= 0) g[before + c] -= df;
+  }
 }
 
 void JointLimitTerm::hessian(const TrajectoryRef& t, Triplets& H) const {
@@ -75,14 +89,13 @@ void JointLimitTerm::hessian(const TrajectoryRef& t, Triplets& H) const {
   const int n = layout.control_size;
   const int now = layout.control_offset(step_);
   const VecX e = position_excess(t.u(step_));
-  for (int c = 0; c < n; ++c) H.emplace_back(now + c, now + c, e[c] != 0.0 ? weight_ : 0.0);
+  for (int c = 0; c < n; ++c) H.emplace_back(now + c, now + c, penalty(e[c]).d2e);
   if (!velocity_) return;
   const VecX f = velocity_excess((t.u(step_) - t.u(step_ - 1)) / t.time_step);
   const int before = layout.control_offset(step_ - 1);
-  const double s = weight_ / (t.time_step * t.time_step);
   for (int c = 0; c < n; ++c) {
     if (!std::isfinite(velocity_limit_[c])) continue;
-    const double a = f[c] != 0.0 ? s : 0.0;
+    const double a = penalty(f[c]).d2e / (t.time_step * t.time_step);
     H.emplace_back(now + c, now + c, a);
     if (before < 0) continue;
     H.emplace_back(before + c, before + c, a);

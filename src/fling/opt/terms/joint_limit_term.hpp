@@ -1,19 +1,22 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// Soft joint limits at one control step: a one-sided quadratic penalty (C¹) keeps each controlled joint
-/// inside [lower + margin, upper − margin] and, optionally, its velocity inside the URDF velocity limit.
+/// Soft joint limits at one control step: a one-sided penalty keeps each controlled joint inside
+/// [lower + margin, upper − margin] and, optionally, its velocity inside the URDF velocity limit.
 #include <string_view>
 
+#include "fling/core/smooth_penalty.hpp"
 #include "fling/opt/objective_term.hpp"
 #include "fling/robot/robot_model.hpp"
 
 namespace fling {
 
-/// value = w/2 Σ_c e_c² + w/2 Σ_c f_c², with e_c = max(0, u_c − (upper_c − margin)) + max(0, (lower_c + margin) − u_c)
-/// the excess of u_k over its bounds (rad or m) and, when enabled, f_c = max(0, |v_c| − vmax_c) the excess
-/// of v = (u_k − u_{k−1})/h over the velocity limit (rad/s or m/s; no margin). Infinite bounds (continuous
-/// joints, no velocity limit) contribute nothing. The Hessian lists the same entries whether a bound is
-/// active or not (its pattern is fixed); it is discontinuous at a bound (the value is C¹ only).
+/// value = Σ_c φ(e_c) + Σ_c φ(f_c), φ = smooth_penalty(·, w, τ) (core/smooth_penalty.hpp), with
+/// e_c = max(0, u_c − (upper_c − margin)) + max(0, (lower_c + margin) − u_c) the excess of u_k over its bounds
+/// (rad or m) and, when enabled, f_c = max(0, |v_c| − vmax_c) the excess of v = (u_k − u_{k−1})/h over the
+/// velocity limit (rad/s or m/s; no margin). φ's curvature rises smoothly from 0 to w over the transition τ
+/// (the same number in rad and rad/s), so the term is C³ and O's Hessian does not jump where a joint
+/// crosses its margin; τ = 0 is the plain w/2·e² (C¹). Infinite bounds (continuous joints, no velocity limit)
+/// contribute nothing. The Hessian lists the same entries whether a bound is active or not (fixed pattern).
 /// Use one instance per step k = 0…n−1.
 class JointLimitTerm : public ObjectiveTerm {
  public:
@@ -22,7 +25,9 @@ class JointLimitTerm : public ObjectiveTerm {
   /// @param step      k ∈ [0, n−1]
   /// @param weight    w, (objective unit)/rad² (the same w for velocities, per (rad/s)²)
   /// @param velocity  also penalize the velocity limit (reads u_{k−1}; u_{−1} is fixed)
-  JointLimitTerm(const ControlLimits& limits, double margin, int step, double weight, bool velocity);
+  /// @param transition τ ≥ 0, rad (rad/s for velocities): where the penalty's curvature ramps up
+  JointLimitTerm(const ControlLimits& limits, double margin, int step, double weight, bool velocity,
+                 double transition = 0.0);
 
   std::string_view name() const override { return "joint_limit"; }
   Stencil stencil() const override;
@@ -33,6 +38,8 @@ class JointLimitTerm : public ObjectiveTerm {
   int step() const { return step_; }
 
  private:
+  /// φ(|excess|) with the sign of the excess on its first derivative.
+  PenaltyValue penalty(double excess) const;
   /// Signed excess over the position bounds (n_c): > 0 above, < 0 below, 0 inside.
   VecX position_excess(const VecX& u) const;
   /// Signed excess of v over ±vmax (n_c).
@@ -43,6 +50,7 @@ class JointLimitTerm : public ObjectiveTerm {
   int step_;
   double weight_;
   bool velocity_;
+  double transition_;
 };
 
 }  // namespace fling
