@@ -93,7 +93,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(FullHessianCase{"gripped_bar_bdf1", &yumi_gripped_bar, false, 0.01},
                       FullHessianCase{"gripped_bar_bdf2", &yumi_gripped_bar, true, 0.01},
                       FullHessianCase{"pendulum_bdf1", &yumi_tcp_pendulum, false, 0.02},
-                      FullHessianCase{"pendulum_bdf2", &yumi_tcp_pendulum, true, 0.02}),
+                      FullHessianCase{"pendulum_bdf2", &yumi_tcp_pendulum, true, 0.02},
+                      FullHessianCase{"pendulum_smooth_cable_bdf2", +[] { return yumi_tcp_pendulum(0.01); }, true, 0.02}),
     [](const ::testing::TestParamInfo<FullHessianCase>& info) { return info.param.name; });
 
 TEST(FullHessian, IsGaussNewtonWhenTheAdjointIsZero) {

@@ -118,6 +118,20 @@ TEST(NewtonSolver, RaisesLambdaWhereTheLineSearchWouldOnlyShortenTheStep) {
   EXPECT_LE(b.objective, a.objective * (1 + 1e-6));
 }
 
+TEST(NewtonSolver, ConvergesWhereTheCableSlacksWhenItsPenaltyIsSmooth) {
+  // The problem above, with the cable's C³ penalty (δ = 1 mm, the scenes' default): O's Hessian no longer
+  // jumps where the cable goes taut, and Newton reaches a converged status (C¹: the cap, or a kink).
+  const Problem p = pendulum_problem(10, Vec3(0.02, -0.008, 0.006), 0.1, nullptr, 1e-3);
+  NewtonSolverOptions options;
+  options.hessian = NewtonHessian::adaptive;  // `fling solve`'s default
+  const SolveResult r = solve_newton(p, hold_controls(p), options);
+  std::printf("[newton] slacking cable, C3 penalty: %s after %d iterations, O = %.10e, |dO/dU| = %.1e\n",
+              std::string(to_string(r.status)).c_str(), r.iterations(), r.objective, r.log.back().gradient_norm);
+  EXPECT_TRUE(r.status == SolveStatus::converged_objective || r.status == SolveStatus::converged_gradient)
+      << to_string(r.status);
+  EXPECT_LT(r.objective, 0.5 * r.log.front().objective);
+}
+
 }  // namespace
 }  // namespace fling::testing
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fling/scene/scene.hpp"
 
+#include "fling/core/smooth_penalty.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -71,10 +73,13 @@ TEST(Scene, PendulumSceneIsOnePointMassOnACable) {
   EXPECT_EQ(s.mesh.num_nodes(), 1);
   EXPECT_EQ(s.mesh.num_tets(), 0);
   EXPECT_DOUBLE_EQ(s.model->system().node_mass[0], 0.045);
-  // Hanging at rest: straight below the anchor, the cable stretched by m g / k.
+  // Hanging at rest: straight below the anchor, the cable's force φ'(stretch) (k = 2000 N/m, δ = 1 mm,
+  // the default) carrying m g — inside the transition, so stretched more than m g / k.
   const Vec3 x = s.initial_history[0].head<3>();
   EXPECT_NEAR(x.x(), 0.0, 1e-9);
-  EXPECT_NEAR(0.5 - x.z(), 0.3 + 0.045 * 9.81 / 2000, 1e-9);
+  const double stretch = 0.5 - x.z() - 0.3;
+  EXPECT_NEAR(smooth_penalty(stretch, 2000, 1e-3).de, 0.045 * 9.81, 1e-9);
+  EXPECT_GT(stretch, 0.045 * 9.81 / 2000);
 }
 
 TEST(Scene, HandlePathInterpolatesAndHolds) {

@@ -100,6 +100,20 @@ std::vector<EnergyCase> all_energy_cases() {
     cases.push_back({"cable_taut_slack_switching", std::make_shared<CableEnergy>(cables), x, a});
   }
   {
+    // Smooth (C³) cables: stretches inside the transition δ = 0.02, beyond it, and slack.
+    std::vector<Cable> cables;
+    VecX x(12), a(12);
+    const double stretch[] = {0.005, 0.013, 0.05, -0.01};
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 dir = Vec3(uni(-1, 1), uni(-1, 1), uni(-1, 1)).normalized();
+      const double L = uni(0.2, 0.5);
+      a.segment<3>(3 * i) = uni_vec(3, -1, 1);
+      x.segment<3>(3 * i) = a.segment<3>(3 * i) + (L + stretch[i]) * dir;
+      cables.push_back({i, i, L, uni(1e2, 1e4), 0.02});
+    }
+    cases.push_back({"cable_smooth_transition", std::make_shared<CableEnergy>(cables), x, a});
+  }
+  {
     // Cables sharing an anchor and a node (their contributions add up), all taut.
     const std::vector<Cable> cables = {{0, 0, 0.3, 2e3}, {1, 0, 0.25, 5e2}, {2, 0, 0.4, 1e3}, {2, 1, 0.2, 3e3}};
     auto direction = [] { return Vec3(uni(-1, 1), uni(-1, 1), uni(-1, 1)).normalized(); };

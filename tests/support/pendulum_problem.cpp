@@ -6,8 +6,9 @@
 
 namespace fling::testing {
 
-Problem pendulum_problem(int steps, const Vec3& target_offset, double smoothing, std::vector<VecX>* reference) {
-  const CarriedSystem c = yumi_tcp_pendulum();
+Problem pendulum_problem(int steps, const Vec3& target_offset, double smoothing, std::vector<VecX>* reference,
+                         double cable_transition) {
+  const CarriedSystem c = yumi_tcp_pendulum(cable_transition);
   Problem p = carried_problem(c, BdfScheme::bdf2(), 0.02, steps);
   // Where the bob is at the end when the arm holds still, plus the offset: a target the arm can reach.
   const Trajectory still = simulate(p, hold_controls(p), false);

@@ -71,14 +71,14 @@ CarriedSystem yumi_gripped_bar() {
   return {"yumi_gripped_bar", std::move(system), points, arm.u0, flatten(mesh.rest)};
 }
 
-CarriedSystem yumi_tcp_pendulum() {
+CarriedSystem yumi_tcp_pendulum(double cable_transition) {
   const LeftArm arm;
   const double mass = 0.1, length = 0.3, stiffness = 1e3;
   MechanicalSystem system;
   system.node_mass = VecX::Constant(1, mass);
   system.num_anchors = 1;
   system.terms.push_back(std::make_shared<GravityEnergy>(system.node_mass, kGravity));
-  system.terms.push_back(std::make_shared<CableEnergy>(std::vector<Cable>{{0, 0, length, stiffness}}));
+  system.terms.push_back(std::make_shared<CableEnergy>(std::vector<Cable>{{0, 0, length, stiffness, cable_transition}}));
 
   const Vec3 tcp = link_frame(arm.data, arm.tcp).translation();
   // Hanging at rest: stretched by m g / k below the TCP, slightly off the vertical so it swings in 3-D.

@@ -33,8 +33,9 @@ Problem carried_problem(const CarriedSystem& c, const BdfScheme& scheme, double 
 CarriedSystem yumi_gripped_bar();
 
 /// A 0.1 kg point mass on a taut cable (L = 0.3 m, k = 1e3 N/m) hanging from the YuMi's left TCP, with
-/// gravity: the paper's pendulum carried by the arm.
-CarriedSystem yumi_tcp_pendulum();
+/// gravity: the paper's pendulum carried by the arm. `cable_transition`: the cable's δ (0: C¹ quadratic).
+CarriedSystem yumi_tcp_pendulum(double cable_transition);
+inline CarriedSystem yumi_tcp_pendulum() { return yumi_tcp_pendulum(0.0); }
 
 /// A short whip: a rod (2×2×5 nodes, 0.02 × 0.02 × 0.2 m, the paper's foam, gravity) hanging from the YuMi's
 /// left TCP, its top face coupled (Eq. 3, w = 1e3 N/m) to points of yumi_tcp_l; x0 is the rest shape.

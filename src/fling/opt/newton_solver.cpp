@@ -82,8 +82,17 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       const MatX S = sensitivity_matrix(problem, result.trajectory, lin);
       H = gauss_newton_hessian(S, d);
       MatX H_full = H + adjoint_tensor_terms(problem, result.trajectory, result.controls, S, lambdas);
-      // hybrid: the exact Hessian only where it is positive definite, Gauss–Newton elsewhere.
-      exact = options.hessian == NewtonHessian::full || Eigen::LLT<MatX>(H_full).info() == Eigen::Success;
+      // hybrid: the exact Hessian where it is positive definite with the current λ (the damping the step gets
+      // anyway), Gauss–Newton elsewhere. Unshifted, a slightly indefinite exact Hessian in a curved valley sent
+      // every iteration back to Gauss–Newton, whose model misses the valley's curvature: the two-arm cloth
+      // crawled (λ cycling 2.4e-4 ↔ 2.4e-3, O −1e-4 relative per iteration) where the exact one converged.
+      if (options.hessian != NewtonHessian::full) {
+        MatX shifted = H_full;
+        shifted.diagonal().array() += lambda;
+        exact = Eigen::LLT<MatX>(shifted).info() == Eigen::Success;
+      } else {
+        exact = true;
+      }
       if (exact) H = std::move(H_full);
     } else {
       // Gauss–Newton needs only the rows of S the objective's curvature touches (a few targets' nodes).

@@ -18,9 +18,9 @@ enum class NewtonHessian {
   /// schedule turns into a descent direction — but far from a minimum (large adjoint) its negative curvature
   /// can force λ ≫ 1 and a gradient-descent crawl; start it near a minimum, or use `hybrid`.
   full,
-  /// The exact Hessian when it is positive definite (its unshifted Cholesky succeeds), else Gauss–Newton for
-  /// that iteration: Gauss–Newton's robustness far from the minimum, exact Newton's quadratic tail near it.
-  /// Costs one extra dense Cholesky per iteration.
+  /// The exact Hessian when it is positive definite with the current Levenberg–Marquardt λ added (the
+  /// damping the step gets anyway), else Gauss–Newton for that iteration: Gauss–Newton's robustness far from
+  /// the minimum, exact Newton's quadratic tail near it. Costs one extra dense Cholesky per iteration.
   hybrid,
   /// Gauss–Newton (only the rows of S its curvature needs: cheap) while its steps are long; hybrid from the
   /// first accepted step with α ≤ 1/4 on — where Gauss–Newton's model has stopped predicting the objective

@@ -9,14 +9,19 @@ CableEnergy::CableEnergy(std::vector<Cable> cables) : cables_(std::move(cables))
   for (const auto& c : cables_) {
     FLING_CHECK(c.rest_length > 0, "", "cables/rest_length", std::to_string(c.rest_length), "must be positive");
     FLING_CHECK(c.stiffness > 0, "", "cables/stiffness", std::to_string(c.stiffness), "must be positive");
+    FLING_CHECK(c.transition >= 0, "", "cables/transition", std::to_string(c.transition), "must be >= 0");
   }
+}
+
+PenaltyValue CableEnergy::penalty(const Cable& c, double stretch) {
+  return smooth_penalty(stretch, c.stiffness, c.transition);
 }
 
 double CableEnergy::value(const VecX& x, const VecX& a) const {
   double sum = 0.0;
   for (const auto& c : cables_) {
     const double s = (x.segment<3>(3 * c.node) - a.segment<3>(3 * c.anchor)).norm() - c.rest_length;
-    if (s > 0) sum += 0.5 * c.stiffness * s * s;
+    sum += penalty(c, s).e;
   }
   return sum;
 }
@@ -26,7 +31,7 @@ void CableEnergy::add_gradient(const VecX& x, const VecX& a, VecX& g) const {
     const Vec3 r = x.segment<3>(3 * c.node) - a.segment<3>(3 * c.anchor);
     const double d = r.norm();
     const double s = d - c.rest_length;
-    if (s > 0) g.segment<3>(3 * c.node) += c.stiffness * s / d * r;
+    if (s > 0) g.segment<3>(3 * c.node) += penalty(c, s).de / d * r;
   }
 }
 
@@ -37,8 +42,9 @@ Mat3 CableEnergy::block(const Cable& c, const VecX& x, const VecX& a) const {
   if (s <= 0) return Mat3::Zero();
   const Vec3 n = r / d;
   const Mat3 nnT = n * n.transpose();
-  // k [n nᵀ + (s/d)(I − n nᵀ)]: PSD whenever taut, so both Hessian modes agree.
-  return c.stiffness * (nnT + (s / d) * (Mat3::Identity() - nnT));
+  // φ'' n nᵀ + (φ'/d)(I − n nᵀ), φ', φ'' ≥ 0: PSD whenever taut, so both Hessian modes agree.
+  const PenaltyValue v = penalty(c, s);
+  return v.d2e * nnT + (v.de / d) * (Mat3::Identity() - nnT);
 }
 
 void CableEnergy::hessian_pattern(std::vector<SparseEntry>& entries) const {
@@ -56,13 +62,15 @@ void CableEnergy::hessian_values(const VecX& x, const VecX& a, HessianMode /*mod
 
 namespace {
 
-/// ∂/∂r of the taut cable's Hessian k[(1 − L/d) I + L r rᵀ/d³], contracted with w: the third derivative of
-/// E(r) is fully symmetric, so this is also ∂²(wᵀ∂E/∂x)/∂r².
-Mat3 cable_third_contraction(const Cable& c, const Vec3& r, double d, const Vec3& w) {
+/// ∂/∂r of the taut cable's Hessian φ'' n nᵀ + (φ'/d)(I − n nᵀ), contracted with w: with P = I − n nᵀ and
+/// ∂n/∂r = P/d it is φ''' (w·n) n nᵀ + (φ''/d − φ'/d²)[(Pw) nᵀ + n (Pw)ᵀ + (w·n) P]. The third derivative
+/// of E(r) is fully symmetric, so this is also ∂²(wᵀ∂E/∂x)/∂r².
+Mat3 cable_third_contraction(const PenaltyValue& v, const Vec3& r, double d, const Vec3& w) {
   const Vec3 n = r / d;
   const double wn = w.dot(n);
-  return (c.stiffness * c.rest_length / (d * d)) *
-         (w * n.transpose() + n * w.transpose() + wn * (Mat3::Identity() - 3.0 * n * n.transpose()));
+  const Mat3 nnT = n * n.transpose();
+  return (v.d3e * wn) * nnT +
+         (v.d2e / d - v.de / (d * d)) * (w * n.transpose() + n * w.transpose() + wn * (Mat3::Identity() - 3.0 * nnT));
 }
 
 }  // namespace
@@ -74,7 +82,7 @@ void CableEnergy::hessian_directional_values(const VecX& x, const VecX& a, const
     if (d - c.rest_length <= 0)
       Eigen::Map<Mat3>{out}.setZero();
     else
-      Eigen::Map<Mat3>{out} = cable_third_contraction(c, r, d, v.segment<3>(3 * c.node));
+      Eigen::Map<Mat3>{out} = cable_third_contraction(penalty(c, d - c.rest_length), r, d, v.segment<3>(3 * c.node));
     out += 9;
   }
 }
@@ -98,8 +106,8 @@ void CableEnergy::add_anchor_second_contractions(const VecX& x, const VecX& a, c
     const Vec3 r = x.segment<3>(3 * c.node) - a.segment<3>(3 * c.anchor);
     const double d = r.norm();
     if (d - c.rest_length <= 0) continue;
-    // ∂f_i/∂r_j = k[(1 − L/d) δ_ij + L r_i r_j / d³] (f = ∂E/∂x); one more derivative, contracted with λ on i.
-    const Mat3 T = cable_third_contraction(c, r, d, lambda.segment<3>(3 * c.node));
+    // ∂f/∂r = the cable's Hessian block (f = ∂E/∂x); one more derivative, contracted with λ.
+    const Mat3 T = cable_third_contraction(penalty(c, d - c.rest_length), r, d, lambda.segment<3>(3 * c.node));
     d2_aa.block<3, 3>(3 * c.anchor, 3 * c.anchor) += T;
     d2_xa.block<3, 3>(3 * c.node, 3 * c.anchor) -= T;
   }

@@ -253,7 +253,7 @@ Scene build_scene(const SceneSpec& spec) {
                 "node index out of range [0, ", scene.mesh.num_nodes(), ")");
     const double length = c.rest_length.value_or((scene.mesh.rest.row(c.node).transpose() - c.anchor).norm());
     FLING_CHECK(length > 0, spec.file, c.where + "/rest_length", std::to_string(length), "must be positive");
-    cables.push_back({c.node, static_cast<int>(scene.anchor_points.size()), length, c.stiffness});
+    cables.push_back({c.node, static_cast<int>(scene.anchor_points.size()), length, c.stiffness, c.transition});
     scene.anchor_points.push_back({h, frames0[h].inverse() * c.anchor});
   }
   if (!cables.empty()) system.terms.push_back(std::make_shared<CableEnergy>(cables));

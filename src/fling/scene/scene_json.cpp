@@ -277,6 +277,8 @@ SceneSpec read_scene_unlocated(const std::string& path) {
       spec.anchor = c.vec3("anchor");
       if (c.has("rest_length")) spec.rest_length = c.positive("rest_length");
       spec.stiffness = c.positive("stiffness", spec.stiffness);
+      spec.transition = c.number("transition", spec.transition);
+      if (!(spec.transition >= 0)) throw c.error("transition", "must be >= 0 (0: the plain quadratic, C1)");
       c.finish();
       s.cables.push_back(spec);
     }

@@ -72,6 +72,7 @@ struct CableSpec {
   Vec3 anchor = Vec3::Zero();        ///< world position of the cable's fixed end at t = 0, m
   std::optional<double> rest_length;  ///< m; default: the distance at t = 0
   double stiffness = 1e4;    ///< N/m
+  double transition = 1e-3;  ///< δ, m: the stretch over which the cable's stiffness ramps up (C³)
   std::string where;
 };
 
