@@ -89,7 +89,10 @@ void run_solve(const SolveArgs& args) {
   NewtonSolverOptions options;
   IlqrOptions ilqr;
   ilqr.second_order = args.solver == "ddp";
-  if (args.max_iterations >= 0) options.max_iterations = ilqr.max_iterations = args.max_iterations;
+  if (args.max_iterations >= 0)
+    options.max_iterations = ilqr.max_iterations = args.max_iterations;
+  else if (scene.spec.solver.max_iterations)
+    options.max_iterations = ilqr.max_iterations = *scene.spec.solver.max_iterations;
   FLING_CHECK(args.hessian == "gauss_newton" || args.hessian == "full" || args.hessian == "hybrid" ||
                   args.hessian == "adaptive",
               args.scene, "--hessian", args.hessian, "expected gauss_newton, full, hybrid or adaptive");

@@ -214,6 +214,10 @@ SolverSpec read_solver(const JsonObject& o) {
       spec.ipopt.push_back({name, text, ipopt.field(name)});
     }
   }
+  if (o.has("max_iterations")) {
+    spec.max_iterations = o.integer("max_iterations");
+    if (*spec.max_iterations < 1) throw o.error("max_iterations", "must be at least 1");
+  }
   if (o.has("ipopt_proximal")) {
     spec.ipopt_proximal = o.number("ipopt_proximal");
     if (spec.ipopt_proximal < 0) throw o.error("ipopt_proximal", "must be >= 0 (0: off)");
