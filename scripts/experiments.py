@@ -16,10 +16,16 @@ SCENES = ["pendulum_hit_1", "pendulum_hit_2", "pendulum_hit_4", "whip_1", "whip_
 
 def task_text(task):
     parts = []
+    # Velocity terms over a window (at_rest, at_rest_34, ...): one entry, the largest speed.
+    window = [m for m in task if m["kind"] == "velocity" and m["name"].startswith("at_rest")]
+    if len(window) > 1:
+        parts.append(f"at rest over {len(window)} steps: ≤ {max(m['speed'] for m in window):.3f} m/s")
     for m in task:
         if m["kind"] == "target":
             parts.append(f"{m['name']} {m['distance'] * 1000:.2f} mm")
         elif m["kind"] == "velocity":
+            if len(window) > 1 and m in window:
+                continue
             parts.append(f"{m['name']} {m['speed']:.2f} m/s")
         elif m["kind"] == "placement":
             parts.append(f"{m['name']} mean {m['mean_distance'] * 1000:.2f} mm / max {m['max_distance'] * 1000:.2f} mm")
