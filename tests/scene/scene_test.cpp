@@ -186,6 +186,17 @@ TEST(Scene, IpoptOptionsKeepTheirTextAndTheirField) {
   EXPECT_EQ(read_scene(with_cap).solver.max_iterations, 400);
 }
 
+TEST(Scene, DampingReachesTheStepModelsStencil) {
+  const Scene plain = load_scene(write_temp("undamped.json", scene_with("\"integrator\": {\"time_step\": 0.01}")));
+  const Scene damped =
+      load_scene(write_temp("damped.json", scene_with("\"integrator\": {\"time_step\": 0.01, \"damping\": 3}")));
+  EXPECT_EQ(plain.model->scheme().damping, 0.0);
+  EXPECT_EQ(damped.model->scheme().damping, 3.0);
+  const BdfScheme expected = BdfScheme::bdf2().with_damping(3.0, 0.01);
+  for (size_t j = 0; j < expected.c.size(); ++j) EXPECT_DOUBLE_EQ(damped.model->scheme().c[j], expected.c[j]);
+  EXPECT_DOUBLE_EQ(damped.model->scheme().c[0], 2.0 + 1.5 * 3.0 * 0.01);
+}
+
 TEST(Scene, MissingSceneFileIsAnError) {
   try {
     load_scene("/nonexistent/scene.json");
