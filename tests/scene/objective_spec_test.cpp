@@ -195,6 +195,7 @@ TEST(ObjectiveSpec, ErrorsNameFilePointerAndValue) {
   expect(yumi_rod({{"joint_limits", {{"margin", 2.0}}}}), {"/objective/joint_limits/margin = 2", "half the range"});
   expect(yumi_rod({{"joint_limits", {{"margin", -0.1}}}}), {"/objective/joint_limits/margin = -0.1"});
   expect(yumi_rod({{"joint_limits", {{"velocity", "yes"}}}}), {"/objective/joint_limits/velocity"});
+  expect(yumi_rod({{"joint_limits", {{"transition", -0.01}}}}), {"/objective/joint_limits/transition = -0.01", "non-negative"});
 }
 
 }  // namespace

@@ -120,6 +120,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"non_positive_step", scene_with("\"integrator\": {\"time_step\": -0.01}"), "/integrator/time_step",
                  "must be positive"},
         BadScene{"zero_steps", scene_with("\"integrator\": {\"steps\": 0}"), "/integrator/steps", "at least 1"},
+        BadScene{"negative_cable_transition",
+                 scene_with("\"handles\": [{\"name\": \"h\", \"keyframes\": [{\"time\": 0, \"position\": [0, 0, 0.5]}]}], "
+                            "\"cables\": [{\"handle\": \"h\", \"anchor\": [0, 0, 0.5], \"transition\": -1}]"),
+                 "/cables/0/transition", "must be >= 0"},
         BadScene{"negative_damping", scene_with("\"integrator\": {\"damping\": -1}"), "/integrator/damping",
                  "must be a finite number >= 0"},
         BadScene{"unknown_scheme", scene_with("\"integrator\": {\"scheme\": \"rk4\"}"), "/integrator/scheme", "rk4"},
