@@ -3,7 +3,11 @@
 // Euler blows up after a few steps while BDF1 and BDF2 stay bounded.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <memory>
+
 #include "fling/mesh/box_mesh.hpp"
+#include "fling/physics/gravity_energy.hpp"
 #include "fling/sim/explicit_euler.hpp"
 #include "fling/sim/rollout.hpp"
 #include "support/systems.hpp"
@@ -37,6 +41,25 @@ TEST(ExplicitEuler, BlowsUpOnTheRodWhereBdfStaysBounded) {
     std::printf("[explicit] %s: 40 steps, max displacement %.3f m\n", scheme.name.c_str(), max_disp);
     EXPECT_LT(max_disp, 0.5) << scheme.name << ": a 0.5 m rod held at one end moves less than its length";
   }
+}
+
+TEST(ExplicitEuler, WithDampingAFreeMassFallsAtTheExactDiscreteVelocity) {
+  // A point mass under gravity: v_{i+1} = v_i + h (g − ζ v_i) exactly, so v_n = (g/ζ)(1 − (1 − ζh)^n).
+  // (An elastic body would blow up from round-off here — which is this file's point.)
+  MechanicalSystem system;
+  system.node_mass = VecX::Constant(1, 0.045);
+  const Vec3 gravity(0, 0, -9.81);
+  system.terms.push_back(std::make_shared<GravityEnergy>(system.node_mass, gravity));
+  const double h = 0.01, zeta = 4.0;
+  const int n = 50;
+  const ExplicitEulerResult r =
+      explicit_euler_rollout(system, VecX::Zero(3), VecX::Zero(3), std::vector<VecX>(n, VecX()), h, zeta);
+  ASSERT_FALSE(r.blew_up);
+  ASSERT_EQ(static_cast<int>(r.states.size()), n + 1);
+  const double g = gravity.norm();
+  const double v_last = (g / zeta) * (1.0 - std::pow(1.0 - zeta * h, n - 1));  // x_n − x_{n−1} = h v_{n−1}
+  EXPECT_NEAR((r.states[n - 1][2] - r.states[n][2]) / h, v_last, 1e-9);
+  EXPECT_LT(v_last, g / zeta);  // below the terminal velocity, approaching it
 }
 
 }  // namespace

@@ -86,12 +86,11 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       // anyway), Gauss–Newton elsewhere. Unshifted, a slightly indefinite exact Hessian in a curved valley sent
       // every iteration back to Gauss–Newton, whose model misses the valley's curvature: the two-arm cloth
       // crawled (λ cycling 2.4e-4 ↔ 2.4e-3, O −1e-4 relative per iteration) where the exact one converged.
-      if (options.hessian != NewtonHessian::full) {
+      exact = options.hessian == NewtonHessian::full;
+      if (!exact) {
         MatX shifted = H_full;
         shifted.diagonal().array() += lambda;
         exact = Eigen::LLT<MatX>(shifted).info() == Eigen::Success;
-      } else {
-        exact = true;
       }
       if (exact) H = std::move(H_full);
     } else {
