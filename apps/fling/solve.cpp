@@ -41,13 +41,13 @@ void write_convergence_csv(const std::string& path, const std::vector<IterationL
   std::ofstream f(path);
   if (!f) throw InputError(path, "", "", "cannot write the convergence log");
   f << "iteration,objective,gradient_norm,lambda,alpha,rollouts,seconds,rollout_seconds,derivative_seconds,solve_seconds,"
-       "transition_seconds,constraint_violation,constraint_violation_norm,dual_infeasibility\n";
+       "transition_seconds,constraint_violation,constraint_violation_norm,dual_infeasibility,exact_hessian\n";
   f.precision(17);
   for (const IterationLog& l : log)
     f << l.iteration << ',' << l.objective << ',' << l.gradient_norm << ',' << l.lambda << ',' << l.alpha << ','
       << l.rollouts << ',' << l.seconds << ',' << l.rollout_seconds << ',' << l.derivative_seconds << ','
       << l.solve_seconds << ',' << l.transition_seconds << ',' << l.constraint_violation << ','
-      << l.constraint_violation_norm << ',' << l.dual_infeasibility << '\n';
+      << l.constraint_violation_norm << ',' << l.dual_infeasibility << ',' << int(l.exact_hessian) << '\n';
 }
 
 #ifdef FLING_WITH_IPOPT
@@ -116,8 +116,9 @@ void run_solve(const SolveArgs& args) {
       return;
     }
     const double per = l.iteration > 0 ? l.seconds / l.iteration : 0.0;
-    std::fprintf(stderr, "  iter %3d  O = %.6e  |dO/dU| = %.3e  lambda = %.1e  alpha = %.3g  rollouts %2d  %.2f s",
-                 l.iteration, l.objective, l.gradient_norm, l.lambda, l.alpha, l.rollouts, l.seconds);
+    std::fprintf(stderr, "  iter %3d  O = %.6e  |dO/dU| = %.3e  lambda = %.1e  alpha = %.3g%s  rollouts %2d  %.2f s",
+                 l.iteration, l.objective, l.gradient_norm, l.lambda, l.alpha, l.exact_hessian ? " (exact H)" : "",
+                 l.rollouts, l.seconds);
     if (l.iteration > 0) std::fprintf(stderr, "  (%.2f s/iter, at most %.0f s more)", per, per * (options.max_iterations - l.iteration));
     std::fprintf(stderr, "\n");
   };

@@ -84,29 +84,37 @@ Problem bar_problem() {
   return p;
 }
 
-/// A well-posed pendulum: 10 steps, a target 1.2 cm off the held-still end point, smoothing 0.1 — the cable
-/// stays taut, so the dynamics are smooth. (With larger offsets the bob is thrown, the cable goes slack in
-/// some steps, the cable's Hessian jumps there (it is C¹) and every solver's line search ends at a kink, at
-/// objectives that differ by up to 1e-3 relative — measured, not asserted.)
-Problem smooth_pendulum_problem() { return testing::pendulum_problem(10, Vec3(0.01, -0.006, 0.004), 0.1); }
+/// A pendulum: 10 steps, a target 1.2 cm off the held-still end point, smoothing 0.1, the C³ cable (δ = 1 mm;
+/// the C¹ one's Hessian jumps where the cable slackens, and line searches then end at kinks). It has more than
+/// one local minimum: from holding still, Newton ends at O = 5.974e-5, iLQR and DDP at 5.158e-5 (measured).
+Problem smooth_pendulum_problem() { return testing::pendulum_problem(10, Vec3(0.01, -0.006, 0.004), 0.1, nullptr, 1e-3); }
 
-/// Newton (Gauss–Newton), iLQR and DDP from the same initial guess reach the same optimum: each converged,
-/// objectives within 1e-6 relative (measured: 4e-10 on the pendulum, 1e-12 on the bar) and controls within
-/// 1e-6 rad (measured: 3e-10).
-void expect_same_optimum(const Problem& p, const std::string& name) {
+NewtonSolverOptions tight_newton() {
   NewtonSolverOptions newton;
+  newton.hessian = NewtonHessian::hybrid;
   newton.gradient_tolerance = 1e-10;
   newton.relative_decrease = 1e-15;
-  IlqrOptions ilqr;
-  ilqr.gradient_tolerance = 1e-10;
-  ilqr.relative_decrease = 1e-15;
-  ilqr.max_iterations = 100;
-  IlqrOptions ddp = ilqr;
-  ddp.second_order = true;
-  const SolveResult a = solve_newton(p, hold(p), newton);
+  return newton;
+}
+
+IlqrOptions tight_ilqr(bool second_order) {
+  IlqrOptions o;
+  o.second_order = second_order;
+  o.gradient_tolerance = 1e-10;
+  o.relative_decrease = 1e-15;
+  o.max_iterations = 100;
+  return o;
+}
+
+/// On a problem with one minimum, Newton (hybrid), iLQR and DDP from the same initial guess reach it: each
+/// converged, with a monotone objective, objectives within 1e-6 relative (measured: 1e-12 on the bar) and
+/// controls within 1e-6 rad (measured: 2e-8).
+void expect_same_optimum(const Problem& p, const std::string& name) {
+  const SolveResult a = solve_newton(p, hold(p), tight_newton());
   ASSERT_TRUE(is_converged(a.status)) << name << " newton: " << to_string(a.status);
-  for (const auto& [solver, options] : {std::pair{"ilqr", ilqr}, std::pair{"ddp", ddp}}) {
-    const SolveResult b = solve_ilqr(p, hold(p), options);
+  for (const bool second_order : {false, true}) {
+    const char* solver = second_order ? "ddp" : "ilqr";
+    const SolveResult b = solve_ilqr(p, hold(p), tight_ilqr(second_order));
     std::printf("[%s vs newton] %s: objective %.12e (Newton, %d its) vs %.12e (%d its, %s); max |dU| %.2e rad\n", solver,
                 name.c_str(), a.objective, a.iterations(), b.objective, b.iterations(),
                 std::string(to_string(b.status)).c_str(), (a.controls - b.controls).cwiseAbs().maxCoeff());
@@ -115,6 +123,24 @@ void expect_same_optimum(const Problem& p, const std::string& name) {
     EXPECT_NEAR(b.objective, a.objective, 1e-6 * a.objective) << name << " " << solver;
     EXPECT_LT((a.controls - b.controls).cwiseAbs().maxCoeff(), 1e-6) << name << " " << solver;
   }
+}
+
+/// Where minima are several, iLQR and DDP still agree with each other, and their end point is a minimum:
+/// Newton started there does not move (objective within 1e-9 relative, controls within 1e-6 rad) — a
+/// converged status that is not a kink or a stall.
+void expect_minimum_confirmed_by_newton(const Problem& p, const std::string& name) {
+  const SolveResult a = solve_ilqr(p, hold(p), tight_ilqr(false));
+  const SolveResult b = solve_ilqr(p, hold(p), tight_ilqr(true));
+  ASSERT_TRUE(is_converged(a.status) && is_converged(b.status)) << to_string(a.status) << ", " << to_string(b.status);
+  EXPECT_NEAR(b.objective, a.objective, 1e-6 * a.objective) << name;
+  EXPECT_LT((a.controls - b.controls).cwiseAbs().maxCoeff(), 1e-6) << name;
+  const SolveResult c = solve_newton(p, b.controls, tight_newton());
+  std::printf("[%s] iLQR %.12e (%d its), DDP %.12e (%d its), Newton from DDP's end %.12e (%d its, %s)\n", name.c_str(),
+              a.objective, a.iterations(), b.objective, b.iterations(), c.objective, c.iterations(),
+              std::string(to_string(c.status)).c_str());
+  EXPECT_TRUE(is_converged(c.status)) << name << ": " << to_string(c.status);
+  EXPECT_NEAR(c.objective, b.objective, 1e-9 * b.objective) << name;
+  EXPECT_LT((c.controls - b.controls).cwiseAbs().maxCoeff(), 1e-6) << name;
 }
 
 TEST(IlqrAndDdp, StopAtTheNextIterationWhenInterrupted) {
@@ -132,8 +158,22 @@ TEST(IlqrAndDdp, StopAtTheNextIterationWhenInterrupted) {
   }
 }
 
+// DDP's tensor terms make its end quadratic where iLQR's Gauss–Newton curvature converges linearly: on the
+// pendulum (its cable force turns with the bob, so the dynamics' second derivatives matter) DDP needs fewer
+// iterations, and its last steps use the tensor terms; iLQR never does.
+TEST(Ddp, EndsWithItsTensorTermsInFewerIterationsThanIlqr) {
+  const Problem p = smooth_pendulum_problem();
+  const SolveResult a = solve_ilqr(p, hold(p), tight_ilqr(false));
+  const SolveResult b = solve_ilqr(p, hold(p), tight_ilqr(true));
+  ASSERT_TRUE(is_converged(a.status) && is_converged(b.status)) << to_string(a.status) << ", " << to_string(b.status);
+  std::printf("[pendulum] iLQR %d iterations, DDP %d\n", a.iterations(), b.iterations());
+  EXPECT_LT(b.iterations(), a.iterations());
+  EXPECT_TRUE(b.log.back().exact_hessian) << "DDP's last step";
+  for (const IterationLog& l : a.log) EXPECT_FALSE(l.exact_hessian) << "iLQR, iteration " << l.iteration;
+}
+
 TEST(IlqrAndDdp, ReachNewtonsOptimumOnAGrippedBar) { expect_same_optimum(bar_problem(), "gripped_bar"); }
-TEST(IlqrAndDdp, ReachNewtonsOptimumOnThePendulum) { expect_same_optimum(smooth_pendulum_problem(), "pendulum"); }
+TEST(IlqrAndDdp, EndAtAMinimumOnThePendulum) { expect_minimum_confirmed_by_newton(smooth_pendulum_problem(), "pendulum"); }
 
 }  // namespace
 }  // namespace fling::testing

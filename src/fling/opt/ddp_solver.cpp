@@ -95,7 +95,7 @@ struct SerialEigenProducts {
 /// the rod: reallocating them per stage cost more in page faults than the products themselves).
 struct SweepWorkspace {
   VecX g, Vz, Qz, Qu, Fz_t_v, Fu_t_v;
-  MatX H, Hw, Vzz, Qzz, Quu, Quz, Quu_reg, QuuK, KtQuz, Vzz_t;
+  MatX H, Vzz, Qzz, Quu, Quz, Quu_reg, QuuK, KtQuz, Vzz_t;
   RiccatiProducts products;
   Eigen::LLT<MatX> llt;
 };
@@ -110,7 +110,7 @@ std::vector<StageTransition> all_stage_transitions(const Problem& p, Trajectory&
 }
 
 /// Eqs. 19 and 22 (with DDP's tensor terms when `second_order`). False when some Q_uu + λI is not positive
-/// definite.
+/// definite (the sweep stops there).
 bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U,
                    const std::vector<StageTransition>& transitions, double lambda, bool second_order,
                    SweepWorkspace& w, BackwardPass& out) {
@@ -129,20 +129,14 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     transition_transpose_times(p, L, f, w.Vz, w.Fz_t_v, w.Fu_t_v);
     w.Qz = w.g.head(nz) + w.Fz_t_v;
     w.Qu = w.g.tail(nc) + w.Fu_t_v;
-    // DDP adds V'_x · f_ww through the implicit function theorem. Far from a minimum that curvature can make
-    // Q_uu indefinite; the stage then falls back to iLQR's (Gauss–Newton) curvature, as Newton's hybrid does.
-    const bool tensor = second_order;
-    if (tensor) w.Hw = w.H + implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs));
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      const MatX& Hs = (tensor && attempt == 0) ? w.Hw : w.H;  // attempt 1: the iLQR fallback
-      w.Qzz = Hs.topLeftCorner(nz, nz) + w.products.FzVFz;
-      w.Quu = Hs.bottomRightCorner(nc, nc) + w.products.FuVFu;
-      w.Quz = Hs.bottomLeftCorner(nc, nz) + w.products.FuVFz;
-      w.Quu_reg = w.Quu;
-      w.Quu_reg.diagonal().array() += lambda;
-      w.llt.compute(w.Quu_reg);
-      if (w.llt.info() == Eigen::Success || !tensor) break;
-    }
+    // DDP adds V'_x · f_ww through the implicit function theorem.
+    if (second_order) w.H += implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs));
+    w.Qzz = w.H.topLeftCorner(nz, nz) + w.products.FzVFz;
+    w.Quu = w.H.bottomRightCorner(nc, nc) + w.products.FuVFu;
+    w.Quz = w.H.bottomLeftCorner(nc, nz) + w.products.FuVFz;
+    w.Quu_reg = w.Quu;
+    w.Quu_reg.diagonal().array() += lambda;
+    w.llt.compute(w.Quu_reg);
     if (w.llt.info() != Eigen::Success) return false;
     out.k[i] = -w.llt.solve(w.Qu);
     out.K[i] = -w.llt.solve(w.Quz);
@@ -210,9 +204,11 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
   if (!start_solve(problem, U0, result, log)) return result;
   auto t0 = Clock::now();
   double lambda = options.lambda;
-  // DDP's tensor terms pay near a minimum; far from it they can make the value function's curvature
-  // indefinite. So DDP takes iLQR steps until one is accepted in full (α = 1), and keeps its tensor terms
-  // while steps stay full.
+  // DDP's tensor terms pay near a minimum; far from it they make Q_uu indefinite (measured on the two-arm
+  // cloths: λ = 1e3 at O = 28 where iLQR reaches O = 0.04 with λ = 1e-9). So DDP takes iLQR steps until one
+  // is accepted in full (α = 1), and from then on its tensor terms wherever the sweep allows them; dropped
+  // only for the retry after a failed line search.
+  bool full_step_seen = false;
   bool tensor_terms = false;
   // The sweep's products are mid-sized (#z × #x × #x): Eigen's OpenMP-parallel GEMM spends more in its
   // barriers than it gains, 3× slower on a loaded 2-core machine (measured). Stages run in parallel instead
@@ -257,8 +253,17 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
     for (;;) {
       BackwardPass bp;
       const auto tb = Clock::now();
-      while (!backward_pass(problem, layout, result.trajectory, result.controls, transitions, lambda, tensor_terms,
-                                workspace, bp)) {
+      // As Newton's hybrid: the tensor terms when Q_uu + λI stays positive definite with them in every stage,
+      // else the iLQR sweep at the same λ (raising λ instead, measured on the two-arm cloths, drove it to
+      // 1e2 where the full steps crawled); λ grows only when the iLQR sweep fails too.
+      bool tensor = tensor_terms;
+      while (!backward_pass(problem, layout, result.trajectory, result.controls, transitions, lambda, tensor,
+                            workspace, bp)) {
+        if (tensor) {
+          tensor = false;
+          continue;
+        }
+        tensor = tensor_terms;
         lambda = std::max(lambda * options.lambda_factor, options.lambda_min);
         if (lambda > options.lambda_max) {
           result.status = SolveStatus::line_search_failed;
@@ -266,6 +271,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         }
       }
       result.feedback_gains = bp.K;
+      const bool step_has_tensor_terms = tensor;
       backward_seconds += since(tb);
       // A predicted decrease at round-off level of O: nothing left to gain (a line search would only accept
       // noise).
@@ -296,10 +302,21 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         result.objective = value;
         result.term_values = std::move(terms);
         accepted = true;
-        tensor_terms = options.second_order && alpha == 1.0;
+        full_step_seen = full_step_seen || alpha == 1.0;
+        tensor_terms = options.second_order && full_step_seen;
         log = IterationLog{};
         log.lambda = lambda;
-        if (options.adaptive) lambda = std::max(lambda / options.lambda_factor, options.lambda_min);
+        log.exact_hessian = step_has_tensor_terms;
+        if (options.adaptive) {
+          // Nielsen's update after a full step (by how well the model predicted it: ÷3 when exactly, kept
+          // at half), × lambda_factor after a step that needed α ≤ 1/4. A fixed ÷10 after every full step
+          // made λ cycle 0.1 ↔ 1 on the two-arm flip, every other step cut to α = 1/4 (measured).
+          const double rho = actual / std::max(expected, 1e-300);
+          if (alpha == 1.0)
+            lambda = std::max(lambda * std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)), options.lambda_min);
+          else if (alpha <= 0.25)
+            lambda = std::min(lambda * options.lambda_factor, options.lambda_max);
+        }
         log.alpha = alpha;
         log.rollouts = rollouts;
         log.solve_seconds = backward_seconds;

@@ -5,7 +5,9 @@
 /// (Eq. 30, from each step's kept factorization: f_u = −(∂g/∂x')⁻¹ ∂g/∂u, ∂x'/∂x_{i+1−l} = −(∂g/∂x')⁻¹ B_l),
 /// the backward pass of Eqs. 19 and 22, and the forward pass with feedback (Eq. 32) and backtracking on α.
 /// Two variants: iLQR drops the tensor terms V'_x·f_xx, f_ux, f_uu of Eq. 19 (Gauss–Newton in stages); DDP
-/// keeps them, through the implicit function theorem (implicit_transition_curvature in stage_layout.hpp).
+/// keeps them, through the implicit function theorem (implicit_transition_curvature in stage_transition.hpp),
+/// from its first full step on and in every sweep where they keep each Q_uu + λI positive definite (else
+/// that iteration's sweep is iLQR's at the same λ, as Newton's hybrid Hessian).
 #include <functional>
 #include <string>
 
@@ -22,10 +24,12 @@ struct IlqrOptions {
   double gradient_tolerance = 1e-9;  ///< converged when ‖dO/dU‖₂ ≤ this (adjoint gradient, as Newton's)
   int max_line_search = 30;          ///< halvings of α
   double armijo = 1e-4;              ///< accept when the actual decrease ≥ armijo × the expected one
-  /// λ added to Q_uu. Fixed (the paper's; Fig. 5 sweeps it) or adaptive (Levenberg–Marquardt style, as in
-  /// the DDP literature): ÷ lambda_factor after an accepted step, × lambda_factor when Q_uu is not positive
-  /// definite or the line search fails, within [lambda_min, lambda_max]. While λ can grow, the line search
-  /// stops at α = 1/64 (a larger λ changes the step and its gains; a tiny α only shortens it).
+  /// λ added to Q_uu. Fixed (the paper's; Fig. 5 sweeps it) or adaptive (Levenberg–Marquardt style): after
+  /// a full step (α = 1) Nielsen's gain-ratio update, λ · max(1/3, 1 − (2ρ − 1)³) with ρ = actual / predicted
+  /// decrease; × lambda_factor after a step that needed α ≤ 1/4 (the model overshot), when even the iLQR
+  /// sweep's Q_uu + λI is not positive definite, or when the line search fails; within [lambda_min,
+  /// lambda_max]. While λ can grow, the line search stops at α = 1/64 (a
+  /// larger λ changes the step and its gains; a tiny α only shortens it).
   double lambda = 1e-6;
   bool adaptive = true;
   double lambda_factor = 10.0;

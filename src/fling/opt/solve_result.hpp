@@ -29,7 +29,7 @@ struct IterationLog {
   double gradient_norm = 0;  ///< ‖dO/dU‖₂ at the iterate
   double lambda = 0;         ///< regularization added to the Hessian (or Q_uu) this iteration
   double alpha = 0;          ///< accepted step length
-  bool exact_hessian = false;  ///< Newton: the step used the exact Hessian (Eq. 10), not Gauss–Newton
+  bool exact_hessian = false;  ///< the step used the exact Hessian (Newton: Eq. 10; DDP: its tensor terms)
   int rollouts = 0;          ///< forward simulations this iteration (line-search candidates)
   /// The dynamics at the iterate: max |g| and ‖g‖₂ over every step (N). A rollout (Newton, DDP) meets
   /// them to its step tolerance at every iterate; collocation (Ipopt) only at convergence.
