@@ -50,6 +50,31 @@ void write_convergence_csv(const std::string& path, const std::vector<IterationL
       << l.constraint_violation_norm << ',' << l.dual_infeasibility << ',' << int(l.exact_hessian) << '\n';
 }
 
+/// The controls replayed by a fresh rollout (as `fling simulate` or a robot would run them, each step from
+/// its usual start): does it reproduce the solver's states? DDP's forward pass starts each step from the
+/// nominal state, collocation never rolls out, so near a fold of a step (a sheet about to buckle, two
+/// nearby equilibria) the replay can land on the other branch or fail. Prints a warning when it does.
+nlohmann::json replay_check(const Problem& problem, const SolveResult& r) {
+  const Trajectory replay = simulate(problem, r.controls, false);
+  nlohmann::json j;
+  if (!replay.ok()) {
+    j = {{"reproduced", false}, {"failed_step", replay.failed_step}};
+    std::fprintf(stderr, "  warning: a fresh rollout of these controls fails at step %d: the trajectory passes a step "
+                 "with several nearby solutions (a fold)\n", replay.failed_step);
+    return j;
+  }
+  double difference = 0;
+  for (size_t k = 0; k < replay.states.size() && k < r.trajectory.states.size(); ++k)
+    difference = std::max(difference, (replay.states[k] - r.trajectory.states[k]).lpNorm<Eigen::Infinity>());
+  const double objective = objective_value(problem, trajectory_ref(problem, replay, r.controls));
+  const bool reproduced = difference <= 1e-6;
+  j = {{"reproduced", reproduced}, {"max_state_difference", difference}, {"objective", objective}};
+  if (!reproduced)
+    std::fprintf(stderr, "  warning: a fresh rollout of these controls differs by %.3e m (objective %.6e): the "
+                 "trajectory passes a step with several nearby solutions (a fold)\n", difference, objective);
+  return j;
+}
+
 #ifdef FLING_WITH_IPOPT
 /// The scene's "solver/ipopt" options, then the command line's (later ones win in Ipopt).
 IpoptSolverOptions ipopt_options(const SolveArgs& args, const Scene& scene) {
@@ -234,6 +259,7 @@ void run_solve(const SolveArgs& args) {
                                {"max_velocity_fraction", velocity_ratio}, {"max_velocity_joint", velocity_joint},
                                {"within_limits", position_margin >= 0 && velocity_ratio <= 1}};
   }
+  if (r.controls.rows() > 0) summary["replay"] = replay_check(problem, r);
   write_results(args.out, scene, r.trajectory.states, r.controls, "solve", r.log, summary);
   write_convergence_csv(args.out + "/convergence.csv", r.log);
   if (!r.feedback_gains.empty()) {
