@@ -75,7 +75,12 @@ def main():
             s = json.load(open(summary_path))
             per = s["seconds_per_iteration"]
             lim = s.get("joint_limits", {})
-            rows.append((scene, solver, s["status"], str(s["iterations"]), f"{s['seconds']:.1f}",
+            replay = s.get("replay", {})
+            status = s["status"]
+            if replay and not replay.get("reproduced", True):  # a fold: a fresh rollout does not reproduce it
+                status += (f" (replay fails at step {replay['failed_step']})" if "failed_step" in replay
+                           else f" (replay off by {replay['max_state_difference']:.1e} m)")
+            rows.append((scene, solver, status, str(s["iterations"]), f"{s['seconds']:.1f}",
                          f"{per['total']:.3f}; {s.get('cpu_seconds', float('nan')) / max(1, s['iterations']):.3f}", f"{s['initial_objective']:.4g} → {s['objective']:.6g}",
                          task_text(s["task"]),
                          f"{lim.get('min_position_margin', float('nan')):.2f} rad / {100 * lim.get('max_velocity_fraction', float('nan')):.0f} %"))
