@@ -60,18 +60,18 @@ nlohmann::json replay_check(const Problem& problem, const SolveResult& r) {
   if (!replay.ok()) {
     j = {{"reproduced", false}, {"failed_step", replay.failed_step}};
     std::fprintf(stderr, "  warning: a fresh rollout of these controls fails at step %d: the trajectory passes a step "
-                 "with several nearby solutions (a fold)\n", replay.failed_step);
+                 "with several nearby solutions (likely a fold)\n", replay.failed_step);
     return j;
   }
   double difference = 0;
   for (size_t k = 0; k < replay.states.size() && k < r.trajectory.states.size(); ++k)
     difference = std::max(difference, (replay.states[k] - r.trajectory.states[k]).lpNorm<Eigen::Infinity>());
   const double objective = objective_value(problem, trajectory_ref(problem, replay, r.controls));
-  const bool reproduced = difference <= 1e-6;
+  const bool reproduced = difference <= 1e-6;  // m; the step tolerance gives ≈ 1e-13 (measured)
   j = {{"reproduced", reproduced}, {"max_state_difference", difference}, {"objective", objective}};
   if (!reproduced)
     std::fprintf(stderr, "  warning: a fresh rollout of these controls differs by %.3e m (objective %.6e): the "
-                 "trajectory passes a step with several nearby solutions (a fold)\n", difference, objective);
+                 "trajectory passes a step with several nearby solutions (likely a fold)\n", difference, objective);
   return j;
 }
 
@@ -259,7 +259,7 @@ void run_solve(const SolveArgs& args) {
                                {"max_velocity_fraction", velocity_ratio}, {"max_velocity_joint", velocity_joint},
                                {"within_limits", position_margin >= 0 && velocity_ratio <= 1}};
   }
-  if (r.controls.rows() > 0) summary["replay"] = replay_check(problem, r);
+  if (r.trajectory.ok()) summary["replay"] = replay_check(problem, r);  // (a failed rollout has nothing to compare)
   write_results(args.out, scene, r.trajectory.states, r.controls, "solve", r.log, summary);
   write_convergence_csv(args.out + "/convergence.csv", r.log);
   if (!r.feedback_gains.empty()) {
