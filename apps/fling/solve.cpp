@@ -52,8 +52,8 @@ void write_convergence_csv(const std::string& path, const std::vector<IterationL
 
 /// The controls replayed by a fresh rollout (as `fling simulate` or a robot would run them, each step from
 /// its usual start): does it reproduce the solver's states? DDP's forward pass starts each step from the
-/// nominal state, collocation never rolls out, so near a fold of a step (a sheet about to buckle, two
-/// nearby equilibria) the replay can land on the other branch or fail. Prints a warning when it does.
+/// nominal state, so near a fold of a step (a sheet about to buckle, two nearby equilibria) the replay can
+/// land on the other branch or fail. Prints a warning when it does.
 nlohmann::json replay_check(const Problem& problem, const SolveResult& r) {
   const Trajectory replay = simulate(problem, r.controls, false);
   nlohmann::json j;
@@ -259,7 +259,9 @@ void run_solve(const SolveArgs& args) {
                                {"max_velocity_fraction", velocity_ratio}, {"max_velocity_joint", velocity_joint},
                                {"within_limits", position_margin >= 0 && velocity_ratio <= 1}};
   }
-  if (r.trajectory.ok()) summary["replay"] = replay_check(problem, r);  // (a failed rollout has nothing to compare)
+  // Ipopt's trajectory already is that rollout (summary ipopt.rollout_state_distance compares it with the
+  // collocation states); a failed rollout has nothing to compare.
+  if (args.solver != "ipopt" && r.trajectory.ok()) summary["replay"] = replay_check(problem, r);
   write_results(args.out, scene, r.trajectory.states, r.controls, "solve", r.log, summary);
   write_convergence_csv(args.out + "/convergence.csv", r.log);
   if (!r.feedback_gains.empty()) {
