@@ -95,6 +95,12 @@ TEST(ObjectiveTerms, JointLimitsPenalizeOnlyTheExcessOverTheMarginAndIgnoreConti
               smooth_penalty(0.04, 10.0, tau).e + smooth_penalty(0.15, 10.0, tau).e, 1e-14);
   EXPECT_LT(JointLimitTerm(limits, 0.05, 1, 10.0, false, tau).value(t.ref()),
             JointLimitTerm(limits, 0.05, 1, 10.0, false).value(t.ref()));  // the ramp is softer than w/2 e²
+  // A velocity margin m_v = 0.25 moves joint 2's velocity bound from 4 to 3 rad/s.
+  EXPECT_NEAR(JointLimitTerm(limits, 0.05, 1, 10.0, true, 0.0, 0.25).value(t.ref()),
+              5.0 * (0.04 * 0.04 + 0.15 * 0.15 + (f + 1.0) * (f + 1.0)), 1e-9);
+  t.controls.row(1) << 0.9, 0.0, 1.0 + 3.5 * t.time_step;  // 3.5 rad/s: inside the URDF limit, beyond 3
+  EXPECT_EQ(JointLimitTerm(limits, 0.05, 1, 10.0, true).value(t.ref()), 0.0);
+  EXPECT_NEAR(JointLimitTerm(limits, 0.05, 1, 10.0, true, 0.0, 0.25).value(t.ref()), 5.0 * 0.5 * 0.5, 1e-9);
 }
 
 TEST(Objective, SumsTermsAndReportsThemByName) {

@@ -62,7 +62,7 @@ const json kEveryKind = json::parse(R"({
                  {"nodes": {"indices": [3]}, "step": 1, "target": [0, 0, -1]}],
   "joint_acceleration": {"weight": 1e-4},
   "joint_velocity": {"weight": 0},
-  "joint_limits": {"weight": 1e3, "margin": 0.05, "velocity": true}
+  "joint_limits": {"weight": 1e3, "margin": 0.05, "velocity": true, "velocity_margin": 0.05}
 })");
 
 TEST(ObjectiveSpec, ParsesEveryKind) {
@@ -91,6 +91,7 @@ TEST(ObjectiveSpec, ParsesEveryKind) {
   EXPECT_DOUBLE_EQ(o.joint_velocity->weight, 0.0);
   EXPECT_DOUBLE_EQ(o.joint_limits->margin, 0.05);
   EXPECT_TRUE(o.joint_limits->velocity);
+  EXPECT_DOUBLE_EQ(o.joint_limits->velocity_margin, 0.05);
 }
 
 TEST(ObjectiveSpec, SceneWithoutObjectiveHasNone) {
@@ -196,6 +197,8 @@ TEST(ObjectiveSpec, ErrorsNameFilePointerAndValue) {
   expect(yumi_rod({{"joint_limits", {{"margin", -0.1}}}}), {"/objective/joint_limits/margin = -0.1"});
   expect(yumi_rod({{"joint_limits", {{"velocity", "yes"}}}}), {"/objective/joint_limits/velocity"});
   expect(yumi_rod({{"joint_limits", {{"transition", -0.01}}}}), {"/objective/joint_limits/transition = -0.01", "non-negative"});
+  expect(yumi_rod({{"joint_limits", {{"velocity_margin", 1.0}}}}), {"/objective/joint_limits/velocity_margin = 1", "[0, 1)"});
+  expect(yumi_rod({{"joint_limits", {{"velocity_margin", -0.05}}}}), {"/objective/joint_limits/velocity_margin = -0.05"});
 }
 
 }  // namespace

@@ -117,6 +117,9 @@ std::vector<ObjectiveCase> all_objective_cases() {
       // A transition τ = 0.3 puts some excesses inside the smooth ramp, some beyond it.
       cases.push_back({"joint_limit_smooth" + c + s,
                        std::make_shared<JointLimitTerm>(test_limits(nc), 0.05, k, 50.0, true, 0.3), lt});
+      // A velocity margin of 10 %: the limits 3 and 6 rad/s become 2.7 and 5.4 (the velocities stay ≥ 0.3 away).
+      cases.push_back({"joint_limit_velocity_margin" + c + s,
+                       std::make_shared<JointLimitTerm>(test_limits(nc), 0.05, k, 50.0, true, 0.3, 0.1), lt});
     }
   }
   return cases;

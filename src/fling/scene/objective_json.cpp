@@ -115,6 +115,9 @@ ObjectiveSpec read_objective(const JsonObject& o) {
     s.margin = l.number("margin", s.margin);
     if (s.margin < 0) throw l.error("margin", "must be non-negative");
     s.velocity = l.boolean("velocity", s.velocity);
+    s.velocity_margin = l.number("velocity_margin", s.velocity_margin);
+    if (!(s.velocity_margin >= 0 && s.velocity_margin < 1))
+      throw l.error("velocity_margin", "must be in [0, 1) (a fraction of each velocity limit)");
     s.transition = l.number("transition", s.transition);
     if (!(s.transition >= 0)) throw l.error("transition", "must be non-negative (0: the plain quadratic, C1)");
     l.finish();

@@ -114,7 +114,8 @@ Objective build_objective(const ObjectiveSpec& spec, const Scene& scene) {
     }
     if (l.weight > 0)
       for (int k = 0; k < n; ++k)
-        objective.add("joint_limits", std::make_shared<JointLimitTerm>(limits, l.margin, k, l.weight, l.velocity, l.transition));
+        objective.add("joint_limits", std::make_shared<JointLimitTerm>(limits, l.margin, k, l.weight, l.velocity,
+                                                                          l.transition, l.velocity_margin));
   }
   return objective;
 }

@@ -66,6 +66,7 @@ struct JointLimitSpec {
   double weight = 1e3;   ///< w, per rad² (and per (rad/s)² for velocities)
   double margin = 0.0;   ///< kept from each URDF position bound, rad or m
   bool velocity = false; ///< also the URDF velocity limits
+  double velocity_margin = 0.0; ///< fraction of each velocity limit kept free, [0, 1)
   double transition = 0.02; ///< τ, rad (rad/s for velocities): the penalty's curvature ramps up over it (C³)
   std::string where;
 };

@@ -22,15 +22,15 @@ double excess(double x, double lo, double hi) {
 }  // namespace
 
 JointLimitTerm::JointLimitTerm(const ControlLimits& limits, double margin, int step, double weight, bool velocity,
-                               double transition)
+                               double transition, double velocity_margin)
     : lower_((limits.lower.array() + margin).matrix()),
       upper_((limits.upper.array() - margin).matrix()),
-      velocity_limit_(limits.velocity),
+      velocity_limit_(((1.0 - velocity_margin) * limits.velocity.array()).matrix()),  // ∞ stays ∞
       step_(step),
       weight_(weight),
       velocity_(velocity),
       transition_(transition) {
-  assert(step_ >= 0 && margin >= 0 && transition >= 0);
+  assert(step_ >= 0 && margin >= 0 && transition >= 0 && velocity_margin >= 0 && velocity_margin < 1);
   assert((lower_.array() <= upper_.array()).all());
 }
 
