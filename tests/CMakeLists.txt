@@ -58,4 +58,13 @@ if(FLING_BUILD_VIEWER)
             --out ${FLING_VIEWER_TEST_DIR}/convergence.png)
   set_tests_properties(viewer_e2e viewer_render viewer_render_convergence PROPERTIES
     FIXTURES_REQUIRED viewer_result LABELS browser TIMEOUT 300)
+  # A point mass on a cable: no surface triangles, a ball and the cable line instead.
+  set(FLING_VIEWER_PENDULUM_DIR ${CMAKE_CURRENT_BINARY_DIR}/viewer_e2e_pendulum)
+  add_test(NAME viewer_result_folder_pendulum
+    COMMAND fling_cli solve ${PROJECT_SOURCE_DIR}/scenes/pendulum_hit_1.json --quiet --out ${FLING_VIEWER_PENDULUM_DIR})
+  set_tests_properties(viewer_result_folder_pendulum PROPERTIES FIXTURES_SETUP viewer_result_pendulum LABELS browser)
+  add_test(NAME viewer_e2e_pendulum
+    COMMAND ${FLING_NODE} ${PROJECT_SOURCE_DIR}/web/viewer/test/e2e.mjs ${FLING_VIEWER_PENDULUM_DIR}
+            ${FLING_VIEWER_PENDULUM_DIR}/e2e.png)
+  set_tests_properties(viewer_e2e_pendulum PROPERTIES FIXTURES_REQUIRED viewer_result_pendulum LABELS browser TIMEOUT 300)
 endif()

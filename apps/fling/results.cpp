@@ -50,7 +50,7 @@ void write_results(const std::string& dir, const Scene& scene, const std::vector
     write_link_frames_csv(dir + "/handles.csv", names, frames, h);
     summary["files"]["handles"] = dir + "/handles.csv";
   }
-  const ViewerData viewer = viewer_data(scene, command, states, frames, convergence);
+  const ViewerData viewer = viewer_data(scene, command, states, frames, controls, convergence);
   const ViewerPageOptions page;
   write_viewer_page(dir + "/index.html", viewer, viewer_script(), page);
   summary["files"]["viewer"] = dir + "/index.html";

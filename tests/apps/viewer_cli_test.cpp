@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -44,6 +45,41 @@ TEST(ViewerCli, SimulateWritesASelfContainedPage) {
   const nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
   EXPECT_EQ(summary["files"]["viewer"], (dir / "index.html").string());
   std::filesystem::remove_all(dir);
+}
+
+// The page's JSON document (between the data script's tags).
+nlohmann::json page_data(const std::filesystem::path& page_path) {
+  std::ifstream f(page_path);
+  std::stringstream page;
+  page << f.rdbuf();
+  const std::string html = page.str();
+  const std::string open = "id=\"fling-data\">";
+  const size_t begin = html.find(open) + open.size();
+  return nlohmann::json::parse(html.substr(begin, html.find("</script>", begin) - begin));
+}
+
+// A cable's drawn end must be the real one: on a hanging pendulum (robot-carried, and handle-carried) the bob
+// stays at the rest length (plus its sub-mm stretch) from the anchor the page draws, in every frame.
+TEST(ViewerCli, CablesAreDrawnFromTheirAnchorsAtEveryFrame) {
+  for (const std::string scene : {"pendulum_hit_1", "pendulum_swing"}) {
+    const auto dir = temp_dir("cable_" + scene);
+    const CliRun r = run("simulate " + kScenes + scene + ".json --steps 6 -q --out " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.output;
+    const nlohmann::json d = page_data(dir / "index.html");
+    ASSERT_EQ(d["cables"].size(), 1u) << scene;
+    const nlohmann::json& cable = d["cables"][0];
+    ASSERT_EQ(cable["anchors"].size(), d["frames"]["count"].get<size_t>()) << scene;
+    const int node = cable["node"].get<int>();
+    const double rest = cable["rest_length"].get<double>();
+    for (size_t k = 0; k < cable["anchors"].size(); ++k) {
+      const nlohmann::json& a = cable["anchors"][k];
+      const nlohmann::json& x = d["mesh"]["positions"][k];
+      double dist2 = 0;
+      for (int c = 0; c < 3; ++c) dist2 += std::pow(x[3 * node + c].get<double>() - a[c].get<double>(), 2);
+      EXPECT_NEAR(std::sqrt(dist2), rest, 2e-3) << scene << ", frame " << k;
+    }
+    std::filesystem::remove_all(dir);
+  }
 }
 
 TEST(ViewerCli, RenderNamesWhatIsMissing) {

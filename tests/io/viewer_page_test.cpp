@@ -36,6 +36,9 @@ ViewerData box_data(int frames) {
     d.link_frames.push_back({Eigen::Isometry3d::Identity(), hand});
   }
   d.planes = {{Vec3::UnitZ(), 0.0}};
+  // A cable from the hand to node 59, its anchor rising with the hand's frame index.
+  d.cables = {{59, 0.25, {}}};
+  for (int k = 0; k < frames; ++k) d.cables[0].anchors.push_back(Vec3(0, 0, 0.3 + 0.01 * k));
   d.targets = {{"hit", "target", frames - 1, {0, 1}, {Vec3(0.1, 0.2, 0.3)}, Vec3::Zero()}};
   d.convergence = {{0, 10.0, 3.0}, {1, 0.5, 0.1}};
   return d;
@@ -74,6 +77,11 @@ TEST(ViewerPage, JsonHasWhatThePageReads) {
   EXPECT_DOUBLE_EQ(j["links"]["frames"][1][9].get<double>(), 0.3);  // the hand's z
   EXPECT_NEAR(j["links"]["frames"][1][12].get<double>(), std::sin(0.05), 1e-5);  // q.z of a 0.1 rad turn
   EXPECT_EQ(j["planes"][0]["normal"], json({0.0, 0.0, 1.0}));
+  ASSERT_EQ(j["cables"].size(), 1u);
+  EXPECT_EQ(j["cables"][0]["node"], 59);
+  EXPECT_EQ(j["cables"][0]["rest_length"], 0.25);
+  ASSERT_EQ(j["cables"][0]["anchors"].size(), 3u);  // one per frame
+  EXPECT_EQ(j["cables"][0]["anchors"][2], json({0.0, 0.0, 0.32}));
   EXPECT_EQ(j["targets"][0]["name"], "hit");
   EXPECT_EQ(j["targets"][0]["step"], 2);
   EXPECT_EQ(j["targets"][0]["nodes"], json({0, 1}));
@@ -98,6 +106,7 @@ TEST(ViewerPage, LargeResultsKeepEverySthFrameAndTheLast) {
   EXPECT_EQ(j["frames"]["total"], 11);
   EXPECT_EQ(j["frames"]["steps"], json({0, 3, 6, 9, 10}));
   EXPECT_EQ(j["links"]["frames"].size(), 5u);
+  EXPECT_EQ(j["cables"][0]["anchors"].size(), 5u);  // the cables' anchors follow the kept frames
 }
 
 TEST(ViewerPage, PageInlinesDataAndScriptAndCannotBeBrokenOutOf) {

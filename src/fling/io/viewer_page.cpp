@@ -51,6 +51,16 @@ json link_json(const ViewerData& data, const std::vector<int>& kept, double reso
           {"frames", std::move(frames)}};
 }
 
+json cables_json(const ViewerData& data, const std::vector<int>& kept, double resolution) {
+  json out = json::array();
+  for (const ViewerCable& c : data.cables) {
+    json anchors = json::array();
+    for (int k : kept) anchors.push_back(vec3(c.anchors.at(static_cast<size_t>(k)), resolution));
+    out.push_back({{"node", c.node}, {"rest_length", c.rest_length}, {"anchors", std::move(anchors)}});
+  }
+  return out;
+}
+
 json targets_json(const ViewerData& data, double resolution) {
   json out = json::array();
   for (const ViewerTarget& t : data.targets) {
@@ -113,6 +123,7 @@ std::string viewer_json(const ViewerData& data, const ViewerPageOptions& options
       {"mesh", {{"nodes", per_frame / 3}, {"triangles", std::move(triangles)}, {"positions", std::move(positions)}}},
       {"links", link_json(data, kept, res)},
       {"planes", std::move(planes)},
+      {"cables", cables_json(data, kept, res)},
       {"targets", targets_json(data, res)},
       {"convergence", std::move(convergence)},
   };

@@ -31,6 +31,13 @@ struct ViewerPlane {
   double offset = 0;            ///< m
 };
 
+/// A cable from its anchor (carried by a gripper or a handle) to a node: drawn as a line, taut or slack.
+struct ViewerCable {
+  int node = 0;
+  double rest_length = 0;    ///< L, m: the cable is taut where ‖x_node − anchor‖ ≥ L
+  std::vector<Vec3> anchors;  ///< the anchor's world position at every frame (as ViewerData::states), m
+};
+
 /// A convergence log entry (objective per iteration).
 struct ViewerIteration {
   int iteration = 0;
@@ -52,6 +59,7 @@ struct ViewerData {
   std::vector<int> link_parents;  ///< per link: parent index or −1; a robot draws a capsule from parent to link
   bool links_are_robot = false;   ///< false: handles (drawn as grippers only, no capsules)
   std::vector<ViewerPlane> planes;
+  std::vector<ViewerCable> cables;
   std::vector<ViewerTarget> targets;
   std::vector<ViewerIteration> convergence;  ///< empty: no plot
 };

@@ -5,7 +5,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import css from './style.css';
 import { frameOfStep, hashOptions, readData } from './data.js';
-import { Body, Links, Targets, planes, sceneBox } from './world.js';
+import { Body, Cables, Links, Targets, planes, sceneBox } from './world.js';
 import { convergencePlot } from './plot.js';
 
 const style = document.createElement('style');
@@ -76,7 +76,8 @@ function start3d() {
   const body = new Body(data);
   const links = data.links ? new Links(data) : null;
   const targets = new Targets(data);
-  scene.add(body.group, targets.group);
+  const cables = new Cables(data);
+  scene.add(body.group, targets.group, cables.group);
   if (links) scene.add(links.group);
 
   const state = { frame: 0, playing: false, speed: 1, overlay: [], clock: 0 };
@@ -89,6 +90,7 @@ function start3d() {
     state.frame = Math.max(0, Math.min(data.frames.count - 1, Math.round(i)));
     body.show(state.frame);
     if (links) links.show(state.frame);
+    cables.show(state.frame);
     targets.show(state.frame);
     ui.update();
     draw();
@@ -105,7 +107,9 @@ function start3d() {
       const g = new THREE.Group();
       const b = new Body(data, opacity);
       b.show(f);
-      g.add(b.group);
+      const c = new Cables(data, opacity);
+      c.show(f);
+      g.add(b.group, c.group);
       if (links) {
         const l = new Links(data, opacity);
         l.show(f);
@@ -172,6 +176,8 @@ function start3d() {
     meshNodes: data.mesh.nodes,
     meshTriangles: data.mesh.triangles.length / 3,
     robotLinks: links ? links.shapes : 0,
+    cables: cables.cables.length,
+    tautCables: () => cables.taut.filter(Boolean).length,
     targets: data.targets.length,
     hasConvergencePlot: Boolean(document.querySelector('#side svg.plot')),
     setFrame, setOverlay, play, pause,

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The 3D scene: the deformable body's surface, the robot as capsules between link origins (or handles as
-// small grippers), the contact planes, the targets; ghosts are extra bodies and robots at other frames.
+// small grippers), cables, the contact planes, the targets; ghosts are extra bodies and robots at other frames.
 import * as THREE from 'three';
 import { frameOfStep, meanOf } from './data.js';
 
@@ -102,6 +102,42 @@ export class Links {
           part.rod.scale.set(1, length, 1);
         }
       }
+    });
+  }
+}
+
+/** Cables as lines from their anchor to their node: dark when taut (‖x − a‖ ≥ L), light and dashed when slack. */
+export class Cables {
+  constructor(data, opacity = 1) {
+    this.data = data;
+    this.cables = data.cables ?? [];
+    this.group = new THREE.Group();
+    const faded = { transparent: opacity < 1, opacity };
+    this.tautMaterial = new THREE.LineBasicMaterial({ color: 0x202020, ...faded });
+    this.slackMaterial = new THREE.LineDashedMaterial({ color: 0x9a9a9a, dashSize: 0.012, gapSize: 0.008, ...faded });
+    this.lines = this.cables.map(() => {
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(6), 3));
+      const line = new THREE.Line(geometry, this.tautMaterial);
+      this.group.add(line);
+      return line;
+    });
+    this.taut = this.cables.map(() => true);
+  }
+
+  show(frame) {
+    const x = this.data.mesh.positions[frame];
+    this.cables.forEach((c, i) => {
+      const a = c.anchors[frame];
+      const n = 3 * c.node;
+      const line = this.lines[i];
+      const attr = line.geometry.getAttribute('position');
+      attr.array.set([a[0], a[1], a[2], x[n], x[n + 1], x[n + 2]]);
+      attr.needsUpdate = true;
+      line.geometry.computeBoundingSphere();
+      this.taut[i] = Math.hypot(x[n] - a[0], x[n + 1] - a[1], x[n + 2] - a[2]) >= c.rest_length;
+      line.material = this.taut[i] ? this.tautMaterial : this.slackMaterial;
+      if (!this.taut[i]) line.computeLineDistances();  // the dashes need them
     });
   }
 }

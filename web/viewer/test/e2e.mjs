@@ -50,7 +50,12 @@ try {
   await page.goto(url, { waitUntil: 'load' });
   await page.waitForFunction(() => window.flingViewer?.ready === true, null, { timeout: 30000 });
   const v = await page.evaluate(() => ({ ...window.flingViewer }));
-  check(v.meshTriangles > 0, `mesh: ${v.meshTriangles} surface triangles, ${v.meshNodes} nodes`);
+  check(v.meshTriangles > 0 || v.meshNodes > 0, `mesh: ${v.meshTriangles} surface triangles, ${v.meshNodes} nodes`);
+  // Every Table I scene with cables starts hanging at rest: at frame 0 each cable carries its load.
+  if (v.cables > 0) {
+    const taut = await page.evaluate(() => window.flingViewer.tautCables());
+    check(taut === v.cables, `cables: ${v.cables} drawn, ${taut} taut at frame 0`);
+  }
   check(v.robotLinks > 0, `robot: ${v.robotLinks} links drawn`);
   check(v.frameCount > 1 && (await page.locator('#timeline').count()) === 1, `timeline: ${v.frameCount} frames`);
   check(await page.locator('canvas').isVisible(), 'the 3D canvas is shown');
