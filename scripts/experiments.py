@@ -32,6 +32,21 @@ def task_text(task):
     return "; ".join(parts)
 
 
+def refined_text(refined):
+    """The plan rolled out again at h/f: how far its states move, and its position metrics there."""
+    if not refined:
+        return "—"
+    if not refined.get("ok", False):
+        return f"h/{refined['factor']}: rollout fails at step {refined.get('failed_step')}"
+    parts = [f"h/{refined['factor']}: Δx ≤ {refined['max_state_difference'] * 1000:.2g} mm"]
+    for m in refined["task"]:
+        if m["kind"] == "target":
+            parts.append(f"{m['name']} {m['distance'] * 1000:.2f} mm")
+        elif m["kind"] == "placement":
+            parts.append(f"{m['name']} {m['mean_distance'] * 1000:.2f} / {m['max_distance'] * 1000:.2f} mm")
+    return "; ".join(parts)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("build")
@@ -53,7 +68,7 @@ def main():
             summary_path = os.path.join(out, "summary.json")
             if args.collect:
                 if not os.path.exists(summary_path):
-                    rows.append((scene, solver, "not run", "", "", "", "", "", ""))
+                    rows.append((scene, solver, "not run", "", "", "", "", "", "", ""))
                     continue
                 run, wall = subprocess.CompletedProcess(cmd, 0, "", ""), float("nan")
             else:
@@ -70,7 +85,7 @@ def main():
             if run.returncode != 0 or not os.path.exists(summary_path):
                 if not args.collect:
                     print(open(log_path).read(), file=sys.stderr)
-                rows.append((scene, solver, "failed", "", "", "", "", "", ""))
+                rows.append((scene, solver, "failed", "", "", "", "", "", "", ""))
                 continue
             s = json.load(open(summary_path))
             per = s["seconds_per_iteration"]
@@ -83,10 +98,11 @@ def main():
             rows.append((scene, solver, status, str(s["iterations"]), f"{s['seconds']:.1f}",
                          f"{per['total']:.3f}; {s.get('cpu_seconds', float('nan')) / max(1, s['iterations']):.3f}", f"{s['initial_objective']:.4g} → {s['objective']:.6g}",
                          task_text(s["task"]),
-                         f"{lim.get('min_position_margin', float('nan')):.2f} rad / {100 * lim.get('max_velocity_fraction', float('nan')):.0f} %"))
+                         f"{lim.get('min_position_margin', float('nan')):.2f} rad / {100 * lim.get('max_velocity_fraction', float('nan')):.0f} %",
+                         refined_text(s.get("refined"))))
             print(f"[experiments]   {s['status']} after {s['iterations']} iterations, {wall:.1f} s", file=sys.stderr)
     header = ("| scene | solver | status | iterations | seconds | s/iteration (wall; CPU) | objective (initial → final) | task | "
-              "joint margin / peak velocity |\n|---|---|---|---|---|---|---|---|---|\n")
+              "joint margin / peak velocity | same plan at h/2 |\n|---|---|---|---|---|---|---|---|---|---|\n")
     table = header + "".join("| " + " | ".join(r) + " |\n" for r in rows)
     path = args.table or os.path.join(args.out, "experiments.md")
     with open(path, "w") as f:

@@ -18,6 +18,7 @@
 #include "fling/opt/collocation/ipopt_solver.hpp"
 #endif
 #include "fling/opt/newton_solver.hpp"
+#include "fling/scene/refined_scene.hpp"
 #include "fling/scene/scene_problem.hpp"
 #include "results.hpp"
 
@@ -34,6 +35,7 @@ struct SolveArgs {
   std::vector<std::string> ipopt_options;  ///< "name=value", after the scene's
   bool ipopt_gradient_scaling = false;
   std::optional<double> ipopt_proximal;  ///< else the scene's solver/ipopt_proximal
+  int refine = 2;  ///< also roll the plan out at h/refine (≤ 1: not)
   bool quiet = false;
 };
 
@@ -73,6 +75,55 @@ nlohmann::json replay_check(const Problem& problem, const SolveResult& r) {
     std::fprintf(stderr, "  warning: a fresh rollout of these controls differs by %.3e m (objective %.6e): the "
                  "trajectory passes a step with several nearby solutions (likely a fold)\n", difference, objective);
   return j;
+}
+
+nlohmann::json metrics_json(const std::vector<TaskMetric>& metrics) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const TaskMetric& m : metrics) {
+    nlohmann::json j = {{"name", m.name}, {"kind", m.kind}, {"step", m.step}, {"time", m.time}};
+    if (m.kind == "target") j["distance"] = m.distance;
+    if (m.kind == "placement") j["mean_distance"] = m.distance, j["max_distance"] = m.max_distance;
+    if (m.kind == "velocity") j["speed"] = m.speed, j["speed_along"] = m.speed_along;
+    out.push_back(j);
+  }
+  return out;
+}
+
+/// The plan at h/factor (refined_scene.hpp): a fresh rollout of the same joint trajectory, interpolated, with
+/// the task metrics there and the largest difference from the solver's states at the common times.
+nlohmann::json refined_check(const Scene& scene, const SolveResult& r, int factor) {
+  const Scene fine = build_scene(refined_spec(scene.spec, factor));
+  const MatX controls = refined_controls(scene, r.controls, factor);
+  const Trajectory t = rollout(*fine.model, fine.initial_history, fine.step_anchors(&controls));
+  nlohmann::json j = {{"factor", factor}, {"time_step", fine.spec.time_step}, {"ok", t.ok()}};
+  if (!t.ok()) {
+    j["failed_step"] = t.failed_step;
+    return j;
+  }
+  double difference = 0;
+  for (size_t k = 0; k < r.trajectory.states.size(); ++k)
+    difference = std::max(difference, (t.states[k * factor] - r.trajectory.states[k]).lpNorm<Eigen::Infinity>());
+  j["max_state_difference"] = difference;
+  j["task"] = metrics_json(task_metrics(fine, t.states));
+  return j;
+}
+
+/// One line of a refined check for the console.
+void print_refined(const nlohmann::json& j) {
+  std::printf("  at h/%d (the same joint trajectory, interpolated): ", j["factor"].get<int>());
+  if (!j["ok"].get<bool>()) {
+    std::printf("the rollout fails at step %d\n", j["failed_step"].get<int>());
+    return;
+  }
+  std::printf("states differ by up to %.3e m", j["max_state_difference"].get<double>());
+  for (const auto& m : j["task"]) {
+    const std::string kind = m["kind"];
+    if (kind == "target") std::printf("; %s %.2f mm", m["name"].get<std::string>().c_str(), 1e3 * m["distance"].get<double>());
+    if (kind == "placement")
+      std::printf("; %s mean %.2f / max %.2f mm", m["name"].get<std::string>().c_str(),
+                  1e3 * m["mean_distance"].get<double>(), 1e3 * m["max_distance"].get<double>());
+  }
+  std::printf("\n");
 }
 
 #ifdef FLING_WITH_IPOPT
@@ -228,15 +279,7 @@ void run_solve(const SolveArgs& args) {
     terms[name] = terms.value(name, 0.0) + r.term_values[i];
   }
   summary["terms"] = terms;
-  nlohmann::json metrics = nlohmann::json::array();
-  for (const TaskMetric& m : task_metrics(scene, r.trajectory.states)) {
-    nlohmann::json j = {{"name", m.name}, {"kind", m.kind}, {"step", m.step}, {"time", m.time}};
-    if (m.kind == "target") j["distance"] = m.distance;
-    if (m.kind == "placement") j["mean_distance"] = m.distance, j["max_distance"] = m.max_distance;
-    if (m.kind == "velocity") j["speed"] = m.speed, j["speed_along"] = m.speed_along;
-    metrics.push_back(j);
-  }
-  summary["task"] = metrics;
+  summary["task"] = metrics_json(task_metrics(scene, r.trajectory.states));
   {
     // The trajectory against the URDF's limits: the smallest distance to a position bound (rad or m) and
     // the largest |velocity| as a fraction of the velocity limit (backward differences, u_{−1} first).
@@ -262,6 +305,7 @@ void run_solve(const SolveArgs& args) {
   // Ipopt's trajectory already is that rollout (summary ipopt.rollout_state_distance compares it with the
   // collocation states); a failed rollout has nothing to compare.
   if (args.solver != "ipopt" && r.trajectory.ok()) summary["replay"] = replay_check(problem, r);
+  if (args.refine > 1 && r.trajectory.ok()) summary["refined"] = refined_check(scene, r, args.refine);
   write_results(args.out, scene, r.trajectory.states, r.controls, "solve", r.log, summary);
   write_convergence_csv(args.out + "/convergence.csv", r.log);
   if (!r.feedback_gains.empty()) {
@@ -293,6 +337,7 @@ void run_solve(const SolveArgs& args) {
   std::printf("  joint limits: closest %.3f rad to a bound (%s), fastest %.0f%% of its velocity limit (%s)\n",
               jl["min_position_margin"].get<double>(), jl["min_position_margin_joint"].get<std::string>().c_str(),
               100 * jl["max_velocity_fraction"].get<double>(), jl["max_velocity_joint"].get<std::string>().c_str());
+  if (summary.contains("refined")) print_refined(summary["refined"]);
   if (!is_converged(r.status)) set_exit_code(1);
 }
 
@@ -320,6 +365,11 @@ void add_solve(CLI::App& app) {
                   "adaptive (Gauss-Newton until a step needs alpha <= 1/4, then hybrid); "
                   "Ipopt's Hessian of the Lagrangian: gauss_newton (also for adaptive) or full")
       ->capture_default_str();
+  cmd->add_option("--refine", args->refine,
+                  "also roll the plan out at h/N (the same joint trajectory, interpolated) and report its task "
+                  "metrics: the time discretization's error (1: not)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
   cmd->callback([args] { run_solve(*args); });
 }

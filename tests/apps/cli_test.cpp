@@ -117,6 +117,18 @@ TEST(Cli, SolvePendulumHitsItsTargetAndOutputsAgree) {
   // A fresh rollout of the written controls reproduces the solve (Newton's rollouts are that rollout).
   EXPECT_TRUE(s["replay"]["reproduced"].get<bool>()) << s["replay"].dump();
   EXPECT_EQ(s["replay"]["max_state_difference"].get<double>(), 0.0);
+  // The same joint trajectory at h/2: the same task terms at the same times, near (the time discretization's
+  // error: 0.2 mm measured) but not at the coarse states.
+  const nlohmann::json& fine = s["refined"];
+  ASSERT_TRUE(fine["ok"].get<bool>()) << fine.dump();
+  EXPECT_EQ(fine["factor"], 2);
+  EXPECT_NEAR(fine["time_step"].get<double>(), 0.5 / 90, 1e-15);  // the scene's h = 1/90 s
+  ASSERT_EQ(fine["task"].size(), s["task"].size());
+  EXPECT_EQ(fine["task"][0]["name"], s["task"][0]["name"]);
+  EXPECT_EQ(fine["task"][0]["step"].get<int>(), 2 * s["task"][0]["step"].get<int>());
+  EXPECT_GT(fine["max_state_difference"].get<double>(), 1e-6);
+  EXPECT_LT(fine["max_state_difference"].get<double>(), 5e-3);
+  EXPECT_LT(fine["task"][0]["distance"].get<double>(), 5e-3);
   // convergence.csv: one row per logged iteration, the last objective = summary's.
   std::ifstream csv(dir / "convergence.csv");
   std::string line, last;
