@@ -136,23 +136,34 @@ TEST(Step, IterationCapIsReportedAndTheBestIterateKept) {
   EXPECT_NE(t.failure_message(0.025).find("step 0"), std::string::npos);
 }
 
-TEST(Step, ConvergedAtAnUnstableEquilibriumIsNotDifferentiable) {
-  // A slender bar (0.4 m, 2×2 nodes across 2 cm) shortened end to end by 2.5 cm, no gravity, a long step
-  // (h = 1 s: inertia ≪ stiffness). From the straight start Newton stays straight and converges to the
-  // straight compressed state: past the discrete bar's buckling load, so a saddle of the incremental
-  // potential (measured: smallest eigenvalue of ∂g/∂x −0.15 N/m; 2.0 cm: +0.08, positive definite; from
-  // 2.8 cm on Newton leaves the saddle and does not converge in 50 iterations).
-  const TetMesh mesh = box_mesh(12, 2, 2, Vec3(0.4, 0.02, 0.02));
+/// A slender bar (0.4 m, 2×2 nodes across 2 cm) shortened end to end by 2.5 cm, no gravity, a long step
+/// (h = 1 s: inertia ≪ stiffness): past the discrete bar's buckling load, the straight compressed state is
+/// a saddle of the incremental potential (measured: smallest eigenvalue of ∂g/∂x −0.15 N/m; 2.0 cm: +0.08).
+struct BuckledBar {
+  TetMesh mesh = box_mesh(12, 2, 2, Vec3(0.4, 0.02, 0.02));
   ElasticBodySpec spec;
-  spec.gravity = Vec3::Zero();
-  spec.clamped = nodes_at_min_x(mesh);
-  const double x_max = mesh.rest.col(0).maxCoeff();
-  for (int i = 0; i < mesh.num_nodes(); ++i)
-    if (mesh.rest(i, 0) >= x_max - 1e-9) spec.clamped.push_back(i);
-  VecX anchors = rest_anchors(mesh, spec);
-  for (size_t j = 0; j < spec.clamped.size(); ++j)
-    if (mesh.rest(spec.clamped[j], 0) >= x_max - 1e-9) anchors[3 * j] -= 0.025;
-  StepModel model(elastic_body(mesh, spec), BdfScheme::bdf1(), 1.0);
+  VecX anchors;
+  BuckledBar() {
+    spec.gravity = Vec3::Zero();
+    spec.clamped = nodes_at_min_x(mesh);
+    const double x_max = mesh.rest.col(0).maxCoeff();
+    for (int i = 0; i < mesh.num_nodes(); ++i)
+      if (mesh.rest(i, 0) >= x_max - 1e-9) spec.clamped.push_back(i);
+    anchors = rest_anchors(mesh, spec);
+    for (size_t j = 0; j < spec.clamped.size(); ++j)
+      if (mesh.rest(spec.clamped[j], 0) >= x_max - 1e-9) anchors[3 * j] -= 0.025;
+  }
+};
+
+TEST(Step, ConvergedAtAnUnstableEquilibriumIsNotDifferentiable) {
+  // Without branch selection Newton from the straight start stays straight and converges to the saddle
+  // (from 2.8 cm on it leaves it and does not converge in 50 iterations).
+  const BuckledBar bar;
+  const TetMesh& mesh = bar.mesh;
+  const VecX& anchors = bar.anchors;
+  NewtonOptions plain_newton;
+  plain_newton.branch_selection_depth = 0;
+  StepModel model(elastic_body(mesh, bar.spec), BdfScheme::bdf1(), 1.0, plain_newton);
   const VecX x0 = flatten(mesh.rest);
   const History hist = history_at_rest(x0, model.scheme());
   const std::vector<const VecX*> ptrs = {&hist[0], &hist[1]};
@@ -174,6 +185,45 @@ TEST(Step, ConvergedAtAnUnstableEquilibriumIsNotDifferentiable) {
   const Trajectory t = rollout(model, hist, step_anchors, keep);
   EXPECT_EQ(t.failed_step, 0);
   EXPECT_NE(t.failure_message(1.0).find("unstable_solution"), std::string::npos) << t.failure_message(1.0);
+}
+
+// With branch selection (the default) the same step meets the saddle's negative curvature, takes the step as
+// half steps, and ends where the bar has buckled sideways: a stable minimum (∂g/∂x positive definite),
+// lower in U than the straight saddle, differentiable.
+TEST(Step, BranchSelectionBucklesPastTheSaddle) {
+  const BuckledBar bar;
+  StepModel model(elastic_body(bar.mesh, bar.spec), BdfScheme::bdf1(), 1.0);
+  NewtonOptions plain_newton;
+  plain_newton.branch_selection_depth = 0;
+  StepModel plain_model(elastic_body(bar.mesh, bar.spec), BdfScheme::bdf1(), 1.0, plain_newton);
+  const VecX x0 = flatten(bar.mesh.rest);
+  const History hist = history_at_rest(x0, model.scheme());
+  const std::vector<const VecX*> ptrs = {&hist[0], &hist[1]};
+  StepData straight(plain_model), buckled(model);
+  ASSERT_EQ(solve_step(plain_model, ptrs, bar.anchors, straight, false), StepStatus::converged);
+  ASSERT_EQ(solve_step(model, ptrs, bar.anchors, buckled, true), StepStatus::converged);
+  EXPECT_TRUE(buckled.factor_exact_at_x);
+  const Eigen::SelfAdjointEigenSolver<MatX> eigen{MatX(buckled.dg_dx)};
+  EXPECT_GT(eigen.eigenvalues()(0), 0.0);
+  // The middle cross-section's lateral (y, z) offset: none on the saddle (it only bulges, symmetrically),
+  // centimetres once buckled.
+  const auto mid_offset = [&](const VecX& x) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int count = 0;
+    for (int i = 0; i < bar.mesh.num_nodes(); ++i)
+      if (std::abs(bar.mesh.rest(i, 0) - 0.2) < 0.02) sum += (x.segment<2>(3 * i + 1) - x0.segment<2>(3 * i + 1)), ++count;
+    return (sum / count).norm();
+  };
+  const double straight_lateral = mid_offset(straight.x), buckled_lateral = mid_offset(buckled.x);
+  EXPECT_LT(straight_lateral, 1e-5);  // round-off: 3e-7 measured
+  EXPECT_GT(buckled_lateral, 5e-3);
+  const double w = model.scheme().inertia_weight(model.time_step());
+  const auto U = [&](const VecX& x) {
+    return 0.5 * w * (x - x0).cwiseAbs2().dot(model.mass_diagonal()) + model.system().energy(x, bar.anchors);
+  };
+  EXPECT_LT(U(buckled.x), U(straight.x));
+  std::printf("buckled: lateral %.2f mm, smallest eigenvalue %.3g N/m, %d Newton iterations; U %.6e < %.6e\n",
+              1e3 * buckled_lateral, eigen.eigenvalues()(0), buckled.iterations, U(buckled.x), U(straight.x));
 }
 
 }  // namespace

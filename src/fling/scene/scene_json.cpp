@@ -306,6 +306,7 @@ SceneSpec read_scene_unlocated(const std::string& path) {
     if (hessian != "exact" && hessian != "projected") throw n.error("hessian", "expected \"exact\" or \"projected\"");
     s.newton.hessian = hessian == "exact" ? HessianMode::exact : HessianMode::projected;
     s.newton.linear_solver = parse_linear_solver(n.string("linear_solver", "automatic"), n.field("linear_solver"));
+    s.newton.branch_selection_depth = n.integer("branch_selection_depth", s.newton.branch_selection_depth);
     n.finish();
     try {
       s.newton.validate("/newton");

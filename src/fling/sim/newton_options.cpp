@@ -13,6 +13,8 @@ void NewtonOptions::validate(const std::string& where) const {
   FLING_CHECK(max_line_search >= 1, "", where + "/max_line_search", std::to_string(max_line_search),
               "must be at least 1");
   FLING_CHECK(armijo > 0 && armijo < 0.5, "", where + "/armijo", std::to_string(armijo), "must lie in (0, 0.5)");
+  FLING_CHECK(branch_selection_depth >= 0 && branch_selection_depth <= 6, "", where + "/branch_selection_depth",
+              std::to_string(branch_selection_depth), "must lie in [0, 6] (halvings of the time step)");
 }
 
 std::string_view to_string(StepStatus status) {

@@ -20,6 +20,14 @@ struct NewtonOptions {
   int max_line_search = 40;   ///< halvings of the step before the line search gives up
   double armijo = 1e-4;       ///< sufficient-decrease constant of the backtracking line search
   HessianMode hessian = HessianMode::exact;  ///< or per-element PSD projection of the elastic Hessian
+  /// Where a step's incremental potential is not convex (a thin sheet snapping between two shapes) it can
+  /// have several minima, and Newton from the extrapolation may pass a saddle and leave it on whichever
+  /// side round-off picks: a rollout then jumps between minima under 1e-8 rad changes of the controls
+  /// (measured on cloth_toss_2arm). So when a Hessian on the way is not positive definite, the step is first
+  /// taken as two half steps (themselves so, up to this depth), where inertia M/(h/2)² outweighs the
+  /// negative stiffness, and the full step solved from where they end: the minimum the finer dynamics
+  /// reaches. The result is still the full step's own solution (its derivatives unchanged). 0: off.
+  int branch_selection_depth = 2;
   LinearSolverKind linear_solver = LinearSolverKind::automatic;
 
   /// Throws InputError naming the offending field.

@@ -42,7 +42,7 @@ Trajectory rollout(const StepModel& model, const History& initial_history, const
     for (int j = 0; j < k; ++j) history[j] = &traj.state(step - j);
     if (options.keep_step_data) traj.data.emplace_back(model);
     StepData& data = options.keep_step_data ? traj.data.back() : scratch;
-    solve_step(model, history, anchors[i], data, options.keep_step_data);
+    solve_step(model, history, anchors[i], data, options.keep_step_data, nullptr, i > 0 ? &anchors[i - 1] : nullptr);
     traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status});
     if (options.on_step) options.on_step(step, data);
     if (data.status != StepStatus::converged) {

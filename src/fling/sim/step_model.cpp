@@ -79,8 +79,11 @@ bool factorize_descent_matrix(const IncrementalPotential& U, const VecX& x, Hess
   return false;
 }
 
-/// Minimizes U from data.x, whose value U(data.x) the caller has already evaluated (`value`).
-StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool factor_at_solution, double value) {
+/// Minimizes U from data.x, whose value U(data.x) the caller has already evaluated (`value`). With
+/// `nonconvex`, stops at the first Hessian that is not positive definite and sets *nonconvex (data.x is
+/// then wherever Newton got to).
+StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool factor_at_solution, double value,
+                           bool* nonconvex = nullptr) {
   const NewtonOptions& opt = U.model.options();
   const double tolerance = opt.tolerance * U.model.force_scale();
   data.iterations = 0;
@@ -111,6 +114,10 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
     data.factor_valid = factorize_descent_matrix(U, data.x, opt.hessian, data, unshifted);
     data.factor_exact_at_x = false;
     if (!data.factor_valid) return data.status = StepStatus::line_search_failed;
+    if (!unshifted && nonconvex) {
+      *nonconvex = true;
+      return data.status = StepStatus::max_iterations;  // not a solution; the caller chooses the branch
+    }
     data.factor->solve(data.g, data.direction);
     data.direction = -data.direction;
     const double slope = data.g.dot(data.direction);  // < 0: the matrix is positive definite
@@ -152,29 +159,86 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
   }
 }
 
+/// The scheme for a step of h/2 where `scheme` (for h) folds in damping ζ: c_j − ζ (h/2) b_j.
+BdfScheme half_step_scheme(const BdfScheme& scheme, double h) {
+  BdfScheme half = scheme;
+  for (size_t j = 0; j < half.b.size() && j < half.c.size(); ++j) half.c[j] -= scheme.damping * 0.5 * h * half.b[j];
+  return half;
+}
+
+struct StepCounts {
+  int iterations = 0;
+  int halvings = 0;
+  void add(const StepData& d) { iterations += d.iterations, halvings += d.line_search_halvings; }
+};
+
+/// One step of size h with `scheme` (solve_step's contract); `depth` half-step levels left for choosing the
+/// branch. Adds every Newton iteration spent to `counts`.
+StepStatus solve_step_at(const StepModel& model, const BdfScheme& scheme, double h,
+                         std::span<const VecX* const> history, const VecX& anchors, const VecX& previous_anchors,
+                         int depth, StepData& data, bool factor_at_solution, const VecX* guess, StepCounts& counts) {
+  inertial_target(scheme, history, data.target);
+  const IncrementalPotential U{model, scheme.inertia_weight(h), data.target, anchors};
+  const auto start_value = [&]() {  // U at data.x, else at x_i (an inverted element at the start)
+    double value = U.value(data.x);
+    if (!std::isfinite(value)) {
+      data.x = *history[0];
+      value = U.value(data.x);
+    }
+    return value;
+  };
+  const auto from_extrapolation = [&]() {
+    if (guess) data.x = *guess;
+    else data.x = 2.0 * *history[0] - *history[1];
+  };
+  from_extrapolation();
+  bool nonconvex = false;
+  StepStatus status = newton_minimize(U, data, factor_at_solution, start_value(), depth > 0 ? &nonconvex : nullptr);
+  counts.add(data);
+  if (!nonconvex) return status;
+
+  // Two half steps (BDF history at spacing h/2: x_i, x_{i−1/2}, x_{i−1}, the midpoint interpolated through
+  // the last three states), the anchors halfway at the first; then the full step from where they end.
+  const VecX target = data.target;  // the half steps reuse data's buffers
+  const VecX& x0 = *history[0];
+  const VecX& x1 = *history[1];
+  const VecX x_half_before = history.size() >= 3 ? VecX((3.0 * x0 + 6.0 * x1 - *history[2]) / 8.0) : VecX(0.5 * (x0 + x1));
+  const VecX anchors_half = 0.5 * (previous_anchors + anchors);
+  const BdfScheme half = half_step_scheme(scheme, h);
+  const VecX* h1[3] = {&x0, &x_half_before, &x1};
+  status = solve_step_at(model, half, 0.5 * h, std::span<const VecX* const>(h1, history.size()), anchors_half,
+                         previous_anchors, depth - 1, data, false, nullptr, counts);
+  if (status == StepStatus::converged) {
+    const VecX x_half = data.x;
+    const VecX* h2[3] = {&x_half, &x0, &x_half_before};
+    status = solve_step_at(model, half, 0.5 * h, std::span<const VecX* const>(h2, history.size()), anchors,
+                           anchors_half, depth - 1, data, false, nullptr, counts);
+  }
+  data.target = target;
+  // A failed half step has nothing to say about the branch: the full step from the extrapolation, as always.
+  if (status != StepStatus::converged) from_extrapolation();
+  status = newton_minimize(U, data, factor_at_solution, start_value());
+  counts.add(data);
+  return status;
+}
+
 }  // namespace
 
 StepStatus solve_step(const StepModel& model, std::span<const VecX* const> history, const VecX& anchors,
-                      StepData& data, bool factor_at_solution, const VecX* guess) {
+                      StepData& data, bool factor_at_solution, const VecX* guess, const VecX* previous_anchors) {
   const BdfScheme& scheme = model.scheme();
   FLING_CHECK(static_cast<int>(history.size()) >= scheme.history_size(), "", "history",
               std::to_string(history.size()), "a ", scheme.name, " step needs ", scheme.history_size(), " previous states");
   FLING_CHECK(anchors.size() == 3 * model.system().num_anchors, "", "anchors", std::to_string(anchors.size()),
               "expected ", 3 * model.system().num_anchors, " anchor coordinates");
-  inertial_target(scheme, history, data.target);
-  const IncrementalPotential U{model, scheme.inertia_weight(model.time_step()), data.target, anchors};
-
-  if (guess) {
-    data.x = *guess;
-  } else {
-    data.x = 2.0 * *history[0] - *history[1];
-  }
-  double value = U.value(data.x);
-  if (!std::isfinite(value)) {
-    data.x = *history[0];
-    value = U.value(data.x);
-  }
-  return newton_minimize(U, data, factor_at_solution, value);
+  StepCounts counts;
+  const std::span<const VecX* const> used = history.first(static_cast<size_t>(scheme.history_size()));
+  const StepStatus status = solve_step_at(model, scheme, model.time_step(), used, anchors,
+                                          previous_anchors ? *previous_anchors : anchors,
+                                          model.options().branch_selection_depth, data, factor_at_solution, guess, counts);
+  data.iterations = counts.iterations;
+  data.line_search_halvings = counts.halvings;
+  return status;
 }
 
 StepStatus solve_static_equilibrium(const StepModel& model, const VecX& guess, const VecX& anchors, StepData& data) {

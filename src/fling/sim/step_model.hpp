@@ -73,11 +73,15 @@ void inertial_target(const BdfScheme& scheme, std::span<const VecX* const> histo
 
 /// Solves one implicit step: x_{i+1} = argmin U(x) by Newton's method with a backtracking (Armijo) line
 /// search that never accepts an inverted element, from `guess` or, if null, the constant-velocity
-/// extrapolation 2x_i − x_{i−1} (falling back to x_i if that inverts an element).
+/// extrapolation 2x_i − x_{i−1} (falling back to x_i if that inverts an element). Where the way there is
+/// not convex, the minimum is chosen by two half steps (NewtonOptions::branch_selection_depth), whose
+/// anchors move linearly from `previous_anchors` (those of step i − 1, at t_i; null: `anchors` throughout).
 /// With `factor_at_solution`, on convergence data.factor holds the factorization of the exact ∂g/∂x_{i+1}
-/// at data.x — what the implicit-function-theorem derivatives need.
+/// at data.x — what the implicit-function-theorem derivatives need. data.iterations counts every Newton
+/// iteration spent, the half steps' too.
 StepStatus solve_step(const StepModel& model, std::span<const VecX* const> history, const VecX& anchors,
-                      StepData& data, bool factor_at_solution = false, const VecX* guess = nullptr);
+                      StepData& data, bool factor_at_solution = false, const VecX* guess = nullptr,
+                      const VecX* previous_anchors = nullptr);
 
 /// Static equilibrium ∇W(x, a) = 0 (no inertia) from `guess`: proximal (heavily damped implicit) steps with a
 /// shrinking mass-weighted damping, then Newton on W; fails (not converged) when W has no minimum, e.g. a
