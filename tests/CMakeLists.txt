@@ -43,28 +43,25 @@ endif()
 # headless Chromium opens its index.html (web/viewer/test/e2e.mjs, playwright-core) and `fling render`
 # takes a picture of it. Needs Debian's chromium (scripts/install-deps.sh) and the npm packages (built).
 if(FLING_BUILD_VIEWER)
+  # A solved `scene` in viewer_e2e<suffix>/ (fixture viewer_result<suffix>) and e2e.mjs on its page.
+  function(fling_viewer_e2e suffix scene)
+    set(dir ${CMAKE_CURRENT_BINARY_DIR}/viewer_e2e${suffix})
+    add_test(NAME viewer_result_folder${suffix}
+      COMMAND fling_cli solve ${PROJECT_SOURCE_DIR}/scenes/${scene}.json --quiet --out ${dir})
+    set_tests_properties(viewer_result_folder${suffix} PROPERTIES FIXTURES_SETUP viewer_result${suffix} LABELS browser)
+    add_test(NAME viewer_e2e${suffix} COMMAND ${FLING_NODE} ${PROJECT_SOURCE_DIR}/web/viewer/test/e2e.mjs ${dir} ${dir}/e2e.png)
+    set_tests_properties(viewer_e2e${suffix} PROPERTIES FIXTURES_REQUIRED viewer_result${suffix} LABELS browser TIMEOUT 300)
+  endfunction()
+  fling_viewer_e2e("" whip_1)
+  fling_viewer_e2e(_pendulum pendulum_hit_1)  # a point mass on a cable: a ball and the cable line, no surface
+
   set(FLING_VIEWER_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/viewer_e2e)
-  add_test(NAME viewer_result_folder
-    COMMAND fling_cli solve ${PROJECT_SOURCE_DIR}/scenes/whip_1.json --quiet --out ${FLING_VIEWER_TEST_DIR})
-  set_tests_properties(viewer_result_folder PROPERTIES FIXTURES_SETUP viewer_result LABELS browser)
-  add_test(NAME viewer_e2e
-    COMMAND ${FLING_NODE} ${PROJECT_SOURCE_DIR}/web/viewer/test/e2e.mjs ${FLING_VIEWER_TEST_DIR}
-            ${FLING_VIEWER_TEST_DIR}/e2e.png)
   add_test(NAME viewer_render
     COMMAND fling_cli render ${FLING_VIEWER_TEST_DIR} --frames 0,20,40 --width 800 --height 500
             --out ${FLING_VIEWER_TEST_DIR}/render.png)
   add_test(NAME viewer_render_convergence
     COMMAND fling_cli render ${FLING_VIEWER_TEST_DIR} --convergence --width 640 --height 400
             --out ${FLING_VIEWER_TEST_DIR}/convergence.png)
-  set_tests_properties(viewer_e2e viewer_render viewer_render_convergence PROPERTIES
+  set_tests_properties(viewer_render viewer_render_convergence PROPERTIES
     FIXTURES_REQUIRED viewer_result LABELS browser TIMEOUT 300)
-  # A point mass on a cable: no surface triangles, a ball and the cable line instead.
-  set(FLING_VIEWER_PENDULUM_DIR ${CMAKE_CURRENT_BINARY_DIR}/viewer_e2e_pendulum)
-  add_test(NAME viewer_result_folder_pendulum
-    COMMAND fling_cli solve ${PROJECT_SOURCE_DIR}/scenes/pendulum_hit_1.json --quiet --out ${FLING_VIEWER_PENDULUM_DIR})
-  set_tests_properties(viewer_result_folder_pendulum PROPERTIES FIXTURES_SETUP viewer_result_pendulum LABELS browser)
-  add_test(NAME viewer_e2e_pendulum
-    COMMAND ${FLING_NODE} ${PROJECT_SOURCE_DIR}/web/viewer/test/e2e.mjs ${FLING_VIEWER_PENDULUM_DIR}
-            ${FLING_VIEWER_PENDULUM_DIR}/e2e.png)
-  set_tests_properties(viewer_e2e_pendulum PROPERTIES FIXTURES_REQUIRED viewer_result_pendulum LABELS browser TIMEOUT 300)
 endif()
