@@ -201,6 +201,18 @@ TEST(Scene, DampingReachesTheStepModelsStencil) {
   EXPECT_DOUBLE_EQ(damped.model->scheme().c[0], 2.0 + 1.5 * 3.0 * 0.01);
 }
 
+TEST(Scene, NewtonSectionReachesTheStepModelAndBadValuesAreNamed) {
+  const Scene s = load_scene(write_temp("newton.json", scene_with("\"newton\": {\"branch_selection_depth\": 0}")));
+  EXPECT_EQ(s.model->options().branch_selection_depth, 0);
+  EXPECT_EQ(load_scene(write_temp("default.json", scene_with(""))).model->options().branch_selection_depth,
+            NewtonOptions{}.branch_selection_depth);
+  const std::string deep = error_of(scene_with("\"newton\": {\"branch_selection_depth\": 9}"));
+  EXPECT_NE(deep.find("/newton/branch_selection_depth"), std::string::npos) << deep;
+  EXPECT_NE(deep.find("9"), std::string::npos) << deep;
+  const std::string text = error_of(scene_with("\"newton\": {\"branch_selection_depth\": \"deep\"}"));
+  EXPECT_NE(text.find("/newton/branch_selection_depth"), std::string::npos) << text;
+}
+
 TEST(Scene, MissingSceneFileIsAnError) {
   try {
     load_scene("/nonexistent/scene.json");

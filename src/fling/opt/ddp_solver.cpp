@@ -171,8 +171,7 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
   new_traj.states.reserve(n + 1);
   new_traj.states.push_back(traj.states[0]);
   RobotPointsData points(*p.points);
-  robot_points_forward(*p.points, p.initial_controls, points);
-  VecX previous_anchors = points.a;  // a(u_{−1}), then each step's: where the half steps of a branch choice start
+  VecX previous_anchors;  // the last step's: where a branch choice's half steps start (as in rollout())
   std::vector<const VecX*> history(hist);
   for (int i = 0; i < n; ++i) {
     const VecX dz = stage_state(L, new_traj, new_U, p.initial_controls, i) - stage_state(L, traj, U, p.initial_controls, i);
@@ -184,7 +183,7 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
     StepData& data = new_traj.data.back();
     // Warm start from the nominal state: with the controls unchanged the step then reproduces it exactly,
     // so the feedback K_i (z̄_i − z_i) sees the change of the controls, not the step solver's tolerance.
-    solve_step(*p.model, history, points.a, data, true, &traj.states[i + 1], &previous_anchors);
+    solve_step(*p.model, history, points.a, data, true, &traj.states[i + 1], i > 0 ? &previous_anchors : nullptr);
     new_traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status});
     if (data.status != StepStatus::converged) {
       new_traj.failed_step = i;
