@@ -192,11 +192,11 @@ TEST(Cli, SolveWritesARosJointTrajectoryThatAgreesWithControlsCsv) {
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json s = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
   EXPECT_TRUE(s["converged"].get<bool>()) << s.dump(2);
-  // DDP's forward pass starts each step from the nominal state; a fresh rollout from the usual start lands on
-  // the same states to the step tolerance (measured: 1e-13 m) and the same objective.
+  // DDP's forward pass starts each step as rollout() does: a fresh rollout of the written controls is the
+  // solve's own trajectory, bit for bit.
   EXPECT_TRUE(s["replay"]["reproduced"].get<bool>()) << s["replay"].dump();
-  EXPECT_LT(s["replay"]["max_state_difference"].get<double>(), 1e-9);
-  EXPECT_NEAR(s["replay"]["objective"].get<double>(), s["objective"].get<double>(), 1e-9 * s["objective"].get<double>());
+  EXPECT_EQ(s["replay"]["max_state_difference"].get<double>(), 0.0);
+  EXPECT_EQ(s["replay"]["objective"].get<double>(), s["objective"].get<double>());
   const fling::JointTrajectory csv = fling::read_joint_trajectory_csv((dir / "controls.csv").string());
   const nlohmann::json ros = nlohmann::json::parse(std::ifstream(dir / "joint_trajectory.json"));
   ASSERT_EQ(ros["joint_names"].get<std::vector<std::string>>(), csv.joint_names);

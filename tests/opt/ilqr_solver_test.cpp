@@ -172,6 +172,26 @@ TEST(Ddp, EndsWithItsTensorTermsInFewerIterationsThanIlqr) {
   for (const IterationLog& l : a.log) EXPECT_FALSE(l.exact_hessian) << "iLQR, iteration " << l.iteration;
 }
 
+// Every accepted forward pass is the rollout of its controls: DDP's end trajectory is what simulate() gives
+// for its controls, bit for bit (a warm start from the nominal state once made them differ by 3.8 cm on the
+// two-arm toss), on the gripped bar, whose steps take several Newton iterations each.
+TEST(IlqrAndDdp, EndTrajectoryIsTheRolloutOfItsControls) {
+  const Problem p = bar_problem();
+  for (const bool second_order : {false, true}) {
+    IlqrOptions options = tight_ilqr(second_order);
+    options.max_iterations = 5;
+    const SolveResult r = solve_ilqr(p, hold(p), options);
+    ASSERT_GE(r.iterations(), 1);
+    const Trajectory replay = simulate(p, r.controls, false);
+    ASSERT_EQ(replay.states.size(), r.trajectory.states.size());
+    double difference = 0;
+    for (size_t k = 0; k < replay.states.size(); ++k)
+      difference = std::max(difference, (replay.states[k] - r.trajectory.states[k]).cwiseAbs().maxCoeff());
+    EXPECT_EQ(difference, 0.0) << (second_order ? "ddp" : "ilqr");
+    EXPECT_EQ(objective_value(p, trajectory_ref(p, replay, r.controls)), r.objective);
+  }
+}
+
 TEST(IlqrAndDdp, ReachNewtonsOptimumOnAGrippedBar) { expect_same_optimum(bar_problem(), "gripped_bar"); }
 TEST(IlqrAndDdp, EndAtAMinimumOnThePendulum) { expect_minimum_confirmed_by_newton(smooth_pendulum_problem(), "pendulum"); }
 

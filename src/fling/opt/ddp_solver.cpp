@@ -181,9 +181,11 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
     for (int j = 0; j < hist; ++j) history[j] = &new_traj.state(i - j);
     new_traj.data.emplace_back(*p.model);
     StepData& data = new_traj.data.back();
-    // Warm start from the nominal state: with the controls unchanged the step then reproduces it exactly,
-    // so the feedback K_i (z̄_i − z_i) sees the change of the controls, not the step solver's tolerance.
-    solve_step(*p.model, history, points.a, data, true, &traj.states[i + 1], i > 0 ? &previous_anchors : nullptr);
+    // From the usual start (the extrapolation), as rollout() does: the nominal trajectory was made the same
+    // way, so unchanged controls reproduce it bit for bit, and every accepted trajectory is the one a replay
+    // of its controls gives. (A warm start from the nominal state held branches of the sheet's step that the
+    // usual start does not reach: a two-arm toss replayed 3.8 cm away, docs/experiments.md.)
+    solve_step(*p.model, history, points.a, data, true, nullptr, i > 0 ? &previous_anchors : nullptr);
     new_traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status});
     if (data.status != StepStatus::converged) {
       new_traj.failed_step = i;
