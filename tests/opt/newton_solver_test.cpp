@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "fling/core/finite_diff.hpp"
 #include "fling/core/interrupt.hpp"
 #include "fling/opt/gauss_newton.hpp"
@@ -116,6 +118,27 @@ TEST(NewtonSolver, RaisesLambdaWhereTheLineSearchWouldOnlyShortenTheStep) {
               a.iterations(), std::string(to_string(a.status)).c_str(), a.objective);
   EXPECT_GT(damped, 0);
   EXPECT_LE(b.objective, a.objective * (1 + 1e-6));
+}
+
+// A half step means the quadratic model overshot: the next λ is larger (× √lambda_factor; from 0, the floor).
+// Left unchanged, λ froze and Newton took α = 1/2 at every step (48 in a row on the two-arm toss at 80
+// steps, a crawl). On the pendulum whose cable slacks (C¹), where the default line search halves often.
+TEST(NewtonSolver, RaisesLambdaAfterEveryHalfStep) {
+  const Problem p = pendulum_problem(10, Vec3(0.02, -0.008, 0.006), 0.1);
+  const NewtonSolverOptions options;
+  const SolveResult r = solve_newton(p, hold_controls(p), options);
+  int half_steps = 0;
+  for (size_t k = 1; k + 1 < r.log.size(); ++k) {
+    if (r.log[k].alpha != 0.5) continue;
+    ++half_steps;
+    if (r.log[k].lambda > 0) {
+      EXPECT_GE(r.log[k + 1].lambda, 0.999 * std::sqrt(options.lambda_factor) * r.log[k].lambda) << "iteration " << k;
+    } else {
+      EXPECT_GT(r.log[k + 1].lambda, 0.0) << "iteration " << k;
+    }
+  }
+  std::printf("[newton] %d half steps in %d iterations, %s\n", half_steps, r.iterations(), std::string(to_string(r.status)).c_str());
+  EXPECT_GT(half_steps, 0) << "the problem no longer exercises the rule";
 }
 
 TEST(NewtonSolver, ConvergesWhereTheCableSlacksWhenItsPenaltyIsSmooth) {

@@ -177,10 +177,14 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         log.rollouts = rollouts;
         log.solve_seconds = solve_seconds;
         log.rollout_seconds = since(t0) - solve_seconds;
-        // The next λ: smaller after a full step, larger after a strongly damped one (the quadratic model
-        // overshot: contact, or curvature Gauss–Newton does not see).
+        // The next λ: smaller after a full step, larger after a damped one (the quadratic model overshot:
+        // contact, or curvature Gauss–Newton does not see), by √factor after a half step and by the factor
+        // after a shorter one. Left unchanged after half steps, λ froze and every step was a half step: the
+        // two-arm toss at 80 steps took α = 1/2 for 48 iterations in a row at λ = 0.26 (measured).
         if (alpha == 1.0) lambda /= options.lambda_factor;
-        else if (alpha <= 0.25) lambda = std::clamp(options.lambda_factor * lambda, lambda_floor, options.lambda_max * scale);
+        else
+          lambda = std::clamp((alpha <= 0.25 ? options.lambda_factor : std::sqrt(options.lambda_factor)) * lambda,
+                              lambda_floor, options.lambda_max * scale);
         // A tiny decrease means convergence only for a full, undamped step: a damped one may just be short.
         // At the largest λ a tiny decrease is all there is: O is not smooth here (measured on
         // cloth_toss_2arm: a 1e-7 rad perturbation makes the sheet buckle in some step, O jumps by 40 %),
