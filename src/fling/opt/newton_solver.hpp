@@ -39,8 +39,9 @@ struct NewtonSolverOptions {
   double armijo = 1e-4;      ///< sufficient decrease: O(α) ≤ O + armijo·α·∇ᵀd
   /// λ schedule (Levenberg–Marquardt on top of the line search), relative to s, the mean |diagonal| of H:
   /// λ ÷ lambda_factor after a full step (0 once below lambda_min·s), × √lambda_factor after a half step,
-  /// × lambda_factor after a step that needed α ≤ 1/4; × lambda_factor² and a new line search from the same iterate when none was accepted,
-  /// up to lambda_max·s; × lambda_factor while the Cholesky of H + λI fails.
+  /// × lambda_factor after a step that needed α ≤ 1/4; × lambda_factor² and a new line search from the
+  /// same iterate when none was accepted, up to lambda_max·s; × lambda_factor while the Cholesky of H + λI
+  /// fails.
   double lambda_min = 1e-8;
   double lambda_max = 1e8;
   double lambda_factor = 10.0;
