@@ -31,7 +31,7 @@ struct SolveArgs {
   std::string solver = "newton";
   std::string initial;
   int max_iterations = -1;
-  std::string hessian = "adaptive";
+  std::optional<std::string> hessian;  ///< else Newton's adaptive, or the scene's solver/ipopt_hessian
   std::vector<std::string> ipopt_options;  ///< "name=value", after the scene's
   bool ipopt_gradient_scaling = false;
   std::optional<double> ipopt_proximal;  ///< else the scene's solver/ipopt_proximal
@@ -130,14 +130,16 @@ void print_refined(const nlohmann::json& j) {
 /// The scene's "solver/ipopt" options, then the command line's (later ones win in Ipopt).
 IpoptSolverOptions ipopt_options(const SolveArgs& args, const Scene& scene) {
   IpoptSolverOptions o;
-  if (args.max_iterations >= 0) o.max_iterations = args.max_iterations;
   o.scale_by_force = !args.ipopt_gradient_scaling;
   o.proximal.initial = args.ipopt_proximal.value_or(scene.spec.solver.ipopt_proximal);
-  // Newton's switching variants have no collocation counterpart; any other default means Gauss–Newton.
-  FLING_CHECK(args.hessian != "hybrid", args.scene, "--hessian", args.hessian,
+  // Newton's switching variants have no collocation counterpart; adaptive (Newton's default) means Gauss–Newton.
+  const std::string hessian = args.hessian.value_or(scene.spec.solver.ipopt_exact_hessian ? "full" : "gauss_newton");
+  FLING_CHECK(hessian == "gauss_newton" || hessian == "full" || hessian == "adaptive", args.scene, "--hessian", hessian,
               "Ipopt takes gauss_newton (the paper's) or full (the exact Hessian of the Lagrangian)");
-  o.hessian = args.hessian == "full" ? CollocationHessian::exact : CollocationHessian::gauss_newton;
+  o.hessian = hessian == "full" ? CollocationHessian::exact : CollocationHessian::gauss_newton;
   for (const SolverOptionSpec& s : scene.spec.solver.ipopt) o.options.push_back({s.name, s.value, args.scene, s.field});
+  // --max-iterations wins over the scene's "ipopt": {"max_iter": ...} (options set later win in Ipopt).
+  if (args.max_iterations >= 0) o.options.push_back({"max_iter", std::to_string(args.max_iterations), "", "--max-iterations"});
   for (const std::string& text : args.ipopt_options) {
     const size_t eq = text.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -169,13 +171,13 @@ void run_solve(const SolveArgs& args) {
     options.max_iterations = ilqr.max_iterations = args.max_iterations;
   else if (scene.spec.solver.max_iterations)
     options.max_iterations = ilqr.max_iterations = *scene.spec.solver.max_iterations;
-  FLING_CHECK(args.hessian == "gauss_newton" || args.hessian == "full" || args.hessian == "hybrid" ||
-                  args.hessian == "adaptive",
-              args.scene, "--hessian", args.hessian, "expected gauss_newton, full, hybrid or adaptive");
-  options.hessian = args.hessian == "full"       ? NewtonHessian::full
-                    : args.hessian == "hybrid"   ? NewtonHessian::hybrid
-                    : args.hessian == "adaptive" ? NewtonHessian::adaptive
-                                                 : NewtonHessian::gauss_newton;
+  const std::string hessian = args.hessian.value_or("adaptive");
+  FLING_CHECK(hessian == "gauss_newton" || hessian == "full" || hessian == "hybrid" || hessian == "adaptive",
+              args.scene, "--hessian", hessian, "expected gauss_newton, full, hybrid or adaptive");
+  options.hessian = hessian == "full"       ? NewtonHessian::full
+                    : hessian == "hybrid"   ? NewtonHessian::hybrid
+                    : hessian == "adaptive" ? NewtonHessian::adaptive
+                                            : NewtonHessian::gauss_newton;
   if (!args.quiet)
     std::fprintf(stderr, "fling solve: %s — %s, %d steps × %d joints = %d variables, %d nodes; initial guess: %s\n",
                  scene.spec.name.c_str(), args.solver.c_str(), problem.num_steps, problem.num_controls(),
@@ -363,8 +365,8 @@ void add_solve(CLI::App& app) {
   cmd->add_option("--hessian", args->hessian,
                   "Newton's Hessian: gauss_newton (Eq. 11), full (Eq. 10, exact), hybrid (exact where positive definite), "
                   "adaptive (Gauss-Newton until a step needs alpha <= 1/4, then hybrid); "
-                  "Ipopt's Hessian of the Lagrangian: gauss_newton (also for adaptive) or full")
-      ->capture_default_str();
+                  "Ipopt's Hessian of the Lagrangian: gauss_newton (also for adaptive) or full (default: adaptive; "
+                  "Ipopt: the scene's \"solver\": {\"ipopt_hessian\": ...}, else gauss_newton)");
   cmd->add_option("--refine", args->refine,
                   "also roll the plan out at h/N (the same joint trajectory, interpolated) and report its task "
                   "metrics: the time discretization's error (1: not)")

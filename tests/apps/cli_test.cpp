@@ -247,6 +247,25 @@ TEST(Cli, SolvePendulumWithIpoptMeetsTheDynamicsAndReportsItsStatus) {
   for (const char* f : {"controls.csv", "mesh.pvd", "robot.pvd", "states.csv"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
 }
 
+// pendulum_hit_4 sets "ipopt_hessian": "full" and "ipopt": {"max_iter": 3000}; the command line wins over both.
+TEST(Cli, IpoptTakesTheScenesHessianAndTheCommandLinesIterationCap) {
+  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_ipopt_scene_settings";
+  const auto solve = [&](const std::string& flags) {
+    std::filesystem::remove_all(dir);
+    const CliRun r = run("solve " + kScenes + "pendulum_hit_4.json --solver ipopt -q --max-iterations 2 " + flags +
+                         " --out " + dir.string());
+    EXPECT_EQ(r.code, 1) << r.output;  // not converged in 2 iterations: results written, exit code 1
+    return nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  };
+  const nlohmann::json scene_settings = solve("");
+  EXPECT_EQ(scene_settings["ipopt"]["hessian"], "exact");
+  EXPECT_EQ(scene_settings["ipopt"]["proximal_initial"], 1.0);
+  EXPECT_EQ(scene_settings["iterations"], 2);
+  EXPECT_EQ(scene_settings["status"], "max_iterations");
+  EXPECT_EQ(solve("--hessian gauss_newton")["ipopt"]["hessian"], "gauss_newton");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, UnknownIpoptOptionIsOneLineNamingIt) {
   const CliRun r = run("solve " + kScenes + "pendulum_hit_1.json --solver ipopt -q --ipopt-option tolerance=1 --out " +
                        (std::filesystem::temp_directory_path() / "fling_cli_bad_ipopt").string());

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The two-arm cloth toss at a stall of session 6's Newton (tests/scene/data/cloth_toss_ridge.csv) and the
+// The two-arm cloth toss with its 1 cm sheet (tests/scene/data/cloth_toss_2arm_thin.json, the scene until
+// session 7) at a stall of session 6's Newton (tests/scene/data/cloth_toss_ridge.csv) and the
 // same joint trajectory moved 1e-8 rad along −dO/dU (…_perturbed.csv). Without branch selection the sheet's
 // step 24 passes a saddle of its incremental potential and leaves it on the side round-off picks: the two
 // rollouts part by 1.4 cm at step 24 and 0.29 m later (O 0.0357 vs 180). With it (the default) both take
@@ -14,11 +15,10 @@
 namespace fling {
 namespace {
 
-const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
 const std::string kData = std::string(FLING_SOURCE_DIR) + "/tests/scene/data/";
 
 double rollout_difference(int depth) {
-  SceneSpec spec = read_scene(kScenes + "cloth_toss_2arm.json");
+  SceneSpec spec = read_scene(kData + "cloth_toss_2arm_thin.json");
   spec.newton.branch_selection_depth = depth;
   const Scene scene = build_scene(spec);
   bool held = false;

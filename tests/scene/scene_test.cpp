@@ -157,6 +157,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "/solver/ipopt/tol", "a number, a string or a boolean"},
         BadScene{"zero_max_iterations", scene_with("\"solver\": {\"max_iterations\": 0}"), "/solver/max_iterations",
                  "at least 1"},
+        BadScene{"unknown_ipopt_hessian", scene_with("\"solver\": {\"ipopt_hessian\": \"exact\"}"),
+                 "/solver/ipopt_hessian", "expected \"gauss_newton\" or \"full\""},
         BadScene{"negative_ipopt_proximal", scene_with("\"solver\": {\"ipopt_proximal\": -1}"),
                  "/solver/ipopt_proximal", "must be >= 0"},
         BadScene{"keyframes_out_of_order",
@@ -185,6 +187,9 @@ TEST(Scene, IpoptOptionsKeepTheirTextAndTheirField) {
   EXPECT_EQ(s.solver.ipopt_proximal, 0.0);  // off unless given
   const std::string with_proximal = write_temp("ipopt_proximal.json", scene_with("\"solver\": {\"ipopt_proximal\": 1.5}"));
   EXPECT_EQ(read_scene(with_proximal).solver.ipopt_proximal, 1.5);
+  EXPECT_FALSE(s.solver.ipopt_exact_hessian);  // Gauss–Newton unless given
+  const std::string with_full = write_temp("ipopt_hessian.json", scene_with("\"solver\": {\"ipopt_hessian\": \"full\"}"));
+  EXPECT_TRUE(read_scene(with_full).solver.ipopt_exact_hessian);
   EXPECT_FALSE(s.solver.max_iterations.has_value());
   const std::string with_cap = write_temp("max_iterations.json", scene_with("\"solver\": {\"max_iterations\": 400}"));
   EXPECT_EQ(read_scene(with_cap).solver.max_iterations, 400);

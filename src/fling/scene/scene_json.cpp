@@ -218,6 +218,12 @@ SolverSpec read_solver(const JsonObject& o) {
     spec.max_iterations = o.integer("max_iterations");
     if (*spec.max_iterations < 1) throw o.error("max_iterations", "must be at least 1");
   }
+  if (o.has("ipopt_hessian")) {
+    const std::string hessian = o.string("ipopt_hessian");
+    if (hessian != "gauss_newton" && hessian != "full")
+      throw o.error("ipopt_hessian", "expected \"gauss_newton\" or \"full\"");
+    spec.ipopt_exact_hessian = hessian == "full";
+  }
   if (o.has("ipopt_proximal")) {
     spec.ipopt_proximal = o.number("ipopt_proximal");
     if (spec.ipopt_proximal < 0) throw o.error("ipopt_proximal", "must be >= 0 (0: off)");

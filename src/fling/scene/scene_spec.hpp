@@ -97,6 +97,9 @@ struct SolverSpec {
   std::vector<SolverOptionSpec> ipopt;
   /// ρ₀ of fling's adaptive proximal term on the collocation Hessian (IpoptProximal; 0: off).
   double ipopt_proximal = 0;
+  /// Ipopt's Hessian of the Lagrangian: the exact one ("ipopt_hessian": "full") instead of Gauss–Newton;
+  /// `--hessian` overrides it.
+  bool ipopt_exact_hessian = false;
   /// Newton's and DDP's iteration cap for this scene (`--max-iterations` wins); unset: the solver's default.
   std::optional<int> max_iterations;
 };
