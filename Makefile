@@ -29,10 +29,11 @@ test: build
 bench: build
 	@bash bench/run.sh $(BUILD)
 
-# Every Table I scene with Newton and DDP: the table of docs/experiments.md (long: about three hours on 2
-# cores, most of it DDP on the two-arm cloths, ~20 CPU s per iteration; SCENES=a,b for a subset).
+# Every Table I scene with Newton and DDP, the pendulums with Ipopt too: the table of docs/experiments.md
+# (long: about two hours on 2 cores, most of it DDP on the two-arm cloths, ~10 CPU s per iteration;
+# SCENES=a,b for a subset).
 experiments: build
-	python3 scripts/experiments.py $(BUILD) out/experiments --solvers newton,ddp $(if $(SCENES),--scenes $(SCENES))
+	python3 scripts/experiments.py $(BUILD) out/experiments --solvers newton,ddp,ipopt $(if $(SCENES),--scenes $(SCENES))
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log

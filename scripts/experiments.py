@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Solves the paper's Table I scenes with each solver and writes the measured table (Markdown) that
 docs/experiments.md shows.  Usage: scripts/experiments.py BUILD_DIR OUT_DIR [--solvers newton,ddp]
-[--scenes a,b] [--table FILE]. Each solve's outputs stay in OUT_DIR/<scene>_<solver>/, its progress log in
-OUT_DIR/<scene>_<solver>.log."""
+[--scenes a,b] [--ipopt-scenes a,b] [--table FILE]. Each solve's outputs stay in OUT_DIR/<scene>_<solver>/,
+its progress log in OUT_DIR/<scene>_<solver>.log."""
 import argparse
 import json
 import os
@@ -12,6 +12,9 @@ import time
 
 SCENES = ["pendulum_hit_1", "pendulum_hit_2", "pendulum_hit_4", "whip_1", "whip_2",
           "cloth_toss_1arm", "cloth_toss_2arm", "cloth_flip_2arm"]
+# Direct collocation is run where it converges in minutes (docs/experiments.md, session 8): on the rod it
+# takes ~1 CPU s per iteration and on the cloths more, for hundreds to thousands of iterations.
+IPOPT_SCENES = ["pendulum_hit_1", "pendulum_hit_2", "pendulum_hit_4"]
 
 
 def task_text(task):
@@ -53,6 +56,8 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--solvers", default="newton,ddp")
     ap.add_argument("--scenes", default=",".join(SCENES))
+    ap.add_argument("--ipopt-scenes", default=",".join(IPOPT_SCENES),
+                    help="the scenes the solver ipopt runs on (of --scenes)")
     ap.add_argument("--table", default=None, help="write the Markdown table here (default: OUT/experiments.md)")
     ap.add_argument("--collect", action="store_true",
                     help="do not solve: tabulate the summaries already in OUT (missing ones: 'not run')")
@@ -62,6 +67,8 @@ def main():
     rows = []
     for scene in args.scenes.split(","):
         for solver in args.solvers.split(","):
+            if solver == "ipopt" and scene not in args.ipopt_scenes.split(","):
+                continue
             out = os.path.join(args.out, f"{scene}_{solver}")
             cmd = [fling, "solve", os.path.join(root, "scenes", scene + ".json"), "--solver", solver, "--out", out]
             log_path = out + ".log"  # the solve's progress (iteration, objective, elapsed, estimate): tail -f it

@@ -180,14 +180,14 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         // The next λ: smaller after a full step, larger after a damped one (the quadratic model overshot:
         // contact, or curvature Gauss–Newton does not see), by √factor after a half step and by the factor
         // after a shorter one. Left unchanged after half steps, λ froze and every step was a half step: the
-        // two-arm toss at 80 steps took α = 1/2 for 48 iterations in a row at λ = 0.26 (measured).
+        // two-arm toss with its 1 cm sheet at 80 steps took α = 1/2 for 48 iterations in a row at λ = 0.26.
         if (alpha == 1.0) lambda /= options.lambda_factor;
         else
           lambda = std::clamp((alpha <= 0.25 ? options.lambda_factor : std::sqrt(options.lambda_factor)) * lambda,
                               lambda_floor, options.lambda_max * scale);
         // A tiny decrease means convergence only for a full, undamped step: a damped one may just be short.
         // At the largest λ a tiny decrease is all there is: O is not smooth here (measured on
-        // cloth_toss_2arm: a 1e-7 rad perturbation makes the sheet buckle in some step, O jumps by 40 %),
+        // the 1 cm two-arm toss: a 1e-7 rad perturbation makes the sheet buckle in some step, O jumps by 40 %),
         // and the next iterations would only repeat this step — stop rather than crawl.
         const bool tiny = previous - value <= options.relative_decrease * std::abs(previous);
         const bool undamped_full_step = alpha == 1.0 && log.lambda <= lambda_floor;
