@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "fling/scene/scene.hpp"
+#include "support/systems.hpp"
 
 namespace fling {
 namespace {
@@ -27,10 +28,7 @@ double rollout_difference(int depth) {
   const Trajectory ta = rollout(*scene.model, scene.initial_history, scene.step_anchors(&a));
   const Trajectory tb = rollout(*scene.model, scene.initial_history, scene.step_anchors(&b));
   EXPECT_TRUE(ta.ok() && tb.ok()) << "depth " << depth;
-  double difference = 0;
-  for (size_t k = 0; k < ta.states.size() && k < tb.states.size(); ++k)
-    difference = std::max(difference, (ta.states[k] - tb.states[k]).lpNorm<Eigen::Infinity>());
-  return difference;
+  return testing::largest_state_difference(ta.states, tb.states);
 }
 
 TEST(BranchSelection, ClothTossRolloutIsContinuousAcrossTheSnapThrough) {

@@ -2,16 +2,17 @@
 // Why the two-arm toss is a 3 cm mat (docs/experiments.md, session 8): how much a small random change of a
 // plan's joint trajectory moves the sheet. At the 1 cm sheet's Newton stall (cloth_toss_ridge.csv, on
 // tests/scene/data/cloth_toss_2arm_thin.json) the sheet is near a bifurcation as it comes down (step 28):
-// 1e-6 rad of noise moves it by 0.1–5 mm (measured: 0.58 mm with this noise, 5.0 mm with another), and no
-// smooth optimizer converges there. At the mat's Newton optimum (cloth_toss_mat_newton.csv,
-// scenes/cloth_toss_2arm.json) the same noise moves it by about as much as the change itself (1.07e-6 m). (If the physics changes, regenerate the fixtures: a
+// 1e-6 rad of noise moves it by millimetres (measured: 3.8 mm with this test's noise, 0.58 and 5.0 mm with
+// others), and no smooth optimizer converges there. At the mat's Newton optimum (cloth_toss_mat_newton.csv,
+// scenes/cloth_toss_2arm.json) the same noise moves it by about as much as the change itself (1.13e-6 m). (If the physics changes, regenerate the fixtures: a
 // Newton stall on the thin scene, `fling solve scenes/cloth_toss_2arm.json`'s controls.csv.)
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <random>
 
 #include "fling/scene/scene.hpp"
+#include "support/random.hpp"
+#include "support/systems.hpp"
 
 namespace fling {
 namespace {
@@ -25,17 +26,12 @@ double response_to_noise(const std::string& scene_file, const std::string& plan,
   const Scene scene = load_scene(scene_file);
   bool held = false;
   const MatX U = scene_controls(scene, plan, held);
-  std::mt19937 random(7);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   MatX noisy = U;
-  for (Eigen::Index i = 0; i < noisy.size(); ++i) noisy.data()[i] += eps * uniform(random);
+  for (Eigen::Index i = 0; i < noisy.size(); ++i) noisy.data()[i] += eps * testing::uniform(-1.0, 1.0);
   const Trajectory a = rollout(*scene.model, scene.initial_history, scene.step_anchors(&U));
   const Trajectory b = rollout(*scene.model, scene.initial_history, scene.step_anchors(&noisy));
   EXPECT_TRUE(a.ok() && b.ok()) << plan;
-  double largest = 0;
-  for (size_t k = 0; k < a.states.size() && k < b.states.size(); ++k)
-    largest = std::max(largest, (a.states[k] - b.states[k]).lpNorm<Eigen::Infinity>());
-  return largest;
+  return testing::largest_state_difference(a.states, b.states);
 }
 
 TEST(ClothTossConditioning, TheMatsPlanIsTameWhereTheThinSheetsIsNearABifurcation) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "support/systems.hpp"
 
+#include <algorithm>
 #include <memory>
 
 #include "fling/physics/coupling_energy.hpp"
@@ -42,6 +43,12 @@ std::vector<int> nodes_at_min_x(const TetMesh& mesh) {
   for (int i = 0; i < mesh.num_nodes(); ++i)
     if (mesh.rest(i, 0) <= x_min + 1e-9 * extent) nodes.push_back(i);
   return nodes;
+}
+
+double largest_state_difference(const std::vector<VecX>& a, const std::vector<VecX>& b) {
+  double largest = 0;
+  for (size_t k = 0; k < a.size() && k < b.size(); ++k) largest = std::max(largest, (a[k] - b[k]).lpNorm<Eigen::Infinity>());
+  return largest;
 }
 
 }  // namespace fling::testing

@@ -25,4 +25,7 @@ VecX rest_anchors(const TetMesh& mesh, const ElasticBodySpec& spec);
 /// Nodes with rest x-coordinate ≤ min x + tolerance (one end of a bar along x).
 std::vector<int> nodes_at_min_x(const TetMesh& mesh);
 
+/// max over the common steps k of ‖a[k] − b[k]‖∞: how far two rollouts' states part.
+double largest_state_difference(const std::vector<VecX>& a, const std::vector<VecX>& b);
+
 }  // namespace fling::testing
