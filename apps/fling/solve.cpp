@@ -139,7 +139,8 @@ IpoptSolverOptions ipopt_options(const SolveArgs& args, const Scene& scene) {
   o.hessian = hessian == "full" ? CollocationHessian::exact : CollocationHessian::gauss_newton;
   for (const SolverOptionSpec& s : scene.spec.solver.ipopt) o.options.push_back({s.name, s.value, args.scene, s.field});
   // --max-iterations wins over the scene's "ipopt": {"max_iter": ...} (options set later win in Ipopt).
-  if (args.max_iterations >= 0) o.options.push_back({"max_iter", std::to_string(args.max_iterations), "", "--max-iterations"});
+  if (args.max_iterations >= 0)
+    o.options.push_back({"max_iter", std::to_string(args.max_iterations), "", "--max-iterations"});
   for (const std::string& text : args.ipopt_options) {
     const size_t eq = text.find('=');
     if (eq == std::string::npos || eq == 0)

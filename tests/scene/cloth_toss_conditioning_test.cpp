@@ -4,8 +4,9 @@
 // tests/scene/data/cloth_toss_2arm_thin.json) the sheet is near a bifurcation as it comes down (step 28):
 // 1e-6 rad of noise moves it by millimetres (measured: 3.8 mm with this test's noise, 0.58 and 5.0 mm with
 // others), and no smooth optimizer converges there. At the mat's Newton optimum (cloth_toss_mat_newton.csv,
-// scenes/cloth_toss_2arm.json) the same noise moves it by about as much as the change itself (1.13e-6 m). (If the physics changes, regenerate the fixtures: a
-// Newton stall on the thin scene, `fling solve scenes/cloth_toss_2arm.json`'s controls.csv.)
+// scenes/cloth_toss_2arm.json) the same noise moves it by about as much as the change itself (1.13e-6 m).
+// (If the physics changes, regenerate the fixtures: a Newton stall on the thin scene, and the controls.csv
+// of `fling solve scenes/cloth_toss_2arm.json`.)
 #include <gtest/gtest.h>
 
 #include <cstdio>

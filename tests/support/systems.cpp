@@ -47,7 +47,8 @@ std::vector<int> nodes_at_min_x(const TetMesh& mesh) {
 
 double largest_state_difference(const std::vector<VecX>& a, const std::vector<VecX>& b) {
   double largest = 0;
-  for (size_t k = 0; k < a.size() && k < b.size(); ++k) largest = std::max(largest, (a[k] - b[k]).lpNorm<Eigen::Infinity>());
+  for (size_t k = 0; k < a.size() && k < b.size(); ++k)
+    largest = std::max(largest, (a[k] - b[k]).lpNorm<Eigen::Infinity>());
   return largest;
 }
 

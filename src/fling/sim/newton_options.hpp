@@ -23,10 +23,11 @@ struct NewtonOptions {
   /// Where a step's incremental potential is not convex (a thin sheet snapping between two shapes) it can
   /// have several minima, and Newton from the extrapolation may pass a saddle and leave it on whichever
   /// side round-off picks: a rollout then jumps between minima under 1e-8 rad changes of the controls
-  /// (measured on the 1 cm two-arm toss, tests/scene/data/cloth_toss_2arm_thin.json). So when a Hessian on the way is not positive definite, the step is first
-  /// taken as two half steps (themselves so, up to this depth), where inertia M/(h/2)² outweighs the
-  /// negative stiffness, and the full step solved from where they end: the minimum the finer dynamics
-  /// reaches. The result is still the full step's own solution (its derivatives unchanged). 0: off.
+  /// (measured on the 1 cm two-arm toss, tests/scene/data/cloth_toss_2arm_thin.json). So when a Hessian on
+  /// the way is not positive definite, the step is first taken as two half steps (themselves so, up to
+  /// this depth), where inertia M/(h/2)² outweighs the negative stiffness, and the full step solved from
+  /// where they end: the minimum the finer dynamics reaches. The result is still the full step's own
+  /// solution (its derivatives unchanged). 0: off.
   int branch_selection_depth = 2;
   LinearSolverKind linear_solver = LinearSolverKind::automatic;
 
