@@ -9,10 +9,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 
 option(FLING_BUILD_TESTS "Build the test suite" ON)
 option(FLING_BUILD_BENCH "Build the benchmarks" ON)
 option(FLING_BUILD_VIEWER "Bundle the browser viewer into fling (web/viewer; needs Node.js and npm)" ON)
+option(FLING_BUILD_PYTHON "Build the Python module fling (pybind11 and numpy from Debian)" ON)
 option(FLING_WITH_IPOPT "Build the direct-collocation solver on Ipopt (fling_ipopt, `fling solve --solver ipopt`)" ON)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
@@ -40,6 +42,11 @@ set(FLING_IPOPT_REGEX "/opt/collocation/ipopt_[^/]*\\.cpp$")
 set(FLING_IPOPT_SOURCES ${FLING_SOURCES})
 list(FILTER FLING_IPOPT_SOURCES INCLUDE REGEX "${FLING_IPOPT_REGEX}")
 list(FILTER FLING_SOURCES EXCLUDE REGEX "${FLING_IPOPT_REGEX}")
+# api/ (what the command line and Python call: solve or simulate a scene, its checks, summary.json, result
+# folders, the viewer) sits on top of everything, Ipopt included: its own target.
+set(FLING_API_SOURCES ${FLING_SOURCES})
+list(FILTER FLING_API_SOURCES INCLUDE REGEX "/fling/api/")
+list(FILTER FLING_SOURCES EXCLUDE REGEX "/fling/api/")
 add_library(fling ${FLING_SOURCES})
 add_library(fling::fling ALIAS fling)
 target_include_directories(fling PUBLIC
@@ -47,30 +54,37 @@ target_include_directories(fling PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(fling
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE CHOLMOD::CHOLMOD nlohmann_json::nlohmann_json urdfdom::urdfdom_model fling_warnings)
-target_compile_definitions(fling PUBLIC FLING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  PRIVATE CHOLMOD::CHOLMOD nlohmann_json::nlohmann_json urdfdom::urdfdom_model $<BUILD_INTERFACE:fling_warnings>)
+target_compile_definitions(fling PUBLIC $<BUILD_INTERFACE:FLING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}">)
 set_target_properties(fling PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(FLING_WITH_IPOPT)
   add_library(fling_ipopt ${FLING_IPOPT_SOURCES})
   add_library(fling::ipopt ALIAS fling_ipopt)
-  target_link_libraries(fling_ipopt PUBLIC fling PRIVATE PkgConfig::IPOPT fling_warnings)
+  target_link_libraries(fling_ipopt PUBLIC fling PRIVATE PkgConfig::IPOPT $<BUILD_INTERFACE:fling_warnings>)
   target_compile_definitions(fling_ipopt PUBLIC FLING_WITH_IPOPT)
   set_target_properties(fling_ipopt PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 
-# The command-line program (target name differs from the library's; the binary is `fling`), with the browser
-# viewer's bundled script embedded (cmake/FlingViewer.cmake).
+# The library's top layer (fling::api), with the browser viewer's bundled script embedded
+# (cmake/FlingViewer.cmake), so every front end writes the same self-contained index.html.
 include(FlingViewer)
-file(GLOB FLING_CLI_SOURCES CONFIGURE_DEPENDS apps/fling/*.cpp)
-add_executable(fling_cli ${FLING_CLI_SOURCES} ${FLING_VIEWER_SCRIPT_CPP})
+add_library(fling_api ${FLING_API_SOURCES} ${FLING_VIEWER_SCRIPT_CPP})
+add_library(fling::api ALIAS fling_api)
 # The bundle is one ~0.6 MB string literal: more than the 64 KiB ISO C++ asks compilers to support, fine for GCC.
 set_source_files_properties(${FLING_VIEWER_SCRIPT_CPP} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
-set_target_properties(fling_cli PROPERTIES OUTPUT_NAME fling)
-target_link_libraries(fling_cli PRIVATE fling CLI11::CLI11 nlohmann_json::nlohmann_json fling_warnings)
+target_link_libraries(fling_api PUBLIC fling PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:fling_warnings>)
 if(FLING_WITH_IPOPT)
-  target_link_libraries(fling_cli PRIVATE fling_ipopt)
+  target_link_libraries(fling_api PUBLIC fling_ipopt)
 endif()
+set_target_properties(fling_api PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The command-line program (target name differs from the library's; the binary is `fling`): a shell over
+# fling::api.
+file(GLOB FLING_CLI_SOURCES CONFIGURE_DEPENDS apps/fling/*.cpp)
+add_executable(fling_cli ${FLING_CLI_SOURCES})
+set_target_properties(fling_cli PROPERTIES OUTPUT_NAME fling)
+target_link_libraries(fling_cli PRIVATE fling_api CLI11::CLI11 nlohmann_json::nlohmann_json fling_warnings)
 
 if(FLING_BUILD_TESTS)
   enable_testing()
@@ -79,14 +93,34 @@ endif()
 if(FLING_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(FLING_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
-include(GNUInstallDirs)
-set(FLING_INSTALL_TARGETS fling fling_cli)
+# Installation: headers, the libraries (fling::fling, fling::ipopt, fling::api), the CLI, the Python package
+# (python/), the viewer bundle, the scenes and robots, and a CMake package so that find_package(fling) works.
+set(FLING_INSTALL_TARGETS fling fling_api fling_cli)
 if(FLING_WITH_IPOPT)
   list(APPEND FLING_INSTALL_TARGETS fling_ipopt)
+  set_target_properties(fling_ipopt PROPERTIES EXPORT_NAME ipopt)
 endif()
+set_target_properties(fling_api PROPERTIES EXPORT_NAME api)
+set_target_properties(fling_cli PROPERTIES EXPORT_NAME cli)
 install(TARGETS ${FLING_INSTALL_TARGETS} EXPORT flingTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY src/fling DESTINATION include FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY src/fling DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY scenes robots DESTINATION ${CMAKE_INSTALL_DATADIR}/fling)
+if(FLING_BUILD_VIEWER)
+  install(FILES ${FLING_VIEWER_BUNDLE} DESTINATION ${CMAKE_INSTALL_DATADIR}/fling/viewer)
+endif()
+
+include(CMakePackageConfigHelpers)
+set(FLING_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fling)
+install(EXPORT flingTargets NAMESPACE fling:: DESTINATION ${FLING_CMAKE_DIR})
+configure_package_config_file(cmake/flingConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/flingConfig.cmake
+  INSTALL_DESTINATION ${FLING_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flingConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flingConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/flingConfigVersion.cmake
+  cmake/FindCHOLMOD.cmake DESTINATION ${FLING_CMAKE_DIR})

@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps configure build demo test bench experiments clean
+.PHONY: all deps configure build build-demo demo test bench experiments install clean
 
 all: build
 
@@ -16,10 +16,15 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# Only what the demo runs (the library, the CLI with the viewer): a new user's first result comes before the
+# test suite and the benchmarks are compiled.
+build-demo: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target fling_cli
+
 # The default scene: the YuMi whips the paper's foam rod onto a target (Table I, rod whipping 1 target).
 DEMO_SCENE ?= scenes/whip_1.json
 
-demo: build
+demo: build-demo
 	./$(BUILD)/fling solve $(DEMO_SCENE) --out $(DEMO_OUT)
 	@echo "make demo: results in $(DEMO_OUT)/ — open $(DEMO_OUT)/index.html in a browser; summary.json, controls.csv, joint_trajectory.json, convergence.csv, mesh.pvd, robot.pvd"
 
@@ -34,6 +39,12 @@ bench: build
 # SCENES=a,b for a subset).
 experiments: build
 	python3 scripts/experiments.py $(BUILD) out/experiments --solvers newton,ddp,ipopt $(if $(SCENES),--scenes $(SCENES))
+
+# Headers, libraries, the CLI, the Python package, scenes and a CMake package (find_package(fling)) under PREFIX.
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
+	@bash scripts/python-path.sh $(PREFIX)
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log

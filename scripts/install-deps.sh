@@ -14,8 +14,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
   coinor-libipopt-dev
-  python3-matplotlib
-  libopenblas0-pthread python3
+  python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+  libopenblas0-pthread
   chromium
 )
 

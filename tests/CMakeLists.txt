@@ -16,7 +16,7 @@ target_include_directories(fling_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(fling_test_support PUBLIC fling GTest::gtest fling_warnings)
 
 add_executable(fling_tests ${FLING_UNIT_TESTS})
-target_link_libraries(fling_tests PRIVATE fling_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(fling_tests PRIVATE fling_test_support fling_api GTest::gtest_main nlohmann_json::nlohmann_json)
 if(FLING_WITH_IPOPT)
   target_link_libraries(fling_tests PRIVATE fling_ipopt)
 endif()
@@ -65,3 +65,7 @@ if(FLING_BUILD_VIEWER)
   set_tests_properties(viewer_render viewer_render_convergence PROPERTIES
     FIXTURES_REQUIRED viewer_result LABELS browser TIMEOUT 300)
 endif()
+
+# find_package(fling) from an installed tree: tests/consumer built against `cmake --install` into a scratch prefix.
+add_test(NAME install_consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600 ENVIRONMENT "PYTHON=${Python_EXECUTABLE}")

@@ -89,7 +89,7 @@ void write_states_csv(const std::string& path, const std::vector<VecX>& states, 
   for (std::size_t k = 0; k < states.size(); ++k)
     FLING_CHECK(states[k].size() == size && size % 3 == 0, path, "states[" + std::to_string(k) + "]",
                 std::to_string(states[k].size()), "expected 3*#nodes entries, as states[0] (", size, ")");
-  detail::OutputFile file(path);
+  OutputFile file(path);
   std::ofstream& out = file.stream();
   out << "time";
   for (Eigen::Index i = 0; i < size / 3; ++i) out << ",x" << i << ",y" << i << ",z" << i;
@@ -169,7 +169,7 @@ void write_joint_trajectory_csv(const std::string& path, const JointTrajectory& 
   }
   FLING_CHECK(traj.positions.allFinite(), path, "positions", "", "must be finite");
 
-  detail::OutputFile file(path);
+  OutputFile file(path);
   std::ofstream& out = file.stream();
   out << "time";
   for (const std::string& name : traj.joint_names) out << ',' << name;

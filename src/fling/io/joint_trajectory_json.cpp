@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fling/io/joint_trajectory_json.hpp"
 
+#include "fling/io/output_file.hpp"
+
 #include <cmath>
 #include <fstream>
 
@@ -50,9 +52,7 @@ nlohmann::json ros_joint_trajectory(const JointTrajectory& t, const std::string&
 }
 
 void write_ros_joint_trajectory_json(const std::string& path, const JointTrajectory& t, const std::string& frame_id) {
-  std::ofstream f(path);
-  if (!f) throw InputError(path, "", "", "cannot write the joint trajectory");
-  f << ros_joint_trajectory(t, frame_id).dump(1) << '\n';
+  write_text_file(path, ros_joint_trajectory(t, frame_id).dump(1) + "\n");
 }
 
 }  // namespace fling

@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: MIT
 #include "fling/io/output_file.hpp"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <locale>
 #include <system_error>
 
 #include "fling/core/error.hpp"
 
-namespace fling::detail {
+namespace fling {
 
 void ensure_directory(const std::string& dir) {
   FLING_CHECK(!dir.empty(), "", "output directory", "", "is empty");
@@ -24,20 +26,52 @@ std::string path_in(const std::string& dir, const std::string& name) {
 }
 
 OutputFile::OutputFile(const std::string& path) : path_(path) {
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  const std::filesystem::path p(path);
+  const std::filesystem::path parent = p.parent_path();
   if (!parent.empty()) ensure_directory(parent.string());
-  out_.open(path, std::ios::binary | std::ios::trunc);
-  FLING_CHECK(out_.is_open(), path, "", "", "cannot open file for writing");
+  FLING_CHECK(!std::filesystem::is_directory(p), path, "", "", "is a directory, not a file to write");
+  temporary_ = (parent / ("." + p.filename().string() + "." + std::to_string(::getpid()) + ".tmp")).string();
+  out_.open(temporary_, std::ios::binary | std::ios::trunc);
+  FLING_CHECK(out_.is_open(), path, "", "", "cannot open file for writing (", temporary_, ")");
   out_.imbue(std::locale::classic());
   out_.precision(17);
+}
+
+OutputFile::~OutputFile() {
+  if (committed_) return;
+  out_.close();
+  std::error_code ec;
+  std::filesystem::remove(temporary_, ec);
 }
 
 void OutputFile::close() {
   out_.flush();
   const bool ok = out_.good();
   out_.close();
-  FLING_CHECK(ok && !out_.fail(), path_, "", "", "writing the file failed (disk full or removed?)");
+  if (!(ok && !out_.fail())) {
+    std::error_code ec;
+    std::filesystem::remove(temporary_, ec);
+    throw InputError(path_, "", "", "writing the file failed (disk full or removed?)");
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary_, path_, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary_, ignored);
+    throw InputError(path_, "", "", "cannot move the written file into place (" + ec.message() + ")");
+  }
+  committed_ = true;
 }
+
+void write_text_file(const std::string& path, const std::string& text) {
+  OutputFile file(path);
+  file.stream() << text;
+  file.close();
+}
+
+}  // namespace fling
+
+namespace fling::detail {
 
 std::string xml_escaped(std::string_view text) {
   std::string s;

@@ -19,7 +19,7 @@ void write_link_frames_csv(const std::string& path, const std::vector<std::strin
     FLING_CHECK(frames_per_step[k].size() == link_names.size(), path, "frames_per_step[" + std::to_string(k) + "]",
                 std::to_string(frames_per_step[k].size()), "expected one frame per link (", link_names.size(), ")");
 
-  detail::OutputFile file(path);
+  OutputFile file(path);
   std::ofstream& out = file.stream();
   out << "time,link,px,py,pz,qw,qx,qy,qz\n";
   for (std::size_t k = 0; k < frames_per_step.size(); ++k) {

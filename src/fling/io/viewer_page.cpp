@@ -156,7 +156,7 @@ std::string viewer_page(const ViewerData& data, std::string_view script, const V
 
 void write_viewer_page(const std::string& path, const ViewerData& data, std::string_view script,
                        const ViewerPageOptions& options) {
-  detail::OutputFile file(path);
+  OutputFile file(path);
   file.stream() << viewer_page(data, script, options);
   file.close();
 }

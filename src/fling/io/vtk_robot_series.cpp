@@ -69,7 +69,7 @@ void write_vtp_robot_frame(const std::string& path, const std::vector<Eigen::Iso
     if (parent_of_link[l] >= 0) lines.push_back({parent_of_link[l], l});
   }
 
-  detail::OutputFile file(path);
+  OutputFile file(path);
   std::ofstream& out = file.stream();
   out << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
@@ -107,16 +107,16 @@ std::string write_robot_series(const std::string& dir, const std::string& name,
     FLING_CHECK(link_frames_per_frame[k].size() == parent_of_link.size(), dir,
                 "link_frames_per_frame[" + std::to_string(k) + "]", std::to_string(link_frames_per_frame[k].size()),
                 "expected one frame per link (", parent_of_link.size(), ")");
-  detail::ensure_directory(dir);
+  ensure_directory(dir);
 
   std::vector<std::string> files;
   std::vector<double> times;
   for (std::size_t k = 0; k < link_frames_per_frame.size(); ++k) {
     files.push_back(vtk_frame_name(name, static_cast<int>(k), ".vtp"));
     times.push_back(static_cast<double>(k) * time_step);
-    write_vtp_robot_frame(detail::path_in(dir, files.back()), link_frames_per_frame[k], parent_of_link, times.back());
+    write_vtp_robot_frame(path_in(dir, files.back()), link_frames_per_frame[k], parent_of_link, times.back());
   }
-  const std::string pvd = detail::path_in(dir, name + ".pvd");
+  const std::string pvd = path_in(dir, name + ".pvd");
   write_pvd_collection(pvd, files, times);
   return pvd;
 }

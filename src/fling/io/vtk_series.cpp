@@ -38,7 +38,7 @@ void write_vtu_frame(const std::string& path, const TetMesh& mesh, const VecX& x
   const int nodes_per_cell = point_masses ? 1 : 4;
   const VecX rest = Eigen::Map<const VecX>(mesh.rest.data(), 3 * n);  // MatX3 is row-major: node by node
 
-  detail::OutputFile file(path);
+  OutputFile file(path);
   std::ofstream& out = file.stream();
   out << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
@@ -85,7 +85,7 @@ void write_pvd_collection(const std::string& path, const std::vector<std::string
                           const std::vector<double>& times) {
   FLING_CHECK(files.size() == times.size(), path, "times", std::to_string(times.size()),
               "expected one time per file (", files.size(), ")");
-  detail::OutputFile file(path);
+  OutputFile file(path);
   std::ofstream& out = file.stream();
   out << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
@@ -112,7 +112,7 @@ std::string write_vtk_series(const std::string& dir, const std::string& name, co
   for (std::size_t k = 0; k < states.size(); ++k)
     check_state_size(states[k], mesh, dir, "states[" + std::to_string(k) + "]");
   if (state_before_first.size() != 0) check_state_size(state_before_first, mesh, dir, "state_before_first");
-  detail::ensure_directory(dir);
+  ensure_directory(dir);
 
   std::vector<std::string> files;
   std::vector<double> times;
@@ -127,9 +127,9 @@ std::string write_vtk_series(const std::string& dir, const std::string& name, co
     }
     files.push_back(vtk_frame_name(name, static_cast<int>(k), ".vtu"));
     times.push_back(static_cast<double>(k) * time_step);
-    write_vtu_frame(detail::path_in(dir, files.back()), mesh, states[k], velocity, times.back());
+    write_vtu_frame(path_in(dir, files.back()), mesh, states[k], velocity, times.back());
   }
-  const std::string pvd = detail::path_in(dir, name + ".pvd");
+  const std::string pvd = path_in(dir, name + ".pvd");
   write_pvd_collection(pvd, files, times);
   return pvd;
 }

@@ -2,11 +2,13 @@
 #include "fling/opt/ddp_solver.hpp"
 
 #include <Eigen/Cholesky>
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 
 #include "fling/core/error.hpp"
 #include "fling/core/interrupt.hpp"
+#include "fling/core/stopwatch.hpp"
+#include "fling/opt/line_search.hpp"
 #include "fling/opt/solve_start.hpp"
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/objective_derivatives.hpp"
@@ -27,12 +29,16 @@ void IlqrOptions::validate(const std::string& where) const {
 
 namespace {
 
-/// Halvings of α per line search while the adaptive λ can still grow (α ≥ 1/64); the last one uses
-/// max_line_search.
-constexpr int kDampedHalvings = 7;
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+/// The adaptive λ after an accepted step: Nielsen's update after a full step (by how well the model predicted
+/// it, ρ = actual / expected decrease: ÷3 when exactly, kept at half), × factor after a step that needed
+/// α ≤ 1/4. A fixed ÷10 after every full step made λ cycle 0.1 ↔ 1 on the two-arm flip, every other step
+/// cut to α = 1/4 (measured).
+void update_damping(Damping& damping, double alpha, double rho, double factor) {
+  if (alpha == 1.0)
+    damping.lambda = std::max(damping.lambda * std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)), damping.floor);
+  else if (alpha <= 0.25)
+    damping.lambda = std::min(damping.lambda * factor, damping.ceiling);
+}
 
 /// z_i of a trajectory (Eq. 28): x_i … x_{i−p+1}, u_{i−1} … u_{i−q} (earlier than 0: the fixed start).
 VecX stage_state(const StageLayout& L, const Trajectory& traj, const MatX& U, const VecX& u_initial, int i) {
@@ -207,7 +213,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
   IterationLog log;
   if (!start_solve(problem, U0, result, log)) return result;
   auto t0 = Clock::now();
-  double lambda = options.lambda;
+  Damping damping{options.lambda, options.lambda_min, options.lambda_max};
   // DDP's tensor terms pay near a minimum; far from it they make Q_uu indefinite (measured on the two-arm
   // cloths: λ = 1e3 at O = 28 where iLQR reaches O = 0.04 with λ = 1e-9). So DDP takes iLQR steps until one
   // is accepted in full (α = 1), and from then on its tensor terms wherever the sweep allows them; dropped
@@ -232,10 +238,10 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
     if (!done) {
       const auto tt = Clock::now();
       transitions = all_stage_transitions(problem, result.trajectory, lin);
-      log.transition_seconds = since(tt);
+      log.transition_seconds = seconds_since(tt);
     }
-    log.derivative_seconds = since(t0);
-    log.seconds = since(start);
+    log.derivative_seconds = seconds_since(t0);
+    log.seconds = seconds_since(start);
     result.log.push_back(log);
     if (on_iteration) on_iteration(log);
     if (done) {
@@ -261,80 +267,62 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
       // else the iLQR sweep at the same λ (raising λ instead, measured on the two-arm cloths, drove it to
       // 1e2 where the full steps crawled); λ grows only when the iLQR sweep fails too.
       bool tensor = tensor_terms;
-      while (!backward_pass(problem, layout, result.trajectory, result.controls, transitions, lambda, tensor,
+      while (!backward_pass(problem, layout, result.trajectory, result.controls, transitions, damping.lambda, tensor,
                             workspace, bp)) {
         if (tensor) {
           tensor = false;
           continue;
         }
         tensor = tensor_terms;
-        lambda = std::max(lambda * options.lambda_factor, options.lambda_min);
-        if (lambda > options.lambda_max) {
+        if (!damping.grow(options.lambda_factor)) {
           result.status = SolveStatus::line_search_failed;
           return result;
         }
       }
       result.feedback_gains = bp.K;
-      const bool step_has_tensor_terms = tensor;
-      backward_seconds += since(tb);
+      backward_seconds += seconds_since(tb);
       // A predicted decrease at round-off level of O: nothing left to gain (a line search would only accept
       // noise).
-      if (lambda <= options.lambda && -bp.dV1 <= kRoundOffDecrease * std::abs(result.objective)) {
+      if (damping.lambda <= options.lambda && at_round_off(-bp.dV1, result.objective)) {
         result.status = SolveStatus::converged_objective;
         return result;
       }
 
-      // While λ can still grow, a few halvings: a larger λ changes the step and its gains, a tiny α only
-      // shortens it.
-      const bool last_attempt = !options.adaptive || lambda * options.lambda_factor > options.lambda_max;
-      const int halvings = last_attempt ? options.max_line_search : std::min(options.max_line_search, kDampedHalvings);
-      double alpha = 1.0;
-      bool accepted = false;
-      Trajectory candidate;
-      MatX candidate_U;
-      for (int halving = 0; halving < halvings; ++halving, alpha *= 0.5) {
-        ++rollouts;
-        if (!forward_pass(problem, layout, result.trajectory, result.controls, bp, alpha, candidate, candidate_U)) continue;
-        std::vector<double> terms;
-        const double value = objective_value(problem, trajectory_ref(problem, candidate, candidate_U), &terms);
-        const double expected = -(alpha * bp.dV1 + alpha * alpha * bp.dV2);
-        const double actual = result.objective - value;
-        if (!(actual > 0 && actual >= options.armijo * expected)) continue;
-        const double previous = result.objective;
-        result.controls = candidate_U;
-        result.trajectory = std::move(candidate);
-        result.objective = value;
-        result.term_values = std::move(terms);
-        accepted = true;
+      const bool last_attempt = !options.adaptive || damping.last_attempt(options.lambda_factor);
+      const double lambda = damping.lambda;
+      const auto expected = [&](double alpha) { return -(alpha * bp.dV1 + alpha * alpha * bp.dV2); };
+      const LineSearchStep step = backtracking_line_search(
+          problem, line_search_halvings(last_attempt, options.max_line_search),
+          [&](double alpha, Candidate& c) {
+            return forward_pass(problem, layout, result.trajectory, result.controls, bp, alpha, c.trajectory,
+                                c.controls);
+          },
+          [&](double alpha, double value) {
+            const double actual = result.objective - value;
+            return actual > 0 && actual >= options.armijo * expected(alpha);
+          },
+          result);
+      rollouts += step.rollouts;
+      if (step.accepted) {
+        const double alpha = step.alpha, previous = step.previous_objective;
         full_step_seen = full_step_seen || alpha == 1.0;
         tensor_terms = options.second_order && full_step_seen;
-        log = IterationLog{};
-        log.lambda = lambda;
-        log.exact_hessian = step_has_tensor_terms;
+        log = accepted_step_log(lambda, alpha, tensor, rollouts, backward_seconds,
+                                seconds_since(t0) - backward_seconds);
         if (options.adaptive) {
-          // Nielsen's update after a full step (by how well the model predicted it: ÷3 when exactly, kept
-          // at half), × lambda_factor after a step that needed α ≤ 1/4. A fixed ÷10 after every full step
-          // made λ cycle 0.1 ↔ 1 on the two-arm flip, every other step cut to α = 1/4 (measured).
-          const double rho = actual / std::max(expected, 1e-300);
-          if (alpha == 1.0)
-            lambda = std::max(lambda * std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)), options.lambda_min);
-          else if (alpha <= 0.25)
-            lambda = std::min(lambda * options.lambda_factor, options.lambda_max);
+          const double rho = (previous - result.objective) / std::max(expected(alpha), 1e-300);
+          update_damping(damping, alpha, rho, options.lambda_factor);
         }
-        log.alpha = alpha;
-        log.rollouts = rollouts;
-        log.solve_seconds = backward_seconds;
-        log.rollout_seconds = since(t0) - backward_seconds;
         // A tiny decrease means convergence only for a full step with at most the initial λ: a damped one may
         // just be short.
-        if (alpha == 1.0 && log.lambda <= options.lambda && previous - value <= options.relative_decrease * std::abs(previous)) {
+        if (alpha == 1.0 && lambda <= options.lambda &&
+            previous - result.objective <= options.relative_decrease * std::abs(previous)) {
           finish_solve(problem, iteration + 1, start, SolveStatus::converged_objective, result, log, on_iteration);
           return result;
         }
         break;
       }
-      if (accepted) break;
-      if (-bp.dV1 <= kRoundOffDecrease * std::abs(result.objective)) {
+      if (at_round_off(-bp.dV1, result.objective)) {
         result.status = SolveStatus::converged_objective;  // nothing left to gain above round-off
         return result;
       }
@@ -343,7 +331,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         result.status = SolveStatus::line_search_failed;
         return result;
       }
-      lambda = std::max(lambda * options.lambda_factor, options.lambda_min);
+      damping.grow(options.lambda_factor);
     }
   }
 }

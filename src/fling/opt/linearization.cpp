@@ -17,11 +17,6 @@ void require_factors(const Trajectory& traj, int n) {
 
 }  // namespace
 
-VecX lag_block_diagonal(const Problem& problem, int lag) {
-  const double h = problem.time_step();
-  return (problem.model->scheme().c[lag] / (h * h)) * problem.model->mass_diagonal();
-}
-
 TrajectoryLinearization linearize(const Problem& problem, const Trajectory& traj, const MatX& U) {
   const int n = problem.num_steps;
   require_factors(traj, n);
@@ -42,14 +37,13 @@ VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const Trajectory
                       const VecX& dO_dX, const VecX& dO_dU, std::vector<VecX>* lambdas) {
   const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
   const int k = problem.model->scheme().history_size();
-  std::vector<VecX> lags(k + 1);
-  for (int l = 1; l <= k; ++l) lags[l] = lag_block_diagonal(problem, l);
+  const StepModel& model = *problem.model;
   std::vector<VecX> lambda(n);
   VecX rhs(nx);
   for (int j = n - 1; j >= 0; --j) {
     // x_{j+1} enters g_j (as the unknown) and g_{j+l} (as lag l).
     rhs = -dO_dX.segment(static_cast<Eigen::Index>(j) * nx, nx);
-    for (int l = 1; l <= k && j + l < n; ++l) rhs -= lags[l].cwiseProduct(lambda[j + l]);
+    for (int l = 1; l <= k && j + l < n; ++l) rhs -= model.lag_mass(l).cwiseProduct(lambda[j + l]);
     traj.data[j].factor->solve(rhs, lambda[j]);  // ∂g_j/∂x_{j+1} is symmetric
   }
   VecX grad = dO_dU;
@@ -70,8 +64,7 @@ MatX sensitivity_rows(const Problem& problem, Trajectory& traj, const Trajectory
   const Eigen::Index m = static_cast<Eigen::Index>(rows.size());
   MatX out = MatX::Zero(m, static_cast<Eigen::Index>(n) * nc);
   if (m == 0) return out;
-  std::vector<VecX> lags(k + 1);
-  for (int l = 1; l <= k; ++l) lags[l] = lag_block_diagonal(problem, l);
+  const StepModel& model = *problem.model;
   // The adjoint pass of adjoint_gradient with ∂O/∂X = e_r for every row at once (columns of Λ_j).
   std::vector<MatX> Lambda(n);
   MatX rhs(nx, m);
@@ -79,7 +72,7 @@ MatX sensitivity_rows(const Problem& problem, Trajectory& traj, const Trajectory
     rhs.setZero();
     for (Eigen::Index c = 0; c < m; ++c)
       if (rows[c] / nx == j) rhs(rows[c] % nx, c) = -1.0;
-    for (int l = 1; l <= k && j + l < n; ++l) rhs -= lags[l].asDiagonal() * Lambda[j + l];
+    for (int l = 1; l <= k && j + l < n; ++l) rhs -= model.lag_mass(l).asDiagonal() * Lambda[j + l];
     traj.data[j].factor->solve(rhs, Lambda[j]);
   }
   for (int i = 0; i < n; ++i) out.middleCols(static_cast<Eigen::Index>(i) * nc, nc) = Lambda[i].transpose() * lin.dg_du[i];
@@ -89,8 +82,7 @@ MatX sensitivity_rows(const Problem& problem, Trajectory& traj, const Trajectory
 MatX sensitivity_matrix(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin) {
   const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
   const int k = problem.model->scheme().history_size();
-  std::vector<VecX> lags(k + 1);
-  for (int l = 1; l <= k; ++l) lags[l] = lag_block_diagonal(problem, l);
+  const StepModel& model = *problem.model;
   MatX S = MatX::Zero(static_cast<Eigen::Index>(n) * nx, static_cast<Eigen::Index>(n) * nc);
   MatX rhs(nx, nc), block(nx, nc);
   // Block (j, i) = dx_{j+1}/du_i: A_j S_{j,i} = −δ_{ji} ∂g_j/∂u_j − Σ_l B_l S_{j−l,i}.
@@ -101,7 +93,7 @@ MatX sensitivity_matrix(const Problem& problem, Trajectory& traj, const Trajecto
     rhs.rightCols(nc) = -lin.dg_du[j];
     for (int l = 1; l <= k && j - l >= 0; ++l)
       rhs.leftCols(static_cast<Eigen::Index>(j - l + 1) * nc) -=
-          lags[l].asDiagonal() * S.block(static_cast<Eigen::Index>(j - l) * nx, 0, nx, static_cast<Eigen::Index>(j - l + 1) * nc);
+          model.lag_mass(l).asDiagonal() * S.block(static_cast<Eigen::Index>(j - l) * nx, 0, nx, static_cast<Eigen::Index>(j - l + 1) * nc);
     traj.data[j].factor->solve(rhs, block);
     S.block(static_cast<Eigen::Index>(j) * nx, 0, nx, cols) = block;
   }

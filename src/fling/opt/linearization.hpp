@@ -4,7 +4,7 @@
 /// rollout, which every solver consumes (Newton's sensitivities here, DDP's f_x, f_u later):
 ///   ∂g_i/∂x_{i+1}      the step's own factorization of the exact matrix at its solution (kept by the
 ///                       rollout, never refactored: Trajectory::data[i].factor);
-///   ∂g_i/∂x_{i+1−l}    = (c_l/h²) M, diagonal and constant (l = 1…k; from the model);
+///   ∂g_i/∂x_{i+1−l}    = (c_l/h²) M, diagonal and constant (l = 1…k; StepModel::lag_mass);
 ///   ∂g_i/∂u_i          dense #x × n_c, through the coupling and the kinematics.
 #include <vector>
 
@@ -18,9 +18,6 @@ struct TrajectoryLinearization {
 
 /// Requires a rollout made with keep_step_data (every step's exact factor at its solution).
 TrajectoryLinearization linearize(const Problem& problem, const Trajectory& traj, const MatX& U);
-
-/// The diagonal of ∂g_i/∂x_{i+1−l} = (c_l/h²) M, l = 1…k.
-VecX lag_block_diagonal(const Problem& problem, int lag);
 
 /// dO/dU (Eq. 8) by the adjoint (backward) pass: A_j λ_j = −∂O/∂x_{j+1} − Σ_l B_l λ_{j+l} for
 /// j = n−1…0, then dO/du_i = ∂O/∂u_i + (∂g_i/∂u_i)ᵀ λ_i. n·n_c. The λ_j are the multipliers of

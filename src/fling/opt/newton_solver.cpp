@@ -3,15 +3,17 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "fling/core/error.hpp"
 #include "fling/core/interrupt.hpp"
+#include "fling/core/stopwatch.hpp"
 #include "fling/opt/solve_start.hpp"
 #include "fling/opt/full_newton_hessian.hpp"
 #include "fling/opt/gauss_newton.hpp"
+#include "fling/opt/line_search.hpp"
 #include "fling/opt/linearization.hpp"
+#include "fling/opt/objective_derivatives.hpp"
 
 namespace fling {
 
@@ -33,13 +35,6 @@ void NewtonSolverOptions::validate(const std::string& where) const {
 
 namespace {
 
-/// Halvings of α per line search while λ can still grow (α ≥ 1/64); the last one, at lambda_max, uses
-/// max_line_search.
-constexpr int kDampedHalvings = 7;
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
 /// U as one vector, row by row (u_0, u_1, …), the ordering of dO/dU.
 VecX flatten(const MatX& U) {
   VecX v(U.size());
@@ -52,6 +47,45 @@ MatX unflatten(const VecX& v, Eigen::Index rows, Eigen::Index cols) {
   return U;
 }
 
+/// H at the iterate: Gauss–Newton, or (with `tensor`) the exact Hessian where `hessian` asks for it.
+/// `exact` reports which one it is.
+MatX newton_hessian(const Problem& problem, SolveResult& result, const TrajectoryLinearization& lin,
+                    const ObjectiveDerivatives& d, const std::vector<VecX>& lambdas, bool tensor, NewtonHessian hessian,
+                    double lambda, bool& exact) {
+  exact = false;
+  if (!tensor) {
+    // Gauss–Newton needs only the rows of S the objective's curvature touches (a few targets' nodes).
+    const std::vector<int> rows = hessian_state_rows(d);
+    return gauss_newton_hessian(sensitivity_rows(problem, result.trajectory, lin, rows), rows, d);
+  }
+  // The tensor terms need every block of S.
+  const MatX S = sensitivity_matrix(problem, result.trajectory, lin);
+  MatX H = gauss_newton_hessian(S, d);
+  MatX H_full = H + adjoint_tensor_terms(problem, result.trajectory, result.controls, S, lambdas);
+  // hybrid: the exact Hessian where it is positive definite with the current λ (the damping the step gets
+  // anyway), Gauss–Newton elsewhere. Unshifted, a slightly indefinite exact Hessian in a curved valley sent
+  // every iteration back to Gauss–Newton, whose model misses the valley's curvature: the two-arm cloth
+  // crawled (λ cycling 2.4e-4 ↔ 2.4e-3, O −1e-4 relative per iteration) where the exact one converged.
+  exact = hessian == NewtonHessian::full;
+  if (!exact) {
+    MatX shifted = H_full;
+    shifted.diagonal().array() += lambda;
+    exact = Eigen::LLT<MatX>(shifted).info() == Eigen::Success;
+  }
+  return exact ? H_full : H;
+}
+
+/// The next λ after an accepted step: smaller after a full step, larger after a damped one (the quadratic
+/// model overshot: contact, or curvature Gauss–Newton does not see), by √factor after a half step and by the
+/// factor after a shorter one. Left unchanged after half steps, λ froze and every step was a half step: the
+/// two-arm toss with its 1 cm sheet at 80 steps took α = 1/2 for 48 iterations in a row at λ = 0.26.
+void update_damping(Damping& damping, double alpha, double factor) {
+  if (alpha == 1.0) damping.lambda /= factor;
+  else
+    damping.lambda = std::clamp((alpha <= 0.25 ? factor : std::sqrt(factor)) * damping.lambda, damping.floor,
+                                damping.ceiling);
+}
+
 }  // namespace
 
 SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSolverOptions& options,
@@ -61,13 +95,13 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
   SolveResult result;
   IterationLog log;
   if (!start_solve(problem, U0, result, log)) return result;
-  auto t0 = Clock::now();
 
-  double lambda = 0.0;
+  const double factor = options.lambda_factor;
+  Damping damping;
   bool exact_terms = options.hessian == NewtonHessian::full || options.hessian == NewtonHessian::hybrid;
   for (int iteration = 0;; ++iteration) {
     // Derivatives at the current (best) iterate.
-    t0 = Clock::now();
+    auto t0 = Clock::now();
     const TrajectoryRef t = trajectory_ref(problem, result.trajectory, result.controls);
     const ObjectiveDerivatives d = objective_derivatives(problem, t, true);
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
@@ -75,35 +109,14 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     std::vector<VecX> lambdas;
     const VecX gradient =
         adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU, tensor ? &lambdas : nullptr);
-    MatX H;
     bool exact = false;
-    if (tensor) {
-      // The tensor terms need every block of S.
-      const MatX S = sensitivity_matrix(problem, result.trajectory, lin);
-      H = gauss_newton_hessian(S, d);
-      MatX H_full = H + adjoint_tensor_terms(problem, result.trajectory, result.controls, S, lambdas);
-      // hybrid: the exact Hessian where it is positive definite with the current λ (the damping the step gets
-      // anyway), Gauss–Newton elsewhere. Unshifted, a slightly indefinite exact Hessian in a curved valley sent
-      // every iteration back to Gauss–Newton, whose model misses the valley's curvature: the two-arm cloth
-      // crawled (λ cycling 2.4e-4 ↔ 2.4e-3, O −1e-4 relative per iteration) where the exact one converged.
-      exact = options.hessian == NewtonHessian::full;
-      if (!exact) {
-        MatX shifted = H_full;
-        shifted.diagonal().array() += lambda;
-        exact = Eigen::LLT<MatX>(shifted).info() == Eigen::Success;
-      }
-      if (exact) H = std::move(H_full);
-    } else {
-      // Gauss–Newton needs only the rows of S the objective's curvature touches (a few targets' nodes).
-      const std::vector<int> rows = hessian_state_rows(d);
-      H = gauss_newton_hessian(sensitivity_rows(problem, result.trajectory, lin, rows), rows, d);
-    }
-    log.derivative_seconds = since(t0);
+    const MatX H = newton_hessian(problem, result, lin, d, lambdas, tensor, options.hessian, damping.lambda, exact);
+    log.derivative_seconds = seconds_since(t0);
     log.iteration = iteration;
     log.objective = result.objective;
     record_dynamics_residual(result.trajectory, log);
     log.gradient_norm = gradient.norm();
-    log.seconds = since(start);
+    log.seconds = seconds_since(start);
     if (iteration > 0 || result.log.empty()) {
       result.log.push_back(log);
       if (on_iteration) on_iteration(log);
@@ -121,76 +134,60 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     // a rejected candidate. When no step is accepted, retry from the same derivatives with a larger λ
     // (Levenberg–Marquardt): a shorter step turned towards −∇, until λ reaches lambda_max·s.
     const double scale = std::max(H.diagonal().cwiseAbs().mean(), 1e-300);
-    const double lambda_floor = options.lambda_min * scale;
-    if (lambda < lambda_floor) lambda = 0.0;
+    damping.floor = options.lambda_min * scale;
+    damping.ceiling = options.lambda_max * scale;
+    if (damping.lambda < damping.floor) damping.lambda = 0.0;
     const VecX u = flatten(result.controls);
     double solve_seconds = 0.0;
-    bool nothing_left = false;
     int rollouts = 0;
-    bool accepted = false;
     t0 = Clock::now();
     for (;;) {
       const auto ts = Clock::now();
       Eigen::LLT<MatX> llt;
       for (;;) {
         MatX Hl = H;
-        Hl.diagonal().array() += lambda;
+        Hl.diagonal().array() += damping.lambda;
         llt.compute(Hl);
         if (llt.info() == Eigen::Success) break;
-        lambda = std::max(lambda_floor, options.lambda_factor * lambda);
-        if (!(lambda <= options.lambda_max * scale)) {  // also a NaN in H: no λ makes it positive definite
+        if (!damping.grow(factor)) {  // also a NaN in H: no λ makes it positive definite
           result.status = SolveStatus::line_search_failed;
           return result;
         }
       }
       const VecX direction = llt.solve(-gradient);
       const double slope = gradient.dot(direction);
-      solve_seconds += since(ts);
+      solve_seconds += seconds_since(ts);
       // A predicted decrease at round-off level of O: nothing left to gain (a line search would only accept
       // noise). With λ ≤ s the damped prediction is a fair lower bound of the undamped one.
-      nothing_left = lambda <= scale && -slope <= kRoundOffDecrease * std::abs(result.objective);
-      if (nothing_left) break;
+      if (damping.lambda <= scale && at_round_off(-slope, result.objective)) {
+        result.status = SolveStatus::converged_objective;
+        return result;
+      }
 
-      // While λ can still grow, a few halvings: a larger λ turns the step, a tiny α only shortens it.
-      const bool last_attempt = lambda * options.lambda_factor * options.lambda_factor > options.lambda_max * scale;
-      const int halvings = last_attempt ? options.max_line_search : std::min(options.max_line_search, kDampedHalvings);
-      double alpha = 1.0;
-      for (int halving = 0; halving < halvings; ++halving, alpha *= 0.5) {
-        const MatX candidate = unflatten(u + alpha * direction, result.controls.rows(), result.controls.cols());
-        Trajectory traj = simulate(problem, candidate, true);
-        ++rollouts;
-        if (!traj.ok()) continue;
-        std::vector<double> terms;
-        const double value = objective_value(problem, trajectory_ref(problem, traj, candidate), &terms);
-        if (value > result.objective + options.armijo * alpha * slope) continue;
-        const double previous = result.objective;
-        result.controls = candidate;
-        result.trajectory = std::move(traj);
-        result.objective = value;
-        result.term_values = std::move(terms);
-        accepted = true;
+      const bool last_attempt = damping.last_attempt(factor * factor);
+      const double lambda = damping.lambda;
+      const LineSearchStep step = backtracking_line_search(
+          problem, line_search_halvings(last_attempt, options.max_line_search),
+          [&](double alpha, Candidate& c) {
+            c.controls = unflatten(u + alpha * direction, result.controls.rows(), result.controls.cols());
+            c.trajectory = simulate(problem, c.controls, true);
+            return c.trajectory.ok();
+          },
+          [&](double alpha, double value) { return value <= result.objective + options.armijo * alpha * slope; },
+          result);
+      rollouts += step.rollouts;
+      if (step.accepted) {
+        const double alpha = step.alpha;
         if (options.hessian == NewtonHessian::adaptive && alpha <= 0.25) exact_terms = true;
-        log = IterationLog{};
-        log.lambda = lambda;
-        log.alpha = alpha;
-        log.exact_hessian = exact;
-        log.rollouts = rollouts;
-        log.solve_seconds = solve_seconds;
-        log.rollout_seconds = since(t0) - solve_seconds;
-        // The next λ: smaller after a full step, larger after a damped one (the quadratic model overshot:
-        // contact, or curvature Gauss–Newton does not see), by √factor after a half step and by the factor
-        // after a shorter one. Left unchanged after half steps, λ froze and every step was a half step: the
-        // two-arm toss with its 1 cm sheet at 80 steps took α = 1/2 for 48 iterations in a row at λ = 0.26.
-        if (alpha == 1.0) lambda /= options.lambda_factor;
-        else
-          lambda = std::clamp((alpha <= 0.25 ? options.lambda_factor : std::sqrt(options.lambda_factor)) * lambda,
-                              lambda_floor, options.lambda_max * scale);
+        log = accepted_step_log(lambda, alpha, exact, rollouts, solve_seconds, seconds_since(t0) - solve_seconds);
+        update_damping(damping, alpha, factor);
         // A tiny decrease means convergence only for a full, undamped step: a damped one may just be short.
-        // At the largest λ a tiny decrease is all there is: O is not smooth here (measured on
-        // the 1 cm two-arm toss: a 1e-7 rad perturbation makes the sheet buckle in some step, O jumps by 40 %),
-        // and the next iterations would only repeat this step — stop rather than crawl.
-        const bool tiny = previous - value <= options.relative_decrease * std::abs(previous);
-        const bool undamped_full_step = alpha == 1.0 && log.lambda <= lambda_floor;
+        // At the largest λ a tiny decrease is all there is: O is not smooth here (measured on the 1 cm
+        // two-arm toss: a 1e-7 rad perturbation makes the sheet buckle in some step, O jumps by 40 %), and
+        // the next iterations would only repeat this step — stop rather than crawl.
+        const double previous = step.previous_objective;
+        const bool tiny = previous - result.objective <= options.relative_decrease * std::abs(previous);
+        const bool undamped_full_step = alpha == 1.0 && lambda <= damping.floor;
         if (tiny && (undamped_full_step || last_attempt)) {
           finish_solve(problem, iteration + 1, start,
                        undamped_full_step ? SolveStatus::converged_objective : SolveStatus::line_search_failed, result,
@@ -199,12 +196,11 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         }
         break;
       }
-      if (accepted || last_attempt) break;
-      lambda = std::max(lambda_floor, options.lambda_factor * options.lambda_factor * lambda);
-    }
-    if (!accepted) {
-      result.status = nothing_left ? SolveStatus::converged_objective : SolveStatus::line_search_failed;
-      return result;
+      if (last_attempt) {
+        result.status = SolveStatus::line_search_failed;
+        return result;
+      }
+      damping.grow(factor * factor);
     }
   }
 }

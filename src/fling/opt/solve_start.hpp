@@ -1,15 +1,12 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-#include <chrono>
 #include <functional>
 
+#include "fling/core/stopwatch.hpp"
 #include "fling/opt/problem.hpp"
 #include "fling/opt/solve_result.hpp"
 
 namespace fling {
-
-/// A predicted decrease this small relative to O is round-off: a failing line search there is convergence.
-constexpr double kRoundOffDecrease = 1e-12;
 
 /// The common start of every single-shooting solver: checks U0's shape (InputError), runs the initial
 /// rollout keeping its step data, and fills result (controls, trajectory, objective, term values) and the
@@ -21,7 +18,7 @@ bool start_solve(const Problem& problem, const MatX& U0, SolveResult& result, It
 /// below tolerance: converged_objective, or a stall): completes `log` for the accepted iterate (its
 /// iteration number, objective, dynamics residual, gradient norm and time since `start`), records and
 /// reports it, and sets the status.
-void finish_solve(const Problem& problem, int iteration, std::chrono::steady_clock::time_point start, SolveStatus status,
+void finish_solve(const Problem& problem, int iteration, Clock::time_point start, SolveStatus status,
                   SolveResult& result, IterationLog& log, const std::function<void(const IterationLog&)>& on_iteration);
 
 }  // namespace fling

@@ -8,8 +8,7 @@ namespace fling {
 
 void stage_transition_blocks(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin, int i,
                              StageTransition& out) {
-  const double h = p.time_step();
-  const MatX mass_over_h2 = (p.model->mass_diagonal() / (h * h)).asDiagonal();
+  const MatX mass_over_h2 = p.model->mass_over_h2().asDiagonal();
   traj.data[i].factor->solve(mass_over_h2, out.P);
   traj.data[i].factor->solve(lin.dg_du[i], out.Xu);
   out.Xu = -out.Xu;

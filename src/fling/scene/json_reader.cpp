@@ -16,15 +16,18 @@ std::string show(const json& value) {
 json parse_json_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "", "cannot open the scene file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_json_text(text, path);
+}
+
+json parse_json_text(const std::string& text, const std::string& name) {
   try {
-    return json::parse(in, nullptr, true, /*ignore_comments=*/true);
+    return json::parse(text, nullptr, true, /*ignore_comments=*/true);
   } catch (const json::parse_error& e) {
     // nlohmann reports the byte offset; turn it into a line number.
-    std::ifstream again(path);
-    std::string text((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
     size_t line = 1;
     for (size_t i = 0; i < std::min(text.size(), static_cast<size_t>(e.byte)); ++i) line += text[i] == '\n';
-    throw InputError(path, "", "", "JSON syntax error at line " + std::to_string(line) + ": " + e.what());
+    throw InputError(name, "", "", "JSON syntax error at line " + std::to_string(line) + ": " + e.what());
   }
 }
 

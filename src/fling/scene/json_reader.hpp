@@ -61,5 +61,7 @@ std::string show(const json& value);
 
 /// Parses a JSON file; errors name the file and the line/column of a syntax error.
 json parse_json_file(const std::string& path);
+/// The same for JSON text; `name` stands for the file in errors.
+json parse_json_text(const std::string& text, const std::string& name);
 
 }  // namespace fling::scene_detail

@@ -232,11 +232,10 @@ SolverSpec read_solver(const JsonObject& o) {
   return spec;
 }
 
-SceneSpec read_scene_unlocated(const std::string& path) {
-  const json doc = scene_detail::parse_json_file(path);
+SceneSpec read_scene_document(const json& doc, const std::string& path, const std::string& folder) {
   SceneSpec s;
   s.file = path;
-  s.folder = std::filesystem::path(path).parent_path().string();
+  s.folder = folder;
   const JsonObject root(doc, path, "");
   s.name = root.string("name", std::filesystem::path(path).stem().string());
   s.description = root.string("description", "");
@@ -333,9 +332,19 @@ SceneSpec read_scene_unlocated(const std::string& path) {
 
 SceneSpec read_scene(const std::string& path) {
   try {
-    return read_scene_unlocated(path);
+    return read_scene_document(scene_detail::parse_json_file(path), path,
+                               std::filesystem::path(path).parent_path().string());
   } catch (const InputError& e) {
     if (e.file().empty()) throw e.located(path);
+    throw;
+  }
+}
+
+SceneSpec read_scene_text(const std::string& text, const std::string& name, const std::string& folder) {
+  try {
+    return read_scene_document(scene_detail::parse_json_text(text, name), name, folder);
+  } catch (const InputError& e) {
+    if (e.file().empty()) throw e.located(name);
     throw;
   }
 }

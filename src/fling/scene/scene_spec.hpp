@@ -129,5 +129,8 @@ struct SceneSpec {
 
 /// Reads and validates a scene file; every error names the file, the JSON pointer and the value.
 SceneSpec read_scene(const std::string& path);
+/// A scene from JSON text: `name` stands for the file in errors (and is the default scene name's source);
+/// relative paths inside resolve against `folder`.
+SceneSpec read_scene_text(const std::string& text, const std::string& name, const std::string& folder);
 
 }  // namespace fling

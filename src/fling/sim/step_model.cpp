@@ -16,9 +16,25 @@ StepModel::StepModel(MechanicalSystem system, BdfScheme scheme, double time_step
   FLING_CHECK((system_.node_mass.array() > 0).all(), "", "object", "", "every node needs a positive mass");
   options_.validate();
   mass_ = system_.mass_diagonal();
+  const double h2 = h_ * h_;
+  for (double c : scheme_.c) lag_mass_.push_back((c / h2) * mass_);
+  mass_over_h2_ = mass_ / h2;
   force_scale_ = 9.81 * system_.node_mass.norm();
   pattern_ = std::make_shared<const SystemPattern>(system_);
   symbolic_ = make_factorization(options_.linear_solver, pattern_->hessian_structure());
+}
+
+void StepModel::residual(std::span<const VecX* const> states, const VecX& anchors, VecX& g) const {
+  assert(static_cast<int>(states.size()) == scheme_.history_size() + 1);
+  system_.gradient(*states[0], anchors, g);
+  for (size_t l = 0; l < states.size(); ++l) g.array() += lag_mass_[l].array() * states[l]->array();
+}
+
+void StepModel::step_jacobian(const VecX& x, const VecX& anchors, SpMat& matrix, AssemblyScratch& scratch) const {
+  assemble_hessian(system_, *pattern_, x, anchors, HessianMode::exact, matrix, scratch);
+  double* values = matrix.valuePtr();
+  const std::vector<int>& diagonal = pattern_->diagonal_slots();
+  for (size_t r = 0; r < diagonal.size(); ++r) values[diagonal[r]] += lag_mass_[0][static_cast<Eigen::Index>(r)];
 }
 
 StepData::StepData(const StepModel& model)

@@ -7,6 +7,7 @@
 /// and its blocks: ∂g/∂x_{i+1} = (c₀/h²) M + ∇²W, ∂g/∂x_{i+1−j} = (c_j/h²) M, ∂g/∂a = ∂(∇W)/∂a.
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "fling/physics/assembly.hpp"
 #include "fling/physics/mechanical_system.hpp"
@@ -27,6 +28,15 @@ class StepModel {
   const NewtonOptions& options() const { return options_; }
   const SystemPattern& pattern() const { return *pattern_; }
   const VecX& mass_diagonal() const { return mass_; }
+  /// (c_l/h²)·M, the diagonal of ∂g/∂x_{i+1−l} for l = 1…k; l = 0 is the inertia part of ∂g/∂x_{i+1}.
+  const VecX& lag_mass(int l) const { return lag_mass_[static_cast<size_t>(l)]; }
+  /// M/h²: c_l times it is lag_mass(l), so one solve with it serves every lag (the stage transitions).
+  const VecX& mass_over_h2() const { return mass_over_h2_; }
+  /// g = Σ_{l=0..k} (c_l/h²) M x_{i+1−l} + ∇W(x_{i+1}, a), with states[l] = x_{i+1−l} (k + 1 of them).
+  void residual(std::span<const VecX* const> states, const VecX& anchors, VecX& g) const;
+  /// ∂g/∂x_{i+1} = (c₀/h²) M + ∇²W(x, a), the exact (never projected) matrix, into `matrix` of
+  /// pattern().hessian_structure().
+  void step_jacobian(const VecX& x, const VecX& anchors, SpMat& matrix, AssemblyScratch& scratch) const;
   /// f_ref of NewtonOptions::tolerance, N.
   double force_scale() const { return force_scale_; }
   /// The backend the automatic choice resolved to.
@@ -40,6 +50,8 @@ class StepModel {
   double h_;
   NewtonOptions options_;
   VecX mass_;
+  std::vector<VecX> lag_mass_;
+  VecX mass_over_h2_;
   double force_scale_;
   std::shared_ptr<const SystemPattern> pattern_;
   std::shared_ptr<const SpdFactorization> symbolic_;

@@ -141,16 +141,12 @@ TrajectoryRef collocation_trajectory(const CollocationProblem& cp, const Colloca
 
 bool constraint_values(const CollocationProblem& cp, CollocationData& data, Eigen::Ref<VecX> g) {
   const Problem& p = cp.problem();
-  const BdfScheme& scheme = p.model->scheme();
-  const double h2 = p.time_step() * p.time_step();
-  const VecX& mass = p.model->mass_diagonal();
-  const int nx = cp.num_dofs();
+  const int nx = cp.num_dofs(), k = p.model->scheme().history_size();
+  std::vector<const VecX*> states(static_cast<size_t>(k) + 1);
   for (int i = 0; i < cp.num_steps(); ++i) {
-    p.model->system().gradient(data.states[i + 1], data.anchors[i], data.residual);
-    Eigen::Ref<VecX> gi = g.segment(static_cast<Eigen::Index>(i) * nx, nx);
-    gi = data.residual;
-    for (int l = 0; l <= scheme.history_size(); ++l)
-      gi.array() += (scheme.c[l] / h2) * mass.array() * lagged_state(p, data, i, l).array();
+    for (int l = 0; l <= k; ++l) states[static_cast<size_t>(l)] = &lagged_state(p, data, i, l);
+    p.model->residual(states, data.anchors[i], data.residual);
+    g.segment(static_cast<Eigen::Index>(i) * nx, nx) = data.residual;
   }
   return g.allFinite();
 }
@@ -158,22 +154,16 @@ bool constraint_values(const CollocationProblem& cp, CollocationData& data, Eige
 void jacobian_values(const CollocationProblem& cp, CollocationData& data, Eigen::Ref<VecX> values) {
   const Problem& p = cp.problem();
   const StepModel& model = *p.model;
-  const double h2 = p.time_step() * p.time_step();
-  const VecX& mass = model.mass_diagonal();
   const int nx = cp.num_dofs(), nc = cp.num_controls();
-  const std::vector<int>& diagonal = model.pattern().diagonal_slots();
   const Eigen::Index nnz = data.dg_dx.nonZeros();
   Eigen::Index v = 0;
   for (int i = 0; i < cp.num_steps(); ++i) {
-    // ∂g_i/∂x_{i+1} = (c₀/h²) M + ∇²W, the exact matrix (never projected: these are the true constraints).
-    assemble_hessian(model.system(), model.pattern(), data.states[i + 1], data.anchors[i], HessianMode::exact,
-                     data.dg_dx, data.scratch);
-    double* a = data.dg_dx.valuePtr();
-    for (int r = 0; r < nx; ++r) a[diagonal[r]] += model.scheme().inertia_weight(p.time_step()) * mass[r];
-    values.segment(v, nnz) = Eigen::Map<const VecX>(a, nnz);
+    // ∂g_i/∂x_{i+1}: the exact matrix (never projected: these are the true constraints).
+    model.step_jacobian(data.states[i + 1], data.anchors[i], data.dg_dx, data.scratch);
+    values.segment(v, nnz) = Eigen::Map<const VecX>(data.dg_dx.valuePtr(), nnz);
     v += nnz;
     for (int l = 1; l <= model.scheme().history_size() && i >= l; ++l) {
-      values.segment(v, nx) = (model.scheme().c[l] / h2) * mass;
+      values.segment(v, nx) = model.lag_mass(l);
       v += nx;
     }
     // ∂g_i/∂u_i = ∂(∇ₓW)/∂a · ∂a/∂u.

@@ -24,7 +24,7 @@
 namespace fling {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+
 using Ipopt::Index;
 using Ipopt::Number;
 
@@ -181,7 +181,7 @@ class CollocationNlp : public Ipopt::TNLP {
     l.lambda = regularization_size;
     l.alpha = alpha_pr;
     l.dual_infeasibility = inf_du;
-    l.seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+    l.seconds = seconds_since(start_);
     // The violation of the iterate itself, unscaled (inf_pr is scaled, and in the restoration phase it is
     // the restoration problem's): recover x in our ordering through the TNLP adapter.
     l.constraint_violation = l.constraint_violation_norm = std::numeric_limits<double>::quiet_NaN();

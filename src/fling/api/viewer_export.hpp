@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// The browser viewer's data from a scene and its rollout (shared by `simulate` and `solve`), and the bundled
-/// viewer script embedded in the binary at build time (web/viewer/, generated viewer_script.cpp).
+/// The browser viewer's data from a scene and its rollout (every result folder), and the bundled
+/// viewer script embedded in the library at build time (web/viewer/, generated viewer_script.cpp).
 #include <Eigen/Geometry>
 #include <string>
 #include <string_view>
@@ -11,7 +11,7 @@
 #include "fling/opt/solve_result.hpp"
 #include "fling/scene/scene.hpp"
 
-namespace fling::cli {
+namespace fling {
 
 /// The bundled viewer (three.js + web/viewer/src), empty when built with FLING_BUILD_VIEWER=OFF.
 std::string_view viewer_script();
@@ -24,4 +24,4 @@ ViewerData viewer_data(const Scene& scene, const std::string& command, const std
                        const std::vector<std::vector<Eigen::Isometry3d>>& link_frames, const MatX& controls,
                        const std::vector<IterationLog>& convergence);
 
-}  // namespace fling::cli
+}  // namespace fling

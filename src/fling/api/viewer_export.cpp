@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "viewer.hpp"
+#include "fling/api/viewer_export.hpp"
 
 #include "fling/core/error.hpp"
 #include "fling/io/vtk_robot_series.hpp"
 #include "fling/physics/cable_energy.hpp"
 #include "fling/scene/objective_spec.hpp"
 
-namespace fling::cli {
+namespace fling {
 namespace {
 
 std::vector<int> nodes_of(const Scene& scene, const NodeSelector& sel, const std::string& where) {
@@ -82,4 +82,4 @@ ViewerData viewer_data(const Scene& scene, const std::string& command, const std
   return d;
 }
 
-}  // namespace fling::cli
+}  // namespace fling

@@ -1,0 +1,170 @@
+# SPDX-License-Identifier: MIT
+"""fling: plans dynamic robot manipulation of deformable objects with implicit FEM and trajectory optimization.
+
+The same library the ``fling`` command line runs on::
+
+    import fling
+    scene = fling.load_scene("scenes/whip_1.json")
+    plan = fling.solve(scene, solver="newton", callback=lambda it: print(it.iteration, it.objective))
+    plan.controls          # the joint trajectory, steps × joints (numpy)
+    plan.states            # the rod, (steps + 1) × nodes × 3
+    plan.summary()["task"] # what summary.json holds
+    plan.write("out/whip") # the usual result folder (index.html, controls.csv, ParaView series, ...)
+
+Errors in scenes and arguments raise :class:`InputError`, carrying ``file``, ``field`` and ``value``.
+"""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any, Callable, Mapping, Sequence
+
+# libgomp reads its wait policy when it loads: idle OpenMP workers would otherwise spin and steal the core the
+# sparse factorization needs (docs/benchmarks.md). A user's own setting wins.
+os.environ.setdefault("OMP_WAIT_POLICY", "passive")
+
+import numpy as np  # noqa: E402
+
+from ._fling import InputError, IterationLog, Scene, has_ipopt  # noqa: E402
+from . import _fling  # noqa: E402
+
+__all__ = ["InputError", "IterationLog", "Scene", "Plan", "Simulation", "Evaluation", "load_scene", "simulate",
+           "evaluate", "solve", "refined_check", "has_ipopt"]
+
+
+def load_scene(source: str | os.PathLike | Mapping[str, Any], *, folder: str | os.PathLike | None = None,
+               steps: int | None = None) -> Scene:
+    """A scene from a JSON file (docs/scenes.md) or from a dict of the same content.
+
+    For a dict, relative paths inside it (meshes, the robot's URDF, a controls CSV) resolve against ``folder``
+    (default: the current directory). ``steps`` overrides the scene's number of steps.
+    """
+    if isinstance(source, Mapping):
+        text = json.dumps(source)
+        name = str(source.get("name", "<dict>"))
+        return _fling._scene_from_json(text, name, os.fspath(folder) if folder is not None else ".", steps)
+    return _fling._load_scene(os.fspath(source), steps)
+
+
+def _controls(scene: Scene, controls: np.ndarray | str | os.PathLike | None) -> np.ndarray:
+    """A joint trajectory as steps × joints: given, read from a CSV, or the scene's own (else held)."""
+    if controls is None:
+        return _fling._scene_controls(scene, "")
+    if isinstance(controls, (str, os.PathLike)):
+        return _fling._scene_controls(scene, os.fspath(controls))
+    return np.ascontiguousarray(controls, dtype=np.float64)
+
+
+class Simulation:
+    """A forward simulation of a scene: ``states`` ((steps + 1) × nodes × 3), ``controls``, ``status``."""
+
+    def __init__(self, scene: Scene, native: Any):
+        self.scene = scene
+        self._native = native
+        self.states: np.ndarray = native._states(scene.num_nodes)
+        self.controls: np.ndarray = native.controls
+        self.status: str = native.status
+        self.ok: bool = native.ok
+        self.failure: str = native.failure
+        self.seconds: float = native.seconds
+
+    def summary(self) -> dict:
+        """What summary.json holds for this simulation (without its "files")."""
+        return json.loads(_fling._simulation_summary(self.scene, self._native))
+
+    def write(self, folder: str | os.PathLike) -> dict:
+        """The usual result folder (index.html, states.csv, ParaView series, ...); returns its summary.json."""
+        return json.loads(_fling._write_simulation_folder(os.fspath(folder), self.scene, self._native))
+
+    def __repr__(self) -> str:
+        return f"<fling.Simulation {self.status}: {len(self.states) - 1} steps>"
+
+
+class Plan:
+    """A solved scene: the optimized joint trajectory, its rollout and every check of summary.json."""
+
+    def __init__(self, scene: Scene, native: Any):
+        self.scene = scene
+        self._native = native
+        self.solver: str = native.solver
+        self.status: str = native.status
+        self.converged: bool = native.converged
+        self.objective: float = native.objective
+        self.iterations: int = native.iterations
+        self.controls: np.ndarray = native.controls
+        self.states: np.ndarray = native._states(scene.num_nodes)
+        self.log: list[IterationLog] = native.log
+        self.feedback_gains: list[np.ndarray] = native.feedback_gains
+        self.task: list[dict] = native.task
+        self.cpu_seconds: float = native.cpu_seconds
+
+    def summary(self) -> dict:
+        """What summary.json holds for this solve (without its "files")."""
+        return json.loads(_fling._solve_summary(self.scene, self._native))
+
+    def write(self, folder: str | os.PathLike) -> dict:
+        """The usual result folder (controls.csv, joint_trajectory.json, convergence.csv, index.html, ParaView
+        series, feedback gains, summary.json last); returns its summary.json."""
+        return json.loads(_fling._write_solve_folder(os.fspath(folder), self.scene, self._native))
+
+    def __repr__(self) -> str:
+        return f"<fling.Plan {self.solver} {self.status} after {self.iterations} iterations: O = {self.objective:.6e}>"
+
+
+class Evaluation:
+    """The objective of a joint trajectory, each term, and (if asked) dO/dU, steps × joints."""
+
+    def __init__(self, result: dict):
+        self.ok: bool = result["ok"]
+        self.failure: str = result["failure"]
+        self.objective: float = result["objective"]
+        self.terms: dict[str, float] = result["terms"]
+        self.gradient: np.ndarray | None = result["gradient"]
+        self.states: np.ndarray = result["states"]
+
+    def __repr__(self) -> str:
+        return f"<fling.Evaluation O = {self.objective:.6e}>" if self.ok else f"<fling.Evaluation failed: {self.failure}>"
+
+
+def simulate(scene: Scene, controls: np.ndarray | str | os.PathLike | None = None, *,
+             explicit: bool = False) -> Simulation:
+    """Simulates the scene forward: robot scenes with ``controls`` (steps × joints, or a CSV; default the scene's
+    joint trajectory, or hold), others with their prescribed handles. ``explicit``: explicit Euler instead (Eq. 2)."""
+    given = None if controls is None or isinstance(controls, (str, os.PathLike)) else _controls(scene, controls)
+    csv = os.fspath(controls) if isinstance(controls, (str, os.PathLike)) else ""
+    return Simulation(scene, _fling._simulate(scene, given, csv, explicit))
+
+
+def evaluate(scene: Scene, controls: np.ndarray | str | os.PathLike | None = None, *,
+             gradient: bool = False) -> Evaluation:
+    """The scene's objective for a joint trajectory (default: the scene's, or hold), each term, and with
+    ``gradient`` dO/dU by the adjoint method."""
+    return Evaluation(_fling._evaluate(scene, _controls(scene, controls), gradient))
+
+
+def solve(scene: Scene, solver: str = "newton", *, hessian: str | None = None, max_iterations: int | None = None,
+          initial: np.ndarray | str | os.PathLike | None = None, refine: int = 2,
+          ipopt_options: Sequence[str] | Mapping[str, Any] = (), ipopt_gradient_scaling: bool = False,
+          ipopt_proximal: float | None = None, callback: Callable[[IterationLog], None] | None = None) -> Plan:
+    """Optimizes the robot's joint trajectory for the scene's objective, as ``fling solve``.
+
+    ``solver``: newton, ilqr, ddp or ipopt. ``hessian``: Newton's gauss_newton, full, hybrid or adaptive (default),
+    Ipopt's gauss_newton or full. ``initial``: the initial guess (steps × joints, or a CSV; default the scene's
+    controls, or hold). ``refine``: also roll the plan out at h/refine (1: not). ``callback`` is called after every
+    iteration with its :class:`IterationLog`. The GIL is released while solving; Ctrl-C (KeyboardInterrupt) ends
+    the solve after the current iteration with the best iterate and status "interrupted"; an exception raised by
+    the callback stops the solve and propagates.
+    """
+    if isinstance(ipopt_options, Mapping):
+        ipopt_options = [f"{k}={v}" for k, v in ipopt_options.items()]
+    given = None if initial is None or isinstance(initial, (str, os.PathLike)) else _controls(scene, initial)
+    csv = os.fspath(initial) if isinstance(initial, (str, os.PathLike)) else ""
+    native = _fling._solve(scene, solver, hessian, max_iterations, given, csv, refine, list(ipopt_options),
+                           ipopt_gradient_scaling, ipopt_proximal, callback)
+    return Plan(scene, native)
+
+
+def refined_check(scene: Scene, plan: Plan, factor: int = 2) -> dict:
+    """The plan's joint trajectory rolled out at h/factor: how far the states move and the task metrics there."""
+    return _fling._refined_check(scene, plan.controls, plan.states, factor)

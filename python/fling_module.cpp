@@ -1,0 +1,296 @@
+// SPDX-License-Identifier: MIT
+// fling._fling: the Python binding of fling::api (pybind11). A thin shell like the command line: every
+// computation is a library call; this file only converts types, releases the GIL around long calls and
+// turns fling::InputError into fling.InputError.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <exception>
+#include <optional>
+
+#include "fling/api/evaluate_controls.hpp"
+#include "fling/api/plan_checks.hpp"
+#include "fling/api/result_folder.hpp"
+#include "fling/api/simulate_scene.hpp"
+#include "fling/api/solve_scene.hpp"
+#include "fling/api/summary.hpp"
+#include "fling/core/error.hpp"
+#include "fling/core/interrupt.hpp"
+
+namespace py = pybind11;
+using namespace fling;
+
+namespace {
+
+using ScenePtr = std::shared_ptr<Scene>;
+
+/// x_0 … x_k as one array, steps × nodes × 3 (float64).
+py::array_t<double> states_array(const std::vector<VecX>& states, int nodes) {
+  py::array_t<double> out({static_cast<py::ssize_t>(states.size()), static_cast<py::ssize_t>(nodes), py::ssize_t{3}});
+  double* p = out.mutable_data();
+  for (const VecX& x : states) {
+    std::copy(x.data(), x.data() + x.size(), p);
+    p += x.size();
+  }
+  return out;
+}
+
+SceneSpec with_steps(SceneSpec spec, std::optional<int> steps) {
+  if (steps) {
+    FLING_CHECK(*steps > 0, spec.file, "steps", std::to_string(*steps), "must be positive");
+    spec.steps = *steps;
+  }
+  return spec;
+}
+
+ScenePtr build(const SceneSpec& spec) {
+  py::gil_scoped_release release;  // the initial static equilibrium can take a while
+  return std::make_shared<Scene>(build_scene(spec));
+}
+
+py::dict metric_dict(const TaskMetric& m) {
+  py::dict d;
+  d["name"] = m.name;
+  d["kind"] = m.kind;
+  d["step"] = m.step;
+  d["time"] = m.time;
+  if (m.kind == "target") d["distance"] = m.distance;
+  if (m.kind == "placement") d["mean_distance"] = m.distance, d["max_distance"] = m.max_distance;
+  if (m.kind == "velocity") d["speed"] = m.speed, d["speed_along"] = m.speed_along;
+  return d;
+}
+
+py::list metric_list(const std::vector<TaskMetric>& metrics) {
+  py::list l;
+  for (const TaskMetric& m : metrics) l.append(metric_dict(m));
+  return l;
+}
+
+/// Runs `work` without the GIL, giving `callback` (called from the solver, in this thread) the GIL back.
+/// Ctrl-C, seen between iterations, becomes the library's stop request: the solve ends with its best
+/// iterate and status "interrupted", as on the command line. Any other exception from the callback stops the
+/// solve too and is raised once it has returned.
+struct GuardedCallback {
+  py::object callback;
+  std::optional<py::error_already_set> error;
+  bool interrupted = false;
+
+  void operator()(const IterationLog& log) {
+    py::gil_scoped_acquire acquire;
+    if (error) return;
+    try {
+      if (!callback.is_none()) callback(log);
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    } catch (py::error_already_set& e) {
+      if (e.matches(PyExc_KeyboardInterrupt)) interrupted = true;
+      else error = std::move(e);
+      request_stop();
+    }
+  }
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_fling, m) {
+  m.doc() = "fling: plans dynamic robot manipulation of deformable objects (implicit FEM, trajectory optimization)";
+
+  static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      py::object error = py::handle(input_error.ptr())(py::str(e.what()));
+      error.attr("file") = e.file();
+      error.attr("field") = e.field();
+      error.attr("value") = e.value();
+      error.attr("message") = e.message();
+      PyErr_SetObject(input_error.ptr(), error.ptr());
+    }
+  });
+
+  py::class_<Scene, ScenePtr>(m, "Scene", "A scene built and ready to simulate or solve (immutable).")
+      .def_property_readonly("name", [](const Scene& s) { return s.spec.name; })
+      .def_property_readonly("description", [](const Scene& s) { return s.spec.description; })
+      .def_property_readonly("file", [](const Scene& s) { return s.spec.file; })
+      .def_property_readonly("time_step", [](const Scene& s) { return s.spec.time_step; })
+      .def_property_readonly("num_steps", [](const Scene& s) { return s.spec.steps; })
+      .def_property_readonly("num_nodes", [](const Scene& s) { return s.mesh.num_nodes(); })
+      .def_property_readonly("num_tets", [](const Scene& s) { return s.mesh.num_tets(); })
+      .def_property_readonly("rest_positions", [](const Scene& s) { return MatX(s.mesh.rest); })
+      .def_property_readonly("tets", [](const Scene& s) { return Eigen::MatrixXi(s.mesh.tets); })
+      .def_property_readonly("surface", [](const Scene& s) { return Eigen::MatrixXi(s.mesh.boundary); })
+      .def_property_readonly("initial_positions",
+                             [](const Scene& s) {
+                               using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+                               return MatX(Eigen::Map<const Rows>(s.initial_history[0].data(), s.mesh.num_nodes(), 3));
+                             })
+      .def_property_readonly("has_robot", &Scene::has_robot)
+      .def_property_readonly("joint_names",
+                             [](const Scene& s) { return s.has_robot() ? controlled_names(*s.robot) : std::vector<std::string>{}; })
+      .def_property_readonly("initial_controls", [](const Scene& s) { return VecX(s.initial_controls); })
+      .def_property_readonly("has_objective", [](const Scene& s) { return s.spec.objective.has_value(); })
+      .def("__repr__", [](const Scene& s) {
+        return "<fling.Scene '" + s.spec.name + "': " + std::to_string(s.mesh.num_nodes()) + " nodes, " +
+               std::to_string(s.spec.steps) + " steps of " + std::to_string(s.spec.time_step) + " s>";
+      });
+
+  m.def("_load_scene", [](const std::string& path, std::optional<int> steps) { return build(with_steps(read_scene(path), steps)); },
+        py::arg("path"), py::arg("steps") = py::none());
+  m.def("_scene_from_json",
+        [](const std::string& text, const std::string& name, const std::string& folder, std::optional<int> steps) {
+          return build(with_steps(read_scene_text(text, name, folder), steps));
+        },
+        py::arg("text"), py::arg("name"), py::arg("folder"), py::arg("steps") = py::none());
+  m.def("_scene_controls", [](const Scene& s, const std::string& csv) {
+    FLING_CHECK(s.has_robot(), s.spec.file, "/robot", "", "joint-angle controls need a scene with a \"robot\"");
+    bool held = false;
+    return scene_controls(s, csv, held);
+  });
+
+  py::class_<IterationLog>(m, "IterationLog", "One solver iteration (iteration 0: the initial guess).")
+      .def_readonly("iteration", &IterationLog::iteration)
+      .def_readonly("objective", &IterationLog::objective)
+      .def_readonly("gradient_norm", &IterationLog::gradient_norm)
+      .def_readonly("lambda_", &IterationLog::lambda)
+      .def_readonly("alpha", &IterationLog::alpha)
+      .def_readonly("exact_hessian", &IterationLog::exact_hessian)
+      .def_readonly("rollouts", &IterationLog::rollouts)
+      .def_readonly("constraint_violation", &IterationLog::constraint_violation)
+      .def_readonly("constraint_violation_norm", &IterationLog::constraint_violation_norm)
+      .def_readonly("dual_infeasibility", &IterationLog::dual_infeasibility)
+      .def_readonly("seconds", &IterationLog::seconds)
+      .def_readonly("rollout_seconds", &IterationLog::rollout_seconds)
+      .def_readonly("derivative_seconds", &IterationLog::derivative_seconds)
+      .def_readonly("solve_seconds", &IterationLog::solve_seconds)
+      .def_readonly("transition_seconds", &IterationLog::transition_seconds)
+      .def("__repr__", [](const IterationLog& l) {
+        return "<IterationLog " + std::to_string(l.iteration) + ": O = " + std::to_string(l.objective) + ">";
+      });
+
+  py::class_<ScenePlan, std::shared_ptr<ScenePlan>>(m, "_Plan")
+      .def_property_readonly("solver", [](const ScenePlan& p) { return std::string(to_string(p.solver)); })
+      .def_property_readonly("status", [](const ScenePlan& p) { return std::string(to_string(p.result.status)); })
+      .def_property_readonly("converged", [](const ScenePlan& p) { return is_converged(p.result.status); })
+      .def_property_readonly("objective", [](const ScenePlan& p) { return p.result.objective; })
+      .def_property_readonly("iterations", [](const ScenePlan& p) { return p.result.iterations(); })
+      .def_property_readonly("controls", [](const ScenePlan& p) { return p.result.controls; })
+      .def_property_readonly("log", [](const ScenePlan& p) { return p.result.log; })
+      .def_property_readonly("feedback_gains", [](const ScenePlan& p) { return p.result.feedback_gains; })
+      .def_property_readonly("task", [](const ScenePlan& p) { return metric_list(p.task); })
+      .def_property_readonly("cpu_seconds", [](const ScenePlan& p) { return p.cpu_seconds; })
+      .def("_states", [](const ScenePlan& p, int nodes) { return states_array(p.result.trajectory.states, nodes); });
+
+  m.def("_solve",
+        [](ScenePtr scene, const std::string& solver, std::optional<std::string> hessian, std::optional<int> max_iterations,
+           std::optional<MatX> initial, const std::string& initial_csv, int refine, std::vector<std::string> ipopt_options,
+           bool ipopt_gradient_scaling, std::optional<double> ipopt_proximal, py::object callback) {
+          SolveSettings s;
+          s.solver = parse_solver(solver, scene->spec.file, "solver");
+          s.hessian = std::move(hessian);
+          s.max_iterations = max_iterations;
+          s.initial_controls = std::move(initial);
+          s.initial_csv = initial_csv;
+          s.refine = refine;
+          s.ipopt_options = std::move(ipopt_options);
+          s.ipopt_gradient_scaling = ipopt_gradient_scaling;
+          s.ipopt_proximal = ipopt_proximal;
+          GuardedCallback guard{std::move(callback), {}, false};
+          auto plan = std::make_shared<ScenePlan>();
+          clear_stop_request();
+          {
+            py::gil_scoped_release release;
+            try {
+              *plan = solve_scene(*scene, s, [&guard](const IterationLog& l) { guard(l); });
+            } catch (...) {
+              clear_stop_request();
+              throw;
+            }
+          }
+          clear_stop_request();
+          if (guard.error) throw std::move(*guard.error);
+          return plan;
+        },
+        py::arg("scene"), py::arg("solver"), py::arg("hessian"), py::arg("max_iterations"), py::arg("initial"),
+        py::arg("initial_csv"), py::arg("refine"), py::arg("ipopt_options"), py::arg("ipopt_gradient_scaling"),
+        py::arg("ipopt_proximal"), py::arg("callback"));
+  m.def("_solve_summary", [](const Scene& scene, const ScenePlan& plan) { return solve_summary_json(scene, plan); });
+  m.def("_write_solve_folder", [](const std::string& dir, const Scene& scene, const ScenePlan& plan) {
+    py::gil_scoped_release release;
+    return write_solve_folder(dir, scene, plan).summary;
+  });
+
+  py::class_<SceneSimulation, std::shared_ptr<SceneSimulation>>(m, "_Simulation")
+      .def_property_readonly("status", [](const SceneSimulation& s) { return s.status; })
+      .def_property_readonly("ok", &SceneSimulation::ok)
+      .def_property_readonly("failure", [](const SceneSimulation& s) { return s.failure; })
+      .def_property_readonly("steps_done", &SceneSimulation::steps_done)
+      .def_property_readonly("controls", [](const SceneSimulation& s) { return s.controls; })
+      .def_property_readonly("seconds", [](const SceneSimulation& s) { return s.seconds; })
+      .def("_states", [](const SceneSimulation& s, int nodes) { return states_array(s.states, nodes); });
+  m.def("_simulate",
+        [](ScenePtr scene, std::optional<MatX> controls, const std::string& controls_csv, bool explicit_euler) {
+          SimulateSettings s;
+          s.controls = std::move(controls);
+          s.controls_csv = controls_csv;
+          s.explicit_euler = explicit_euler;
+          auto sim = std::make_shared<SceneSimulation>();
+          py::gil_scoped_release release;
+          *sim = simulate_scene(*scene, s);
+          return sim;
+        },
+        py::arg("scene"), py::arg("controls"), py::arg("controls_csv"), py::arg("explicit_euler"));
+  m.def("_simulation_summary",
+        [](const Scene& scene, const SceneSimulation& sim) { return simulation_summary_json(scene, sim); });
+  m.def("_write_simulation_folder", [](const std::string& dir, const Scene& scene, const SceneSimulation& sim) {
+    py::gil_scoped_release release;
+    return write_simulation_folder(dir, scene, sim).summary;
+  });
+
+  m.def("_evaluate",
+        [](ScenePtr scene, const MatX& controls, bool gradient) {
+          ControlsEvaluation e;
+          {
+            py::gil_scoped_release release;
+            e = evaluate_controls(*scene, controls, gradient);
+          }
+          py::dict d;
+          d["ok"] = e.ok;
+          d["failure"] = e.failure;
+          d["objective"] = e.objective;
+          py::dict terms;
+          for (const auto& [name, value] : e.terms) terms[py::str(name)] = value;
+          d["terms"] = terms;
+          d["gradient"] = gradient && e.ok ? py::cast(e.gradient) : py::none();
+          d["states"] = states_array(e.states, scene->mesh.num_nodes());
+          return d;
+        },
+        py::arg("scene"), py::arg("controls"), py::arg("gradient"));
+
+  m.def("_refined_check",
+        [](ScenePtr scene, const MatX& controls, py::array_t<double, py::array::c_style | py::array::forcecast> states,
+           int factor) {
+          FLING_CHECK(factor >= 1, scene->spec.file, "factor", std::to_string(factor), "must be >= 1");
+          FLING_CHECK(states.ndim() == 3 && states.shape(2) == 3 && states.shape(1) == scene->mesh.num_nodes(),
+                      scene->spec.file, "states", "", "expected an array steps × nodes × 3");
+          std::vector<VecX> x(static_cast<size_t>(states.shape(0)));
+          const Eigen::Index n = 3 * scene->mesh.num_nodes();
+          for (size_t k = 0; k < x.size(); ++k) x[k] = Eigen::Map<const VecX>(states.data() + k * n, n);
+          RefinedCheck c;
+          {
+            py::gil_scoped_release release;
+            c = refined_check(*scene, controls, x, factor);
+          }
+          py::dict d;
+          d["factor"] = c.factor;
+          d["time_step"] = c.time_step;
+          d["ok"] = c.ok;
+          if (!c.ok) d["failed_step"] = c.failed_step;
+          else d["max_state_difference"] = c.max_state_difference, d["task"] = metric_list(c.task);
+          return d;
+        },
+        py::arg("scene"), py::arg("controls"), py::arg("states"), py::arg("factor"));
+  m.def("has_ipopt", &has_ipopt, "True when this fling was built with the Ipopt solver.");
+}

@@ -1,0 +1,146 @@
+# SPDX-License-Identifier: MIT
+"""The Python API against the command line on the same scenes (bit for bit), its shapes, callbacks, errors and
+interruption."""
+import csv
+import json
+import os
+import signal
+import subprocess
+
+import numpy as np
+import pytest
+
+import fling
+
+
+def run_cli(cli, *args):
+    return subprocess.run([cli, *map(str, args)], check=True, capture_output=True, text=True)
+
+
+def read_csv_values(path, skip_columns=1):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return np.array([[float(v) for v in row[skip_columns:]] for row in rows[1:]])
+
+
+def test_scene_properties(scenes):
+    scene = fling.load_scene(scenes / "whip_1.json")
+    assert scene.name == "whip_1"
+    assert scene.num_nodes == 68 and scene.num_steps == 40
+    assert scene.rest_positions.shape == (68, 3) and scene.rest_positions.dtype == np.float64
+    assert scene.initial_positions.shape == (68, 3)
+    assert scene.tets.shape[1] == 4 and scene.surface.shape[1] == 3
+    assert scene.has_robot and len(scene.joint_names) == 7
+    assert scene.initial_controls.shape == (7,)
+
+
+def test_simulate_matches_cli_bit_for_bit(scenes, cli, tmp_path):
+    run_cli(cli, "simulate", scenes / "rod_swing.json", "--quiet", "--out", tmp_path / "cli")
+    sim = fling.simulate(fling.load_scene(scenes / "rod_swing.json"))
+    assert sim.ok and sim.status == "ok"
+    assert sim.states.dtype == np.float64
+    steps, nodes, three = sim.states.shape
+    assert three == 3
+    cli_states = read_csv_values(tmp_path / "cli" / "states.csv")  # time, then x y z per node
+    assert cli_states.shape == (steps, 3 * nodes)
+    assert np.array_equal(cli_states, sim.states.reshape(steps, -1))
+    summary = sim.write(tmp_path / "py")
+    assert summary["status"] == "ok" and (tmp_path / "py" / "index.html").exists()
+    assert json.loads((tmp_path / "py" / "summary.json").read_text())["steps_done"] == steps - 1
+
+
+def test_evaluate_matches_cli(scenes, cli):
+    scene = fling.load_scene(scenes / "pendulum_hit_1.json")
+    out = run_cli(cli, "evaluate", scenes / "pendulum_hit_1.json", "--gradient").stdout.splitlines()
+    e = fling.evaluate(scene, gradient=True)
+    assert e.ok
+    assert float(out[0].split(",")[1]) == e.objective
+    terms = {line.split(",")[1]: float(line.split(",")[2]) for line in out if line.startswith("term,")}
+    assert terms == e.terms
+    rows = [line.split(",") for line in out[out.index("step,time,joint,dO_du") + 1:]]
+    gradient = np.array([float(r[3]) for r in rows]).reshape(scene.num_steps, -1)
+    assert e.gradient.shape == (scene.num_steps, len(scene.joint_names))
+    assert np.array_equal(gradient, e.gradient)
+
+
+def test_solve_matches_cli_and_sees_every_iteration(scenes, cli, tmp_path):
+    run_cli(cli, "solve", scenes / "pendulum_hit_1.json", "--quiet", "--out", tmp_path / "cli")
+    scene = fling.load_scene(scenes / "pendulum_hit_1.json")
+    seen = []
+    plan = fling.solve(scene, "newton", callback=lambda log: seen.append(log.iteration))
+    cli_summary = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert plan.status == cli_summary["status"] and plan.converged
+    assert plan.objective == cli_summary["objective"]
+    assert plan.iterations == cli_summary["iterations"]
+    assert np.array_equal(read_csv_values(tmp_path / "cli" / "controls.csv")[1:], plan.controls)
+    assert seen == [log.iteration for log in plan.log] == list(range(plan.iterations + 1))
+    assert plan.states.shape == (scene.num_steps + 1, 1, 3)
+    summary = plan.summary()
+    for key in ("status", "objective", "terms", "task", "joint_limits", "replay", "refined", "iterations"):
+        assert summary[key] == cli_summary[key], key
+    written = plan.write(tmp_path / "py")
+    assert written["files"]["controls"].endswith("controls.csv")
+    for name in ("summary.json", "controls.csv", "joint_trajectory.json", "convergence.csv", "index.html"):
+        assert (tmp_path / "py" / name).exists(), name
+    refined = fling.refined_check(scene, plan, 2)
+    assert refined == cli_summary["refined"]
+
+
+def test_ddp_returns_feedback_gains(scenes):
+    scene = fling.load_scene(scenes / "pendulum_hit_1.json")
+    plan = fling.solve(scene, "ddp", max_iterations=2, refine=1)
+    assert len(plan.feedback_gains) == scene.num_steps
+    assert plan.feedback_gains[0].shape[0] == len(scene.joint_names)
+    assert "refined" not in plan.summary()
+
+
+def test_scene_from_dict_equals_file(scenes):
+    text = json.loads((scenes / "pendulum_hit_1.json").read_text())
+    from_dict = fling.load_scene(text, folder=scenes)
+    from_file = fling.load_scene(scenes / "pendulum_hit_1.json")
+    assert fling.evaluate(from_dict).objective == fling.evaluate(from_file).objective
+    assert fling.load_scene(text, folder=scenes, steps=10).num_steps == 10
+
+
+def test_bad_scene_raises_input_error_with_location(scenes):
+    text = json.loads((scenes / "pendulum_hit_1.json").read_text())
+    text["integrator"]["time_step"] = -1
+    with pytest.raises(fling.InputError) as error:
+        fling.load_scene(text, folder=scenes)
+    assert error.value.file == "pendulum_hit_1"
+    assert "time_step" in error.value.field and error.value.value == "-1"
+    with pytest.raises(fling.InputError) as error:
+        fling.load_scene(scenes / "no_such_scene.json")
+    assert error.value.file.endswith("no_such_scene.json")
+    scene = fling.load_scene(scenes / "pendulum_hit_1.json")
+    with pytest.raises(fling.InputError) as error:
+        fling.solve(scene, "gradient_descent")
+    assert error.value.field == "solver" and error.value.value == "gradient_descent"
+    with pytest.raises(fling.InputError):
+        fling.evaluate(scene, np.zeros((3, 7)))
+
+
+def test_ctrl_c_stops_after_the_current_iteration(scenes):
+    scene = fling.load_scene(scenes / "pendulum_hit_4.json")
+
+    def interrupt(log):
+        if log.iteration == 2:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    plan = fling.solve(scene, "newton", callback=interrupt, refine=1)
+    assert plan.status == "interrupted"
+    assert plan.iterations == 2
+    assert plan.objective == plan.log[-1].objective < plan.log[0].objective
+    # The stop request does not outlive the solve.
+    again = fling.solve(scene, "newton", max_iterations=1, refine=1)
+    assert again.status == "max_iterations"
+
+
+def test_callback_exception_propagates(scenes):
+    scene = fling.load_scene(scenes / "pendulum_hit_1.json")
+
+    def fail(log):
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        fling.solve(scene, callback=fail)

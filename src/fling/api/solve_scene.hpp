@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Solving a scene, the one entry point of `fling solve` and Python's fling.solve(): the scene's problem, the
+/// initial guess, the chosen solver with its options, and the checks of the plan (task metrics, joint limits,
+/// replay, refined rollout). Progress goes to a per-iteration callback; core/interrupt.hpp's stop request
+/// ends the solve after the current iteration with the best iterate.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fling/api/plan_checks.hpp"
+#include "fling/api/solve_settings.hpp"
+#include "fling/opt/solve_result.hpp"
+#include "fling/scene/scene.hpp"
+#include "fling/scene/scene_problem.hpp"
+
+namespace fling {
+
+/// What Ipopt (direct collocation) reports beyond a SolveResult: its own (X, U) against the single-shooting
+/// rollout of its controls, equal at convergence.
+struct IpoptReport {
+  std::string status;  ///< Ipopt's SolverReturn, e.g. "SUCCESS"
+  double collocation_objective = 0;
+  double final_violation = 0;          ///< max |g| at Ipopt's final (X, U), N
+  double rollout_state_distance = 0;   ///< m
+  std::string rollout;                 ///< "ok" or the rollout's failure
+  std::string constraint_scaling;      ///< "force_scale" or "gradient-based"
+  double proximal_initial = 0;
+  std::string hessian;                 ///< "exact" or "gauss_newton"
+  std::vector<std::pair<std::string, std::string>> options;  ///< as given (scene, then settings)
+};
+
+struct ScenePlan {
+  SolverKind solver = SolverKind::newton;
+  std::string initial_guess;  ///< "hold", "scene" (its controls), "given", or the CSV's path
+  int max_iterations = 0;     ///< the cap the solver ran with
+  SolveResult result;
+  std::vector<std::string> term_names;  ///< parallel to result.term_values (several terms may share a name)
+  double cpu_seconds = 0;     ///< process CPU time of the solve (all threads)
+  std::vector<TaskMetric> task;
+  JointLimitReport joint_limits;
+  std::optional<ReplayCheck> replay;    ///< Newton, iLQR, DDP (Ipopt's trajectory already is the replay)
+  std::optional<RefinedCheck> refined;  ///< when settings.refine > 1
+  std::optional<IpoptReport> ipopt;
+};
+
+using IterationCallback = std::function<void(const IterationLog&)>;
+
+/// Solves the scene's objective. InputError for bad settings or a scene without robot or objective, before
+/// any simulation.
+ScenePlan solve_scene(const Scene& scene, const SolveSettings& settings, const IterationCallback& on_iteration = {});
+
+}  // namespace fling

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/line_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fling {
+namespace {
+
+/// Halvings of α per line search while λ can still grow (α ≥ 1/64).
+constexpr int kDampedHalvings = 7;
+
+}  // namespace
+
+bool at_round_off(double predicted_decrease, double objective) {
+  return predicted_decrease <= kRoundOffDecrease * std::abs(objective);
+}
+
+int line_search_halvings(bool last_attempt, int max_line_search) {
+  return last_attempt ? max_line_search : std::min(max_line_search, kDampedHalvings);
+}
+
+bool Damping::grow(double by) {
+  lambda = std::max(floor, by * lambda);
+  return lambda <= ceiling;
+}
+
+LineSearchStep backtracking_line_search(const Problem& problem, int halvings, const CandidateMaker& make,
+                                        const DecreaseTest& sufficient, SolveResult& result) {
+  LineSearchStep step;
+  Candidate candidate;
+  double alpha = 1.0;
+  for (int halving = 0; halving < halvings; ++halving, alpha *= 0.5) {
+    ++step.rollouts;
+    if (!make(alpha, candidate)) continue;
+    std::vector<double> terms;
+    const double value =
+        objective_value(problem, trajectory_ref(problem, candidate.trajectory, candidate.controls), &terms);
+    if (!sufficient(alpha, value)) continue;
+    step.accepted = true;
+    step.alpha = alpha;
+    step.previous_objective = result.objective;
+    result.controls = std::move(candidate.controls);
+    result.trajectory = std::move(candidate.trajectory);
+    result.objective = value;
+    result.term_values = std::move(terms);
+    break;
+  }
+  return step;
+}
+
+IterationLog accepted_step_log(double lambda, double alpha, bool exact_hessian, int rollouts, double solve_seconds,
+                               double rollout_seconds) {
+  IterationLog log;
+  log.lambda = lambda;
+  log.alpha = alpha;
+  log.exact_hessian = exact_hessian;
+  log.rollouts = rollouts;
+  log.solve_seconds = solve_seconds;
+  log.rollout_seconds = rollout_seconds;
+  return log;
+}
+
+}  // namespace fling

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// What the single-shooting solvers (Newton's Algorithm 1, iLQR/DDP's forward pass) share around a step:
+/// the backtracking line search whose every candidate is a rollout, the λ of Levenberg–Marquardt on top of
+/// it, and the test that a predicted decrease is only round-off.
+#include <functional>
+
+#include "fling/opt/problem.hpp"
+#include "fling/opt/solve_result.hpp"
+
+namespace fling {
+
+/// A predicted decrease this small relative to O is round-off: a failing line search there is convergence.
+constexpr double kRoundOffDecrease = 1e-12;
+
+/// True when `predicted_decrease` (≥ 0 for a descent step) is at round-off level of `objective`.
+bool at_round_off(double predicted_decrease, double objective);
+
+/// Halvings of α in one line search: a few (down to α = 1/64) while the solver's λ can still grow — a larger
+/// λ turns the step, a tiny α only shortens it — and `max_line_search` at its last attempt.
+int line_search_halvings(bool last_attempt, int max_line_search);
+
+/// λ between a floor and a ceiling (both may change between iterations, e.g. with the Hessian's scale).
+struct Damping {
+  double lambda = 0;
+  double floor = 0;
+  double ceiling = 0;
+
+  /// λ ← max(floor, by·λ). False when that passes the ceiling (also for a NaN): no λ left to try.
+  bool grow(double by);
+  /// Whether growing by `by` would pass the ceiling: the attempt at this λ is the last.
+  bool last_attempt(double by) const { return lambda * by > ceiling; }
+};
+
+/// One candidate of a line search: its controls and their rollout.
+struct Candidate {
+  MatX controls;
+  Trajectory trajectory;
+};
+
+struct LineSearchStep {
+  bool accepted = false;
+  double alpha = 0;               ///< the accepted step length
+  double previous_objective = 0;  ///< O before the accepted step
+  int rollouts = 0;               ///< candidates made
+};
+
+/// Makes the candidate at step length α; false when its rollout failed (the candidate is rejected).
+using CandidateMaker = std::function<bool(double alpha, Candidate& candidate)>;
+/// The solver's sufficient-decrease test of a candidate at α with objective O(α).
+using DecreaseTest = std::function<bool(double alpha, double objective)>;
+
+/// Tries α = 1, ½, ¼, … (`halvings` candidates); the first candidate that `sufficient` accepts becomes
+/// result's iterate (controls, trajectory, objective, term values).
+LineSearchStep backtracking_line_search(const Problem& problem, int halvings, const CandidateMaker& make,
+                                        const DecreaseTest& sufficient, SolveResult& result);
+
+/// The log entry of an accepted step (the iterate's own fields — objective, gradient — come later).
+IterationLog accepted_step_log(double lambda, double alpha, bool exact_hessian, int rollouts, double solve_seconds,
+                               double rollout_seconds);
+
+}  // namespace fling
