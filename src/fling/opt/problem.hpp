@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "fling/opt/objective_term.hpp"
+#include "fling/opt/spline/control_spline.hpp"
+#include "fling/opt/spline/spline_term.hpp"
 #include "fling/robot/robot_points.hpp"
 #include "fling/sim/rollout.hpp"
 
@@ -21,6 +23,12 @@ struct Problem {
   int num_steps = 0;        ///< n
   std::vector<std::shared_ptr<const ObjectiveTerm>> terms;
   std::vector<std::string> term_names;  ///< optional, parallel to `terms`, for reports
+  /// Spline controls (opt/spline/): null for one control per step. With a spline the decision variables are
+  /// its knots K (m × n_c), U = B K + F at this problem's steps (step_samples), and the spline terms are
+  /// evaluated on the spline itself (their values do not depend on h).
+  std::shared_ptr<const ControlSpline> spline;
+  std::vector<std::shared_ptr<const SplineTerm>> spline_terms;
+  std::vector<std::string> spline_term_names;  ///< parallel to `spline_terms`
 
   int num_controls() const { return points->num_controls(); }
   int num_dofs() const { return model->system().num_dofs(); }

@@ -49,6 +49,7 @@ void record_dynamics_residual(const Trajectory& traj, IterationLog& log);
 struct SolveResult {
   SolveStatus status = SolveStatus::max_iterations;
   MatX controls;          ///< the best U found (n × n_c)
+  MatX knots;             ///< spline controls (Problem::spline): the best knots K (m × n_c), controls = B K + F
   Trajectory trajectory;  ///< its rollout
   double objective = 0;
   std::vector<double> term_values;  ///< per objective term, at the best U

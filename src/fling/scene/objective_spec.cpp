@@ -11,6 +11,8 @@
 #include "fling/opt/terms/joint_velocity_term.hpp"
 #include "fling/opt/terms/node_target_term.hpp"
 #include "fling/opt/terms/node_velocity_term.hpp"
+#include "fling/opt/spline/spline_joint_limit_term.hpp"
+#include "fling/opt/spline/spline_regularizer_term.hpp"
 #include "fling/scene/scene.hpp"
 
 namespace fling {
@@ -34,6 +36,18 @@ std::vector<int> nodes_of(const Scene& scene, const NodeSelector& sel, const std
 /// Requires a robot for a joint term at `where`.
 void require_robot(const Scene& scene, const std::string& where) {
   FLING_CHECK(scene.has_robot(), scene.spec.file, where, "", "joint terms need a \"robot\" (the controls are its joints)");
+}
+
+/// A margin of at least half a bounded joint's range leaves no room: InputError.
+void check_joint_limit_margin(const JointLimitSpec& l, const Scene& scene) {
+  const ControlLimits limits = controlled_limits(*scene.robot);
+  const std::vector<std::string> names = controlled_names(*scene.robot);
+  for (int c = 0; c < limits.lower.size(); ++c) {
+    if (!std::isfinite(limits.lower[c]) || !std::isfinite(limits.upper[c])) continue;
+    FLING_CHECK(2 * l.margin < limits.upper[c] - limits.lower[c], scene.spec.file, l.where + "/margin",
+                show_number(l.margin), "at least half the range of joint ", names[c], " [", limits.lower[c], ", ",
+                limits.upper[c], "]");
+  }
 }
 
 }  // namespace
@@ -92,32 +106,54 @@ Objective build_objective(const ObjectiveSpec& spec, const Scene& scene) {
                     std::make_shared<NodeVelocityTerm>(NodeVelocityTerm::maximize(nodes, k, *v.maximize_along, v.weight)));
     }
   }
+  // With spline controls the joint terms live on the spline (build_spline_terms).
+  const bool spline = scene.spec.solver.spline.has_value();
   if (spec.joint_acceleration && spec.joint_acceleration->weight > 0) {
     require_robot(scene, spec.joint_acceleration->where);
-    for (int k = 0; k < n; ++k)
+    for (int k = 0; k < n && !spline; ++k)
       objective.add("joint_acceleration", std::make_shared<JointAccelerationTerm>(k, spec.joint_acceleration->weight));
   }
   if (spec.joint_velocity && spec.joint_velocity->weight > 0) {
     require_robot(scene, spec.joint_velocity->where);
-    for (int k = 0; k < n; ++k)
+    for (int k = 0; k < n && !spline; ++k)
       objective.add("joint_velocity", std::make_shared<JointVelocityTerm>(k, spec.joint_velocity->weight));
   }
   if (spec.joint_limits) {
     const JointLimitSpec& l = *spec.joint_limits;
     require_robot(scene, l.where);
-    const ControlLimits limits = controlled_limits(*scene.robot);
-    const std::vector<std::string> names = controlled_names(*scene.robot);
-    for (int c = 0; c < limits.lower.size(); ++c) {
-      if (!std::isfinite(limits.lower[c]) || !std::isfinite(limits.upper[c])) continue;
-      FLING_CHECK(2 * l.margin < limits.upper[c] - limits.lower[c], file, l.where + "/margin", show_number(l.margin),
-                  "at least half the range of joint ", names[c], " [", limits.lower[c], ", ", limits.upper[c], "]");
-    }
-    if (l.weight > 0)
+    check_joint_limit_margin(l, scene);
+    if (l.weight > 0 && !spline) {
+      const ControlLimits limits = controlled_limits(*scene.robot);
       for (int k = 0; k < n; ++k)
         objective.add("joint_limits", std::make_shared<JointLimitTerm>(limits, l.margin, k, l.weight, l.velocity,
                                                                           l.transition, l.velocity_margin));
+    }
   }
   return objective;
+}
+
+std::vector<std::pair<std::string, std::shared_ptr<const SplineTerm>>> build_spline_terms(const ObjectiveSpec& spec,
+                                                                                          const Scene& scene,
+                                                                                          const ControlSpline& spline) {
+  std::vector<std::pair<std::string, std::shared_ptr<const SplineTerm>>> out;
+  if (spec.joint_acceleration && spec.joint_acceleration->weight > 0) {
+    require_robot(scene, spec.joint_acceleration->where);
+    out.emplace_back("joint_acceleration",
+                     std::make_shared<SplineRegularizerTerm>(spline, 2, spec.joint_acceleration->weight));
+  }
+  if (spec.joint_velocity && spec.joint_velocity->weight > 0) {
+    require_robot(scene, spec.joint_velocity->where);
+    out.emplace_back("joint_velocity", std::make_shared<SplineRegularizerTerm>(spline, 1, spec.joint_velocity->weight));
+  }
+  if (spec.joint_limits && spec.joint_limits->weight > 0) {
+    const JointLimitSpec& l = *spec.joint_limits;
+    require_robot(scene, l.where);
+    check_joint_limit_margin(l, scene);
+    out.emplace_back("joint_limits",
+                     std::make_shared<SplineJointLimitTerm>(spline, controlled_limits(*scene.robot), l.margin, l.weight,
+                                                            l.velocity, l.transition, l.velocity_margin));
+  }
+  return out;
 }
 
 }  // namespace fling

@@ -8,6 +8,8 @@
 
 #include "fling/mesh/node_set.hpp"
 #include "fling/opt/objective.hpp"
+#include "fling/opt/spline/control_spline.hpp"
+#include "fling/opt/spline/spline_term.hpp"
 
 namespace fling {
 
@@ -89,6 +91,13 @@ struct ObjectiveSpec {
 ///         count different from the node count, a joint term without a robot, a margin of at least half a
 ///         joint's range.
 Objective build_objective(const ObjectiveSpec& spec, const Scene& scene);
+
+/// The joint terms of `spec` on the scene's control spline (spline_regularizer_term, spline_joint_limit_term),
+/// named "joint_acceleration", "joint_velocity", "joint_limits"; build_objective leaves them out of the
+/// per-step objective when the scene has spline controls. Errors as build_objective's.
+std::vector<std::pair<std::string, std::shared_ptr<const SplineTerm>>> build_spline_terms(const ObjectiveSpec& spec,
+                                                                                          const Scene& scene,
+                                                                                          const ControlSpline& spline);
 
 /// The state step k ∈ [1, n] of `when` for time step h and n steps; throws InputError (naming `file`).
 int resolve_step(const StepSpec& when, double time_step, int num_steps, const std::string& file);

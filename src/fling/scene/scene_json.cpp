@@ -228,6 +228,27 @@ SolverSpec read_solver(const JsonObject& o) {
     spec.ipopt_proximal = o.number("ipopt_proximal");
     if (spec.ipopt_proximal < 0) throw o.error("ipopt_proximal", "must be >= 0 (0: off)");
   }
+  if (o.has("controls")) {
+    const JsonObject controls = o.object("controls");
+    if (controls.has("spline")) {
+      const JsonObject spline = controls.object("spline");
+      SplineSpec s;
+      s.knot_spacing = spline.number("knot_spacing");
+      if (!(s.knot_spacing > 0)) throw spline.error("knot_spacing", "the knot spacing must be > 0 (s)");
+      s.where = spline.field("knot_spacing");
+      spline.finish();
+      spec.spline = s;
+    }
+    controls.finish();
+  }
+  if (o.has("accuracy")) {
+    spec.accuracy = o.number("accuracy");
+    if (!(*spec.accuracy > 0)) throw o.error("accuracy", "the accuracy tolerance must be > 0 (m; m/s for velocities)");
+  }
+  if (o.has("export_rate")) {
+    spec.export_rate = o.number("export_rate");
+    if (!(*spec.export_rate > 0)) throw o.error("export_rate", "the export rate must be > 0 (Hz)");
+  }
   o.finish();
   return spec;
 }

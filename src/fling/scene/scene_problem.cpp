@@ -2,6 +2,7 @@
 #include "fling/scene/scene_problem.hpp"
 
 #include "fling/core/error.hpp"
+#include "fling/scene/scene_spline.hpp"
 
 namespace fling {
 namespace {
@@ -40,6 +41,14 @@ Problem build_problem(const Scene& scene, const Objective& objective) {
   for (const auto& entry : objective.terms()) {
     p.terms.push_back(entry.term);
     p.term_names.push_back(entry.name);
+  }
+  if (scene.spec.solver.spline) {
+    p.spline = std::make_shared<const ControlSpline>(scene_spline(scene));
+    if (scene.spec.objective)
+      for (auto& [name, term] : build_spline_terms(*scene.spec.objective, scene, *p.spline)) {
+        p.spline_terms.push_back(term);
+        p.spline_term_names.push_back(name);
+      }
   }
   return p;
 }

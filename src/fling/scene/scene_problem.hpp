@@ -12,8 +12,9 @@
 
 namespace fling {
 
-/// The scene's problem: its step model, robot points, start, horizon and `objective`'s terms. Throws
-/// InputError (naming the scene file) when the scene has no robot or no objective terms.
+/// The scene's problem: its step model, robot points, start, horizon and `objective`'s terms; with spline
+/// controls also the spline (scene_spline) and the joint terms on it (build_spline_terms). Throws
+/// InputError (naming the scene file) when the scene has no robot or no objective terms, or a bad spline.
 Problem build_problem(const Scene& scene, const Objective& objective);
 
 /// The objective the scene's "objective" section describes (InputError when it has none).

@@ -91,8 +91,22 @@ struct SolverOptionSpec {
   std::string field;  ///< e.g. "/solver/ipopt/tol"
 };
 
+/// "solver": {"controls": {"spline": {…}}}: the joint trajectory as a cubic B-spline with knots every
+/// `knot_spacing` (opt/spline/control_spline.hpp) instead of one control per step.
+struct SplineSpec {
+  double knot_spacing = 0.025;  ///< Δ, s, > 0
+  std::string where;            ///< JSON pointer of knot_spacing, for errors
+};
+
 /// The "solver" section: settings of particular trajectory optimizers.
 struct SolverSpec {
+  /// Spline controls (unset: one control per step, u_i at t_{i+1}).
+  std::optional<SplineSpec> spline;
+  /// `fling solve --accuracy`: halve h until every task metric of the plan at h and at h/2 agrees within this
+  /// (m; m/s for velocities), > 0.
+  std::optional<double> accuracy;
+  /// Rate of the exported joint trajectory (spline controls), Hz, > 0; unset: 10 samples per knot interval.
+  std::optional<double> export_rate;
   /// Ipopt's own options for `fling solve --solver ipopt` (validated against Ipopt's registry there).
   std::vector<SolverOptionSpec> ipopt;
   /// ρ₀ of fling's adaptive proximal term on the collocation Hessian (IpoptProximal; 0: off).
