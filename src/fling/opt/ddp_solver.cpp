@@ -201,6 +201,8 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
 SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions& options,
                        const std::function<void(const IterationLog&)>& on_iteration) {
   options.validate();
+  FLING_CHECK(!problem.spline, "", "/solver/controls/spline", "",
+              "iLQR/DDP on spline controls is not implemented yet (derived in docs/derivatives.md); use --solver newton");
   const StageLayout layout = make_stage_layout(problem);
   const auto start = Clock::now();
   SolveResult result;

@@ -12,6 +12,7 @@
 #include "fling/opt/full_newton_hessian.hpp"
 #include "fling/opt/gauss_newton.hpp"
 #include "fling/opt/linearization.hpp"
+#include "fling/opt/spline/decision_map.hpp"
 
 namespace fling {
 
@@ -40,18 +41,6 @@ constexpr int kDampedHalvings = 7;
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// U as one vector, row by row (u_0, u_1, …), the ordering of dO/dU.
-VecX flatten(const MatX& U) {
-  VecX v(U.size());
-  for (Eigen::Index i = 0; i < U.rows(); ++i) v.segment(i * U.cols(), U.cols()) = U.row(i).transpose();
-  return v;
-}
-MatX unflatten(const VecX& v, Eigen::Index rows, Eigen::Index cols) {
-  MatX U(rows, cols);
-  for (Eigen::Index i = 0; i < rows; ++i) U.row(i) = v.segment(i * cols, cols).transpose();
-  return U;
-}
-
 }  // namespace
 
 SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSolverOptions& options,
@@ -62,6 +51,8 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
   IterationLog log;
   if (!start_solve(problem, U0, result, log)) return result;
   auto t0 = Clock::now();
+  // The decision variables: U, or the spline's knots (U = B K + F, gradient and Hessian by the chain rule).
+  const DecisionMap map(problem);
 
   double lambda = 0.0;
   bool exact_terms = options.hessian == NewtonHessian::full || options.hessian == NewtonHessian::hybrid;
@@ -73,15 +64,17 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
     const bool tensor = exact_terms;
     std::vector<VecX> lambdas;
+    const VecX u = map.flatten(map.is_spline() ? result.knots : result.controls);
     const VecX gradient =
-        adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU, tensor ? &lambdas : nullptr);
+        map.gradient(u, adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU, tensor ? &lambdas : nullptr));
     MatX H;
     bool exact = false;
     if (tensor) {
       // The tensor terms need every block of S.
       const MatX S = sensitivity_matrix(problem, result.trajectory, lin);
-      H = gauss_newton_hessian(S, d);
-      MatX H_full = H + adjoint_tensor_terms(problem, result.trajectory, result.controls, S, lambdas);
+      const MatX H_gn = gauss_newton_hessian(S, d);
+      MatX H_full = map.hessian(u, H_gn + adjoint_tensor_terms(problem, result.trajectory, result.controls, S, lambdas));
+      H = map.hessian(u, H_gn);
       // hybrid: the exact Hessian where it is positive definite with the current λ (the damping the step gets
       // anyway), Gauss–Newton elsewhere. Unshifted, a slightly indefinite exact Hessian in a curved valley sent
       // every iteration back to Gauss–Newton, whose model misses the valley's curvature: the two-arm cloth
@@ -96,7 +89,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     } else {
       // Gauss–Newton needs only the rows of S the objective's curvature touches (a few targets' nodes).
       const std::vector<int> rows = hessian_state_rows(d);
-      H = gauss_newton_hessian(sensitivity_rows(problem, result.trajectory, lin, rows), rows, d);
+      H = map.hessian(u, gauss_newton_hessian(sensitivity_rows(problem, result.trajectory, lin, rows), rows, d));
     }
     log.derivative_seconds = since(t0);
     log.iteration = iteration;
@@ -123,7 +116,6 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     const double scale = std::max(H.diagonal().cwiseAbs().mean(), 1e-300);
     const double lambda_floor = options.lambda_min * scale;
     if (lambda < lambda_floor) lambda = 0.0;
-    const VecX u = flatten(result.controls);
     double solve_seconds = 0.0;
     bool nothing_left = false;
     int rollouts = 0;
@@ -156,15 +148,18 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       const int halvings = last_attempt ? options.max_line_search : std::min(options.max_line_search, kDampedHalvings);
       double alpha = 1.0;
       for (int halving = 0; halving < halvings; ++halving, alpha *= 0.5) {
-        const MatX candidate = unflatten(u + alpha * direction, result.controls.rows(), result.controls.cols());
+        const VecX v = u + alpha * direction;
+        const MatX candidate = map.controls(v);
         Trajectory traj = simulate(problem, candidate, true);
         ++rollouts;
         if (!traj.ok()) continue;
         std::vector<double> terms;
-        const double value = objective_value(problem, trajectory_ref(problem, traj, candidate), &terms);
+        double value = objective_value(problem, trajectory_ref(problem, traj, candidate), &terms);
+        value += map.spline_terms(v, &terms);
         if (value > result.objective + options.armijo * alpha * slope) continue;
         const double previous = result.objective;
         result.controls = candidate;
+        if (map.is_spline()) result.knots = map.unflatten(v);
         result.trajectory = std::move(traj);
         result.objective = value;
         result.term_values = std::move(terms);

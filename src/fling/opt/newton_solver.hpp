@@ -49,7 +49,8 @@ struct NewtonSolverOptions {
   void validate(const std::string& where = "solver") const;
 };
 
-/// Minimizes the problem's objective over U from U0 (n × n_c). Every iterate is a converged rollout; a
+/// Minimizes the problem's objective over U from U0 (n × n_c) — with spline controls (Problem::spline) over
+/// the knots from U0 = K0 (m × n_c), by the chain rule through U = B K + F. Every iterate is a converged rollout; a
 /// candidate whose rollout fails is rejected like one that does not decrease O. The best iterate is
 /// always returned. on_iteration is called after every iteration (and for the initial guess).
 SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSolverOptions& options = {},

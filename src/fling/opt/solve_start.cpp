@@ -5,16 +5,19 @@
 
 #include "fling/core/error.hpp"
 #include "fling/opt/linearization.hpp"
+#include "fling/opt/spline/decision_map.hpp"
 
 namespace fling {
 
 bool start_solve(const Problem& problem, const MatX& U0, SolveResult& result, IterationLog& log) {
-  FLING_CHECK(U0.rows() == problem.num_steps && U0.cols() == problem.num_controls(), "", "controls",
-              std::to_string(U0.rows()) + "x" + std::to_string(U0.cols()), "expected ", problem.num_steps, " × ",
-              problem.num_controls());
+  const DecisionMap map(problem);
+  FLING_CHECK(U0.rows() == map.rows() && U0.cols() == map.cols(), "", map.is_spline() ? "knots" : "controls",
+              std::to_string(U0.rows()) + "x" + std::to_string(U0.cols()), "expected ", map.rows(), " × ", map.cols());
   const auto t0 = std::chrono::steady_clock::now();
-  result.controls = U0;
-  result.trajectory = simulate(problem, U0, true);
+  const VecX v = map.flatten(U0);
+  result.controls = map.controls(v);
+  if (map.is_spline()) result.knots = U0;
+  result.trajectory = simulate(problem, result.controls, true);
   log = IterationLog{};
   log.rollouts = 1;
   log.rollout_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -24,7 +27,9 @@ bool start_solve(const Problem& problem, const MatX& U0, SolveResult& result, It
     result.log.push_back(log);
     return false;
   }
-  result.objective = objective_value(problem, trajectory_ref(problem, result.trajectory, U0), &result.term_values);
+  result.objective =
+      objective_value(problem, trajectory_ref(problem, result.trajectory, result.controls), &result.term_values);
+  result.objective += map.spline_terms(v, &result.term_values);
   return true;
 }
 
@@ -33,7 +38,9 @@ void finish_solve(const Problem& problem, int iteration, std::chrono::steady_clo
   log.iteration = iteration;
   log.objective = result.objective;
   record_dynamics_residual(result.trajectory, log);
-  log.gradient_norm = total_gradient(problem, result.trajectory, result.controls).norm();
+  const DecisionMap map(problem);
+  const VecX dO_dU = total_gradient(problem, result.trajectory, result.controls);
+  log.gradient_norm = (map.is_spline() ? map.gradient(map.flatten(result.knots), dO_dU) : dO_dU).norm();
   log.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.log.push_back(log);
   if (on_iteration) on_iteration(log);

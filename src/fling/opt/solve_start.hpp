@@ -11,7 +11,8 @@ namespace fling {
 /// A predicted decrease this small relative to O is round-off: a failing line search there is convergence.
 constexpr double kRoundOffDecrease = 1e-12;
 
-/// The common start of every single-shooting solver: checks U0's shape (InputError), runs the initial
+/// The common start of every single-shooting solver: checks U0's shape (InputError; with spline controls U0
+/// is the knots K0, m × n_c, and result gets them and the spline terms' values after the per-step ones), runs the initial
 /// rollout keeping its step data, and fills result (controls, trajectory, objective, term values) and the
 /// rollout fields of `log`. Returns false — with status initial_rollout_failed and the log entry recorded —
 /// when that rollout fails.

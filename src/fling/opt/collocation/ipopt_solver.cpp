@@ -302,6 +302,9 @@ double next_proximal_weight(const IpoptProximal& p, double rho, double alpha, do
 
 IpoptResult solve_ipopt(const Problem& problem, const MatX& U0, const IpoptSolverOptions& options,
                         const std::function<void(const IterationLog&)>& on_iteration) {
+  FLING_CHECK(!problem.spline, "", "/solver/controls/spline", "",
+              "Ipopt on spline controls is not implemented yet (docs/derivatives.md: substitute U = B K + F); use "
+              "--solver newton");
   FLING_CHECK(options.max_iterations >= 0, "", "solver/max_iterations", std::to_string(options.max_iterations),
               "must be >= 0");
   const IpoptProximal& px = options.proximal;
