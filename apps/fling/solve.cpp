@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <ctime>
 #include <cstdio>
@@ -18,6 +20,11 @@
 #include "fling/opt/collocation/ipopt_solver.hpp"
 #endif
 #include "fling/opt/newton_solver.hpp"
+#include "fling/io/csv.hpp"
+#include "fling/io/joint_trajectory_json.hpp"
+#include "fling/opt/spline/knot_objective.hpp"
+#include "fling/opt/spline/spline_export.hpp"
+#include "fling/scene/accuracy_solve.hpp"
 #include "fling/scene/refined_scene.hpp"
 #include "fling/scene/scene_problem.hpp"
 #include "results.hpp"
@@ -36,6 +43,9 @@ struct SolveArgs {
   bool ipopt_gradient_scaling = false;
   std::optional<double> ipopt_proximal;  ///< else the scene's solver/ipopt_proximal
   int refine = 2;  ///< also roll the plan out at h/refine (≤ 1: not)
+  std::optional<double> accuracy;      ///< else the scene's solver/accuracy; unset: one solve at the scene's h
+  std::optional<double> export_rate;   ///< Hz, else the scene's solver/export_rate, else 10 per knot interval
+  std::optional<double> knot_spacing;  ///< s: spline controls with this spacing (wins over the scene's)
   bool quiet = false;
 };
 
@@ -91,9 +101,12 @@ nlohmann::json metrics_json(const std::vector<TaskMetric>& metrics) {
 
 /// The plan at h/factor (refined_scene.hpp): a fresh rollout of the same joint trajectory, interpolated, with
 /// the task metrics there and the largest difference from the solver's states at the common times.
-nlohmann::json refined_check(const Scene& scene, const SolveResult& r, int factor) {
+nlohmann::json refined_check(const Scene& scene, const Problem& problem, const SolveResult& r, int factor) {
   const Scene fine = build_scene(refined_spec(scene.spec, factor));
-  const MatX controls = refined_controls(scene, r.controls, factor);
+  // A spline plan is sampled exactly at the finer steps; per-step controls are interpolated linearly.
+  const MatX controls =
+      problem.spline ? sample(step_samples(*problem.spline, fine.spec.time_step, fine.spec.steps), *problem.spline, r.knots)
+                     : refined_controls(scene, r.controls, factor);
   const Trajectory t = rollout(*fine.model, fine.initial_history, fine.step_anchors(&controls));
   nlohmann::json j = {{"factor", factor}, {"time_step", fine.spec.time_step}, {"ok", t.ok()}};
   if (!t.ok()) {
@@ -110,7 +123,7 @@ nlohmann::json refined_check(const Scene& scene, const SolveResult& r, int facto
 
 /// One line of a refined check for the console.
 void print_refined(const nlohmann::json& j) {
-  std::printf("  at h/%d (the same joint trajectory, interpolated): ", j["factor"].get<int>());
+  std::printf("  at h/%d (the same joint trajectory): ", j["factor"].get<int>());
   if (!j["ok"].get<bool>()) {
     std::printf("the rollout fails at step %d\n", j["failed_step"].get<int>());
     return;
@@ -153,9 +166,25 @@ IpoptSolverOptions ipopt_options(const SolveArgs& args, const Scene& scene) {
 #endif
 
 void run_solve(const SolveArgs& args) {
-  const Scene scene = load_scene(args.scene);
-  const Objective objective = scene_objective(scene);
-  const Problem problem = build_problem(scene, objective);
+  SceneSpec spec = read_scene(args.scene);
+  if (args.knot_spacing) spec.solver.spline = SplineSpec{*args.knot_spacing, "--knot-spacing"};
+  Scene scene = build_scene(spec);
+  Problem problem = build_problem(scene, scene_objective(scene));
+  std::optional<AccuracyOptions> accuracy;
+  if (args.accuracy || scene.spec.solver.accuracy) {
+    accuracy = AccuracyOptions{};
+    accuracy->tolerance = args.accuracy.value_or(scene.spec.solver.accuracy.value_or(0));
+    accuracy->validate(args.scene, args.accuracy ? "--accuracy" : "/solver/accuracy");
+    FLING_CHECK(args.solver != "ipopt", args.scene, "--accuracy", std::to_string(accuracy->tolerance),
+                "accuracy-controlled solves run Newton, iLQR or DDP");
+  }
+  const std::optional<double> export_rate = args.export_rate ? args.export_rate : scene.spec.solver.export_rate;
+  if (export_rate) {
+    const std::string field = args.export_rate ? "--export-rate" : "/solver/export_rate";
+    FLING_CHECK(*export_rate > 0, args.scene, field, std::to_string(*export_rate), "the export rate must be > 0 (Hz)");
+    FLING_CHECK(problem.spline != nullptr, args.scene, field, std::to_string(*export_rate),
+                "a robot-rate export needs spline controls (solver/controls/spline or --knot-spacing)");
+  }
   FLING_CHECK(args.solver == "newton" || args.solver == "ilqr" || args.solver == "ddp" || args.solver == "ipopt",
               args.scene, "--solver", args.solver, "unknown solver (newton, ilqr, ddp, ipopt)");
 #ifdef FLING_WITH_IPOPT
@@ -164,7 +193,9 @@ void run_solve(const SolveArgs& args) {
   FLING_CHECK(args.solver != "ipopt", args.scene, "--solver", args.solver, "this fling was built without Ipopt (FLING_WITH_IPOPT=OFF)");
 #endif
   bool held = false;
-  const MatX U0 = scene_controls(scene, args.initial, held);  // the initial guess: the scene's controls, or hold
+  MatX U0 = scene_controls(scene, args.initial, held);  // the initial guess: the scene's controls, or hold
+  if (problem.spline)  // the knots closest to it (exact when holding)
+    U0 = held ? problem.spline->held_knots() : fit_knots(problem_step_samples(problem), *problem.spline, U0);
   NewtonSolverOptions options;
   IlqrOptions ilqr;
   ilqr.second_order = args.solver == "ddp";
@@ -180,9 +211,10 @@ void run_solve(const SolveArgs& args) {
                     : hessian == "adaptive" ? NewtonHessian::adaptive
                                             : NewtonHessian::gauss_newton;
   if (!args.quiet)
-    std::fprintf(stderr, "fling solve: %s — %s, %d steps × %d joints = %d variables, %d nodes; initial guess: %s\n",
-                 scene.spec.name.c_str(), args.solver.c_str(), problem.num_steps, problem.num_controls(),
-                 problem.num_steps * problem.num_controls(), scene.mesh.num_nodes(),
+    std::fprintf(stderr, "fling solve: %s — %s, %d %s × %d joints = %d variables, %d nodes; initial guess: %s\n",
+                 scene.spec.name.c_str(), args.solver.c_str(), static_cast<int>(U0.rows()),
+                 problem.spline ? "knots" : "steps", problem.num_controls(),
+                 static_cast<int>(U0.size()), scene.mesh.num_nodes(),
                  held                  ? "hold the initial configuration"
                  : args.initial.empty() ? "the scene's controls"
                                         : args.initial.c_str());
@@ -213,7 +245,37 @@ void run_solve(const SolveArgs& args) {
   const std::clock_t cpu_start = std::clock();
   nlohmann::json summary;
   SolveResult r;
-  if (args.solver == "newton") {
+  if (accuracy) {
+    // Halve h until the plan's task metrics at h and h/2 agree; each level from the previous one's knots.
+    const auto solve_level = [&](const Scene& s, const Problem& p, const MatX& initial) {
+      if (!args.quiet)
+        std::fprintf(stderr, "fling solve: level h = %.6g s, %d steps\n", s.spec.time_step, s.spec.steps);
+      return args.solver == "newton" ? solve_newton(p, initial, options, progress) : solve_ilqr(p, initial, ilqr, progress);
+    };
+    const auto on_level = [&](const AccuracyLevel& l) {
+      if (args.quiet) return;
+      std::fprintf(stderr, "  level h = %.6g s: %s after %d iterations, %.1f CPU s; change at h/2 %.3f mm (%s), %.4f m/s (%s): %s\n",
+                   l.time_step, std::string(to_string(l.status)).c_str(), l.iterations, l.cpu_seconds, 1e3 * l.change.position,
+                   l.change.position_metric.c_str(), l.change.velocity, l.change.velocity_metric.c_str(),
+                   !l.half_ok ? "the rollout failed" : l.agreed ? "agreed" : "halving h");
+    };
+    AccuracyResult a = solve_to_accuracy(scene, U0, *accuracy, solve_level, on_level);
+    nlohmann::json levels = nlohmann::json::array();
+    for (const AccuracyLevel& l : a.levels)
+      levels.push_back({{"time_step", l.time_step}, {"steps", l.steps}, {"status", std::string(to_string(l.status))},
+                        {"iterations", l.iterations}, {"objective", l.objective}, {"seconds", l.seconds},
+                        {"cpu_seconds", l.cpu_seconds}, {"task_at_h", metrics_json(l.at_h)},
+                        {"task_at_half_h", metrics_json(l.at_half)}, {"half_h_rollout_ok", l.half_ok},
+                        {"position_change", l.change.position}, {"velocity_change", l.change.velocity},
+                        {"agreed", l.agreed}});
+    summary["accuracy"] = {{"tolerance", accuracy->tolerance},
+                           {"velocity_tolerance", accuracy->velocity_factor * accuracy->tolerance},
+                           {"reached", a.reached}, {"final_time_step", a.scene.spec.time_step},
+                           {"levels", levels}, {"extrapolated", metrics_json(a.extrapolated)}};
+    scene = std::move(a.scene);
+    problem = build_problem(scene, scene_objective(scene));
+    r = std::move(a.solve);
+  } else if (args.solver == "newton") {
     r = solve_newton(problem, U0, options, progress);
   } else if (args.solver == "ipopt") {
 #ifdef FLING_WITH_IPOPT
@@ -277,9 +339,21 @@ void run_solve(const SolveArgs& args) {
                                              {"norm", r.log.back().constraint_violation_norm}};
   summary["rollouts"] = rollouts;
   nlohmann::json terms = nlohmann::json::object();
-  for (size_t i = 0; i < r.term_values.size() && i < problem.term_names.size(); ++i) {
-    const std::string& name = problem.term_names[i];
-    terms[name] = terms.value(name, 0.0) + r.term_values[i];
+  std::vector<std::string> names = problem.term_names;  // term_values: the per-step terms, then the spline's
+  names.insert(names.end(), problem.spline_term_names.begin(), problem.spline_term_names.end());
+  for (size_t i = 0; i < r.term_values.size() && i < names.size(); ++i)
+    terms[names[i]] = terms.value(names[i], 0.0) + r.term_values[i];
+  if (problem.spline) {
+    nlohmann::json knots = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < r.knots.rows(); ++j) {
+      std::vector<double> row(r.knots.cols());
+      for (Eigen::Index c = 0; c < r.knots.cols(); ++c) row[c] = r.knots(j, c);
+      knots.push_back(row);
+    }
+    summary["controls"] = {{"kind", "spline"}, {"knot_spacing", problem.spline->knot_spacing()},
+                           {"knots", r.knots.rows()}, {"free_control_points", knots}};
+  } else {
+    summary["controls"] = {{"kind", "per_step"}};
   }
   summary["terms"] = terms;
   summary["task"] = metrics_json(task_metrics(scene, r.trajectory.states));
@@ -308,8 +382,36 @@ void run_solve(const SolveArgs& args) {
   // Ipopt's trajectory already is that rollout (summary ipopt.rollout_state_distance compares it with the
   // collocation states); a failed rollout has nothing to compare.
   if (args.solver != "ipopt" && r.trajectory.ok()) summary["replay"] = replay_check(problem, r);
-  if (args.refine > 1 && r.trajectory.ok()) summary["refined"] = refined_check(scene, r, args.refine);
+  if (args.refine > 1 && r.trajectory.ok()) summary["refined"] = refined_check(scene, problem, r, args.refine);
   write_results(args.out, scene, r.trajectory.states, r.controls, "solve", r.log, summary);
+  std::optional<std::vector<JointLimitReport>> exported;
+  if (problem.spline) {
+    // The robot-rate export replaces the per-step controls.csv and joint_trajectory.json: positions, velocities
+    // and accelerations of the spline itself, checked against the URDF's limits.
+    const double rate = export_rate.value_or(default_export_rate(*problem.spline));
+    const SampledJointTrajectory e = sample_joint_trajectory(*problem.spline, r.knots, rate);
+    JointTrajectory jt;
+    jt.joint_names = controlled_names(*scene.robot);
+    jt.times = e.times;
+    jt.positions = e.positions;
+    write_joint_trajectory_csv(args.out + "/controls.csv", jt);
+    write_ros_joint_trajectory_json(args.out + "/joint_trajectory.json", jt, e.velocities, e.accelerations,
+                                    scene.robot->links.front());
+    exported = joint_limit_report(e, controlled_limits(*scene.robot), jt.joint_names);
+    nlohmann::json joints = nlohmann::json::array();
+    bool within = true;
+    for (const JointLimitReport& j : *exported) {
+      joints.push_back({{"joint", j.joint}, {"min_position", j.min_position}, {"max_position", j.max_position},
+                        {"position_margin", std::isfinite(j.position_margin) ? nlohmann::json(j.position_margin) : nlohmann::json(nullptr)},
+                        {"peak_velocity", j.peak_velocity}, {"peak_velocity_time", j.peak_velocity_time},
+                        {"velocity_limit", std::isfinite(j.velocity_limit) ? nlohmann::json(j.velocity_limit) : nlohmann::json(nullptr)},
+                        {"peak_acceleration", j.peak_acceleration}, {"peak_acceleration_time", j.peak_acceleration_time},
+                        {"within_position_limits", j.within_position_limits},
+                        {"within_velocity_limit", j.within_velocity_limit}});
+      within = within && j.within_position_limits && j.within_velocity_limit;
+    }
+    summary["export"] = {{"rate", rate}, {"samples", e.times.size()}, {"joints", joints}, {"within_limits", within}};
+  }
   write_convergence_csv(args.out + "/convergence.csv", r.log);
   if (!r.feedback_gains.empty()) {
     // K_i: n_c × #z per step (z the augmented state of Eq. 28), one row per (step, controlled joint).
@@ -340,6 +442,27 @@ void run_solve(const SolveArgs& args) {
   std::printf("  joint limits: closest %.3f rad to a bound (%s), fastest %.0f%% of its velocity limit (%s)\n",
               jl["min_position_margin"].get<double>(), jl["min_position_margin_joint"].get<std::string>().c_str(),
               100 * jl["max_velocity_fraction"].get<double>(), jl["max_velocity_joint"].get<std::string>().c_str());
+  if (exported) {
+    const auto& e = summary["export"];
+    const auto fastest = std::max_element(exported->begin(), exported->end(), [](const auto& a, const auto& b) {
+      return a.peak_velocity / a.velocity_limit < b.peak_velocity / b.velocity_limit;
+    });
+    std::printf("  exported %d samples at %.4g Hz (exact spline rates): fastest %s at %.0f%% of its velocity limit, %s the URDF limits\n",
+                e["samples"].get<int>(), e["rate"].get<double>(), fastest->joint.c_str(),
+                100 * fastest->peak_velocity / fastest->velocity_limit, e["within_limits"].get<bool>() ? "within" : "BEYOND");
+  }
+  if (summary.contains("accuracy")) {
+    const auto& a = summary["accuracy"];
+    std::printf("  accuracy %.3g m: %s at h = %.6g s after %zu levels; extrapolated to continuous time:", a["tolerance"].get<double>(),
+                a["reached"].get<bool>() ? "reached" : "NOT reached", a["final_time_step"].get<double>(), a["levels"].size());
+    for (const auto& m : a["extrapolated"]) {
+      const std::string kind = m["kind"];
+      if (kind == "target") std::printf(" %s %.3f mm;", m["name"].get<std::string>().c_str(), 1e3 * m["distance"].get<double>());
+      if (kind == "velocity") std::printf(" %s %.4f m/s;", m["name"].get<std::string>().c_str(), m["speed"].get<double>());
+      if (kind == "placement") std::printf(" %s mean %.3f mm;", m["name"].get<std::string>().c_str(), 1e3 * m["mean_distance"].get<double>());
+    }
+    std::printf("\n");
+  }
   if (summary.contains("refined")) print_refined(summary["refined"]);
   if (!is_converged(r.status)) set_exit_code(1);
 }
@@ -373,6 +496,15 @@ void add_solve(CLI::App& app) {
                   "metrics: the time discretization's error (1: not)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--accuracy", args->accuracy,
+                  "halve h until every task metric of the plan at h and at h/2 agrees within TOL (m; velocities 10*TOL "
+                  "m/s), each level from the previous knots (default: the scene's \"solver\": {\"accuracy\": TOL}, else "
+                  "one solve at the scene's h)");
+  cmd->add_option("--export-rate", args->export_rate,
+                  "spline controls: write controls.csv and joint_trajectory.json at HZ, positions, velocities and "
+                  "accelerations exact from the spline (default: the scene's solver/export_rate, else 10 samples per knot interval)");
+  cmd->add_option("--knot-spacing", args->knot_spacing,
+                  "spline controls with knots every S seconds (a cubic B-spline; wins over the scene's solver/controls/spline)");
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
   cmd->callback([args] { run_solve(*args); });
 }

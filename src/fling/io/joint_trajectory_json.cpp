@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "fling/io/joint_trajectory_json.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <fstream>
 
@@ -35,6 +36,13 @@ nlohmann::json ros_joint_trajectory(const JointTrajectory& t, const std::string&
   }
   v.row(n - 1) = (q.row(n - 1) - q.row(n - 2)) / h;
   a.row(n - 1) = a.row(n - 2);
+  return ros_joint_trajectory(t, v, a, frame_id);
+}
+
+nlohmann::json ros_joint_trajectory(const JointTrajectory& t, const MatX& v, const MatX& a, const std::string& frame_id) {
+  const MatX& q = t.positions;
+  const int n = t.num_samples();
+  assert(q.rows() == n && v.rows() == n && a.rows() == n && v.cols() == q.cols() && a.cols() == q.cols());
   nlohmann::json points = nlohmann::json::array();
   auto values = [](const MatX& m, int i) {
     std::vector<double> out(static_cast<size_t>(m.cols()));
@@ -53,6 +61,13 @@ void write_ros_joint_trajectory_json(const std::string& path, const JointTraject
   std::ofstream f(path);
   if (!f) throw InputError(path, "", "", "cannot write the joint trajectory");
   f << ros_joint_trajectory(t, frame_id).dump(1) << '\n';
+}
+
+void write_ros_joint_trajectory_json(const std::string& path, const JointTrajectory& t, const MatX& velocities,
+                                     const MatX& accelerations, const std::string& frame_id) {
+  std::ofstream f(path);
+  if (!f) throw InputError(path, "", "", "cannot write the joint trajectory");
+  f << ros_joint_trajectory(t, velocities, accelerations, frame_id).dump(1) << '\n';
 }
 
 }  // namespace fling

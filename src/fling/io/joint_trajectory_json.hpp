@@ -21,4 +21,11 @@ nlohmann::json ros_joint_trajectory(const JointTrajectory& trajectory, const std
 void write_ros_joint_trajectory_json(const std::string& path, const JointTrajectory& trajectory,
                                      const std::string& frame_id = "");
 
+/// The same with the velocities and accelerations given (#samples × #joints; e.g. a spline's exact ones,
+/// opt/spline/spline_export.hpp); times need not be uniform.
+nlohmann::json ros_joint_trajectory(const JointTrajectory& trajectory, const MatX& velocities, const MatX& accelerations,
+                                    const std::string& frame_id = "");
+void write_ros_joint_trajectory_json(const std::string& path, const JointTrajectory& trajectory, const MatX& velocities,
+                                     const MatX& accelerations, const std::string& frame_id = "");
+
 }  // namespace fling

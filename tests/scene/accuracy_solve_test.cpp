@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: MIT
+// The accuracy loop on the pendulum (scenes/pendulum_hit_1.json, knots every 25 ms): with TOL = 0.1 mm it
+// solves at h (the hit moves 0.22 mm at h/2), halves h once (0.05 mm) and stops there; bad tolerances are
+// errors naming the field; the command line's --accuracy, --export-rate and --knot-spacing are checked.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "fling/core/error.hpp"
+#include "fling/opt/newton_solver.hpp"
+#include "fling/scene/accuracy_solve.hpp"
+#include "support/cli_run.hpp"
+
+namespace fling {
+namespace {
+
+const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
+
+TEST(AccuracySolve, PendulumHalvesTheStepUntilTheMetricsAgreeAndStopsThere) {
+  SceneSpec spec = read_scene(kScenes + "pendulum_hit_1.json");
+  spec.solver.spline = SplineSpec{0.025, "/solver/controls/spline/knot_spacing"};
+  const Scene scene = build_scene(spec);
+  AccuracyOptions options;
+  options.tolerance = 1e-4;
+  int levels_seen = 0;
+  const AccuracyResult a = solve_to_accuracy(
+      scene, ControlSpline(0.025, spec.steps * spec.time_step, scene.initial_controls).held_knots(), options,
+      [](const Scene&, const Problem& p, const MatX& K) { return solve_newton(p, K); },
+      [&](const AccuracyLevel&) { ++levels_seen; });
+  ASSERT_EQ(a.levels.size(), 2u);
+  EXPECT_EQ(levels_seen, 2);
+  EXPECT_TRUE(a.reached);
+  EXPECT_FALSE(a.levels[0].agreed);
+  EXPECT_GT(a.levels[0].change.position, options.tolerance);
+  EXPECT_TRUE(a.levels[1].agreed);
+  EXPECT_LE(a.levels[1].change.position, options.tolerance);
+  EXPECT_DOUBLE_EQ(a.levels[1].time_step, spec.time_step / 2);
+  EXPECT_EQ(a.levels[1].steps, 2 * spec.steps);
+  EXPECT_DOUBLE_EQ(a.scene.spec.time_step, spec.time_step / 2);
+  for (const AccuracyLevel& l : a.levels) {
+    EXPECT_TRUE(is_converged(l.status)) << to_string(l.status);
+    ASSERT_EQ(l.at_h.size(), 1u);
+    EXPECT_LT(l.at_h[0].distance, 1e-4);  // each level solves its own h
+  }
+  // The second level starts from the first one's knots: it needs fewer iterations.
+  EXPECT_LT(a.levels[1].iterations, a.levels[0].iterations);
+  ASSERT_EQ(a.extrapolated.size(), 1u);
+  // Richardson from h and h/2 (BDF2): p_h/2 + (p_h/2 − p_h)/3 — within TOL/3 of the metric at h/2.
+  EXPECT_NEAR(a.extrapolated[0].distance, a.levels[1].at_half[0].distance, options.tolerance / 3 + 1e-12);
+  std::printf("[accuracy] h %.4g: %d its, change %.3f mm; h %.4g: %d its, change %.3f mm; extrapolated %.3f mm\n",
+              a.levels[0].time_step, a.levels[0].iterations, 1e3 * a.levels[0].change.position, a.levels[1].time_step,
+              a.levels[1].iterations, 1e3 * a.levels[1].change.position, 1e3 * a.extrapolated[0].distance);
+}
+
+TEST(AccuracySolve, MetricChangeSeparatesPositionsAndVelocities) {
+  std::vector<TaskMetric> a(2), b(2);
+  a[0].kind = b[0].kind = "target", a[0].name = b[0].name = "hit";
+  a[0].distance = 1e-5, b[0].distance = 2e-3;
+  a[1].kind = b[1].kind = "velocity", a[1].name = b[1].name = "speed";
+  a[1].speed = 3.0, b[1].speed = 2.995;
+  const MetricChange c = metric_change(a, b);
+  EXPECT_NEAR(c.position, 1.99e-3, 1e-15);
+  EXPECT_EQ(c.position_metric, "hit");
+  EXPECT_NEAR(c.velocity, 5e-3, 1e-12);
+  AccuracyOptions o;
+  o.tolerance = 1e-3;
+  EXPECT_FALSE(c.within(o));  // 1.99 mm > 1 mm
+  o.tolerance = 2e-3;
+  EXPECT_TRUE(c.within(o));  // and 5 mm/s ≤ 20 mm/s
+}
+
+TEST(AccuracySolve, ToleranceMustBePositive) {
+  for (const double tol : {0.0, -1e-3}) {
+    AccuracyOptions o;
+    o.tolerance = tol;
+    try {
+      o.validate("scene.json", "--accuracy");
+      ADD_FAILURE() << "TOL " << tol << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "--accuracy");
+      EXPECT_NE(std::string(e.what()).find("must be > 0"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(AccuracySolve, CommandLineRejectsBadAccuracyExportRateAndKnotSpacing) {
+  const std::string scene = testing::kScenes + "pendulum_hit_1.json";
+  const std::string out = (std::filesystem::temp_directory_path() / "fling_accuracy_cli").string();
+  struct Bad { std::string args, field, words; };
+  for (const Bad& b : {Bad{"--knot-spacing 0.025 --accuracy 0", "--accuracy", "must be > 0"},
+                       Bad{"--knot-spacing 0.025 --accuracy -0.001", "--accuracy", "must be > 0"},
+                       Bad{"--knot-spacing 0.025 --export-rate 0", "--export-rate", "must be > 0"},
+                       Bad{"--export-rate 100", "--export-rate", "needs spline controls"},
+                       Bad{"--knot-spacing 0", "--knot-spacing", "must be > 0"},
+                       Bad{"--knot-spacing 0.3", "--knot-spacing", "needs at least 4"}}) {
+    const testing::CliRun r = testing::run_cli("solve " + scene + " --quiet --out " + out + " " + b.args);
+    EXPECT_NE(r.code, 0) << b.args;
+    EXPECT_NE(r.output.find(b.field), std::string::npos) << b.args << ": " << r.output;
+    EXPECT_NE(r.output.find(b.words), std::string::npos) << b.args << ": " << r.output;
+  }
+}
+
+TEST(AccuracySolve, CommandLineWritesLevelsAndAnExactRobotRateExport) {
+  const std::string out = (std::filesystem::temp_directory_path() / "fling_accuracy_cli_ok").string();
+  const testing::CliRun r = testing::run_cli("solve " + testing::kScenes +
+                                             "pendulum_hit_1.json --quiet --knot-spacing 0.025 --accuracy 1e-4 "
+                                             "--export-rate 250 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  nlohmann::json s;
+  std::ifstream(out + "/summary.json") >> s;
+  ASSERT_EQ(s["accuracy"]["levels"].size(), 2u);
+  EXPECT_TRUE(s["accuracy"]["reached"].get<bool>());
+  EXPECT_EQ(s["controls"]["kind"], "spline");
+  EXPECT_EQ(s["export"]["rate"].get<double>(), 250.0);
+  EXPECT_EQ(s["export"]["samples"].get<int>(), 168);  // t = k/250 ≤ 0.6667 s (k ≤ 166), then T
+  EXPECT_EQ(s["export"]["joints"].size(), 7u);
+  nlohmann::json jt;
+  std::ifstream(out + "/joint_trajectory.json") >> jt;
+  ASSERT_EQ(jt["points"].size(), 168u);
+  // Starts at rest: exact zero velocity and acceleration at t = 0.
+  for (const double v : jt["points"][0]["velocities"]) EXPECT_NEAR(v, 0.0, 1e-12);
+  for (const double a : jt["points"][0]["accelerations"]) EXPECT_NEAR(a, 0.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace fling
