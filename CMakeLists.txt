@@ -55,7 +55,6 @@ target_include_directories(fling PUBLIC
 target_link_libraries(fling
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE CHOLMOD::CHOLMOD nlohmann_json::nlohmann_json urdfdom::urdfdom_model $<BUILD_INTERFACE:fling_warnings>)
-target_compile_definitions(fling PUBLIC $<BUILD_INTERFACE:FLING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}">)
 set_target_properties(fling PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(FLING_WITH_IPOPT)

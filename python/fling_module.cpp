@@ -177,6 +177,10 @@ PYBIND11_MODULE(_fling, m) {
       .def_property_readonly("objective", [](const ScenePlan& p) { return p.result.objective; })
       .def_property_readonly("iterations", [](const ScenePlan& p) { return p.result.iterations(); })
       .def_property_readonly("controls", [](const ScenePlan& p) { return p.result.controls; })
+      .def_property_readonly("knots", [](const ScenePlan& p) -> std::optional<MatX> {
+        return p.spline ? std::optional<MatX>(p.result.knots) : std::nullopt;
+      })
+      .def_property_readonly("scene", [](const ScenePlan& p) { return std::const_pointer_cast<Scene>(p.scene); })
       .def_property_readonly("log", [](const ScenePlan& p) { return p.result.log; })
       .def_property_readonly("feedback_gains", [](const ScenePlan& p) { return p.result.feedback_gains; })
       .def_property_readonly("task", [](const ScenePlan& p) { return metric_list(p.task); })
@@ -186,7 +190,8 @@ PYBIND11_MODULE(_fling, m) {
   m.def("_solve",
         [](ScenePtr scene, const std::string& solver, std::optional<std::string> hessian, std::optional<int> max_iterations,
            std::optional<MatX> initial, const std::string& initial_csv, int refine, std::vector<std::string> ipopt_options,
-           bool ipopt_gradient_scaling, std::optional<double> ipopt_proximal, py::object callback) {
+           bool ipopt_gradient_scaling, std::optional<double> ipopt_proximal, std::optional<double> knot_spacing,
+           std::optional<double> accuracy, std::optional<double> export_rate, py::object callback) {
           SolveSettings s;
           s.solver = parse_solver(solver, scene->spec.file, "solver");
           s.hessian = std::move(hessian);
@@ -197,6 +202,9 @@ PYBIND11_MODULE(_fling, m) {
           s.ipopt_options = std::move(ipopt_options);
           s.ipopt_gradient_scaling = ipopt_gradient_scaling;
           s.ipopt_proximal = ipopt_proximal;
+          s.knot_spacing = knot_spacing;
+          s.accuracy = accuracy;
+          s.export_rate = export_rate;
           GuardedCallback guard{std::move(callback), {}, false};
           auto plan = std::make_shared<ScenePlan>();
           clear_stop_request();
@@ -215,11 +223,12 @@ PYBIND11_MODULE(_fling, m) {
         },
         py::arg("scene"), py::arg("solver"), py::arg("hessian"), py::arg("max_iterations"), py::arg("initial"),
         py::arg("initial_csv"), py::arg("refine"), py::arg("ipopt_options"), py::arg("ipopt_gradient_scaling"),
-        py::arg("ipopt_proximal"), py::arg("callback"));
-  m.def("_solve_summary", [](const Scene& scene, const ScenePlan& plan) { return solve_summary_json(scene, plan); });
-  m.def("_write_solve_folder", [](const std::string& dir, const Scene& scene, const ScenePlan& plan) {
+        py::arg("ipopt_proximal"), py::arg("knot_spacing"), py::arg("accuracy"), py::arg("export_rate"),
+        py::arg("callback"));
+  m.def("_solve_summary", [](const ScenePlan& plan) { return solve_summary_json(plan); });
+  m.def("_write_solve_folder", [](const std::string& dir, const ScenePlan& plan) {
     py::gil_scoped_release release;
-    return write_solve_folder(dir, scene, plan).summary;
+    return write_solve_folder(dir, plan).summary;
   });
 
   py::class_<SceneSimulation, std::shared_ptr<SceneSimulation>>(m, "_Simulation")
@@ -270,18 +279,13 @@ PYBIND11_MODULE(_fling, m) {
         py::arg("scene"), py::arg("controls"), py::arg("gradient"));
 
   m.def("_refined_check",
-        [](ScenePtr scene, const MatX& controls, py::array_t<double, py::array::c_style | py::array::forcecast> states,
-           int factor) {
-          FLING_CHECK(factor >= 1, scene->spec.file, "factor", std::to_string(factor), "must be >= 1");
-          FLING_CHECK(states.ndim() == 3 && states.shape(2) == 3 && states.shape(1) == scene->mesh.num_nodes(),
-                      scene->spec.file, "states", "", "expected an array steps × nodes × 3");
-          std::vector<VecX> x(static_cast<size_t>(states.shape(0)));
-          const Eigen::Index n = 3 * scene->mesh.num_nodes();
-          for (size_t k = 0; k < x.size(); ++k) x[k] = Eigen::Map<const VecX>(states.data() + k * n, n);
+        [](const ScenePlan& plan, int factor) {
+          FLING_CHECK(factor >= 1, plan.scene->spec.file, "factor", std::to_string(factor), "must be >= 1");
+          const SolveResult& r = plan.result;
           RefinedCheck c;
           {
             py::gil_scoped_release release;
-            c = refined_check(*scene, controls, x, factor);
+            c = refined_check(*plan.scene, r.controls, r.trajectory.states, factor, plan.spline.get(), &r.knots);
           }
           py::dict d;
           d["factor"] = c.factor;
@@ -291,6 +295,6 @@ PYBIND11_MODULE(_fling, m) {
           else d["max_state_difference"] = c.max_state_difference, d["task"] = metric_list(c.task);
           return d;
         },
-        py::arg("scene"), py::arg("controls"), py::arg("states"), py::arg("factor"));
+        py::arg("plan"), py::arg("factor"));
   m.def("has_ipopt", &has_ipopt, "True when this fling was built with the Ipopt solver.");
 }

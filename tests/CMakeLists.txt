@@ -14,6 +14,8 @@ file(GLOB_RECURSE FLING_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURC
 add_library(fling_test_support STATIC ${FLING_TEST_SUPPORT} )
 target_include_directories(fling_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fling_test_support PUBLIC fling GTest::gtest fling_warnings)
+# Tests find the repository's scenes and data through it (the library itself never does).
+target_compile_definitions(fling_test_support PUBLIC FLING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(fling_tests ${FLING_UNIT_TESTS})
 target_link_libraries(fling_tests PRIVATE fling_test_support fling_api GTest::gtest_main nlohmann_json::nlohmann_json)

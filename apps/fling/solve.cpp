@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // `fling solve`: the command-line shell over fling::solve_scene and write_solve_folder (src/fling/api/).
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -26,6 +27,9 @@ struct SolveArgs {
   bool ipopt_gradient_scaling = false;
   std::optional<double> ipopt_proximal;  ///< else the scene's solver/ipopt_proximal
   int refine = 2;  ///< also roll the plan out at h/refine (≤ 1: not)
+  std::optional<double> accuracy;      ///< else the scene's solver/accuracy; unset: one solve at the scene's h
+  std::optional<double> export_rate;   ///< Hz, else the scene's solver/export_rate, else 10 per knot interval
+  std::optional<double> knot_spacing;  ///< s: spline controls with this spacing (wins over the scene's)
   bool quiet = false;
 };
 
@@ -39,12 +43,15 @@ SolveSettings settings_of(const SolveArgs& args) {
   s.ipopt_proximal = args.ipopt_proximal;
   s.initial_csv = args.initial;
   s.refine = args.refine;
+  s.accuracy = args.accuracy;
+  s.export_rate = args.export_rate;
+  s.knot_spacing = args.knot_spacing;
   return s;
 }
 
 /// One line of a refined check for the console.
 void print_refined(const RefinedCheck& c) {
-  std::printf("  at h/%d (the same joint trajectory, interpolated): ", c.factor);
+  std::printf("  at h/%d (the same joint trajectory): ", c.factor);
   if (!c.ok) {
     std::printf("the rollout fails at step %d\n", c.failed_step);
     return;
@@ -68,14 +75,47 @@ void print_replay_warning(const ReplayCheck& c) {
                  c.objective);
 }
 
+/// The robot-rate export and the accuracy loop's outcome, for the console.
+void print_export(const ExportReport& e) {
+  const auto fastest = std::max_element(e.joints.begin(), e.joints.end(), [](const auto& a, const auto& b) {
+    return a.peak_velocity / a.velocity_limit < b.peak_velocity / b.velocity_limit;
+  });
+  if (fastest == e.joints.end()) return;
+  std::printf("  exported %zu samples at %.4g Hz (exact spline rates): fastest %s at %.0f%% of its velocity limit, %s the "
+              "URDF limits\n", e.samples.times.size(), e.rate, fastest->joint.c_str(),
+              100 * fastest->peak_velocity / fastest->velocity_limit, e.within_limits() ? "within" : "BEYOND");
+}
+
+void print_accuracy(const AccuracyReport& a, double final_time_step) {
+  std::printf("  accuracy %.3g m: %s at h = %.6g s after %zu levels; extrapolated to continuous time:",
+              a.options.tolerance, a.reached ? "reached" : "NOT reached", final_time_step, a.levels.size());
+  for (const TaskMetric& m : a.extrapolated) {
+    if (m.kind == "target") std::printf(" %s %.3f mm;", m.name.c_str(), 1e3 * m.distance);
+    if (m.kind == "velocity") std::printf(" %s %.4f m/s;", m.name.c_str(), m.speed);
+    if (m.kind == "placement") std::printf(" %s mean %.3f mm;", m.name.c_str(), 1e3 * m.distance);
+  }
+  std::printf("\n");
+}
+
 void run_solve(const SolveArgs& args) {
   const SolveSettings settings = settings_of(args);
   const Scene scene = load_scene(args.scene);
   const int cap = iteration_cap(scene, settings);
   if (!args.quiet) {
-    const int steps = scene.spec.steps, joints = scene.has_robot() ? scene.robot->num_controlled() : 0;
-    std::fprintf(stderr, "fling solve: %s — %s, %d steps × %d joints = %d variables, %d nodes; initial guess: %s\n",
-                 scene.spec.name.c_str(), args.solver.c_str(), steps, joints, steps * joints, scene.mesh.num_nodes(),
+    const int joints = scene.has_robot() ? scene.robot->num_controlled() : 0;
+    const std::optional<double> spacing =
+        args.knot_spacing ? args.knot_spacing
+                          : (scene.spec.solver.spline ? std::optional<double>(scene.spec.solver.spline->knot_spacing)
+                                                      : std::nullopt);
+    char variables[160];
+    if (spacing)
+      std::snprintf(variables, sizeof variables, "knots every %g s × %d joints, %d steps of %g s", *spacing, joints,
+                    scene.spec.steps, scene.spec.time_step);
+    else
+      std::snprintf(variables, sizeof variables, "%d steps × %d joints = %d variables", scene.spec.steps, joints,
+                    scene.spec.steps * joints);
+    std::fprintf(stderr, "fling solve: %s — %s, %s, %d nodes; initial guess: %s\n", scene.spec.name.c_str(),
+                 args.solver.c_str(), variables, scene.mesh.num_nodes(),
                  args.initial.empty() ? (scene.spec.controls_csv.empty() ? "hold the initial configuration"
                                                                          : "the scene's controls")
                                       : args.initial.c_str());
@@ -105,13 +145,20 @@ void run_solve(const SolveArgs& args) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   if (!args.quiet) std::fprintf(stderr, "  (Ctrl-C stops after the current iteration and writes the best iterate)\n");
-  const ScenePlan plan = solve_scene(scene, settings, progress);
+  const auto on_level = [&](const AccuracyLevel& l) {
+    if (args.quiet) return;
+    std::fprintf(stderr, "  level h = %.6g s (%d steps): %s after %d iterations, %.1f CPU s; change at h/2 %.3f mm (%s), "
+                 "%.4f m/s (%s): %s\n", l.time_step, l.steps, std::string(to_string(l.status)).c_str(), l.iterations,
+                 l.cpu_seconds, 1e3 * l.change.position, l.change.position_metric.c_str(), l.change.velocity,
+                 l.change.velocity_metric.c_str(), !l.half_ok ? "the rollout failed" : l.agreed ? "agreed" : "halving h");
+  };
+  const ScenePlan plan = solve_scene(scene, settings, progress, on_level);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (stop_requested() && !args.quiet) std::fprintf(stderr, "fling solve: interrupted, writing the best iterate\n");
   if (plan.replay) print_replay_warning(*plan.replay);
 
-  const ResultFolder folder = write_solve_folder(args.out, scene, plan);
+  const ResultFolder folder = write_solve_folder(args.out, plan);
   if (folder.files.viewer_frame_stride > 1)
     std::fprintf(stderr, "fling: index.html shows every %d-th frame (and the last) of %zu: its size budget\n",
                  folder.files.viewer_frame_stride, plan.result.trajectory.states.size());
@@ -130,6 +177,8 @@ void run_solve(const SolveArgs& args) {
   std::printf("  joint limits: closest %.3f rad to a bound (%s), fastest %.0f%% of its velocity limit (%s)\n",
               jl.min_position_margin, jl.min_position_margin_joint.c_str(), 100 * jl.max_velocity_fraction,
               jl.max_velocity_joint.c_str());
+  if (plan.exported) print_export(*plan.exported);
+  if (plan.accuracy) print_accuracy(*plan.accuracy, plan.scene->spec.time_step);
   if (plan.refined) print_refined(*plan.refined);
   if (!is_converged(r.status)) set_exit_code(1);
 }
@@ -163,6 +212,17 @@ void add_solve(CLI::App& app) {
                   "metrics: the time discretization's error (1: not)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--accuracy", args->accuracy,
+                  "halve h until every task metric of the plan at h and at h/2 agrees within TOL (m; velocities 10*TOL "
+                  "m/s), each level from the previous knots (default: the scene's \"solver\": {\"accuracy\": TOL}, else "
+                  "one solve at the scene's h)");
+  cmd->add_option("--export-rate", args->export_rate,
+                  "spline controls: write controls.csv and joint_trajectory.json at HZ, positions, velocities and "
+                  "accelerations exact from the spline (default: the scene's solver/export_rate, else 10 samples per knot "
+                  "interval)");
+  cmd->add_option("--knot-spacing", args->knot_spacing,
+                  "spline controls with knots every S seconds (a cubic B-spline; wins over the scene's "
+                  "solver/controls/spline)");
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
   cmd->callback([args] { run_solve(*args); });
 }

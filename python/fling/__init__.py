@@ -84,16 +84,17 @@ class Simulation:
 class Plan:
     """A solved scene: the optimized joint trajectory, its rollout and every check of summary.json."""
 
-    def __init__(self, scene: Scene, native: Any):
-        self.scene = scene
+    def __init__(self, native: Any):
         self._native = native
+        self.scene: Scene = native.scene  # the scene it was solved on (with its spline, at the final h)
         self.solver: str = native.solver
         self.status: str = native.status
         self.converged: bool = native.converged
         self.objective: float = native.objective
         self.iterations: int = native.iterations
         self.controls: np.ndarray = native.controls
-        self.states: np.ndarray = native._states(scene.num_nodes)
+        self.knots: np.ndarray | None = native.knots  # spline controls: the free knots, else None
+        self.states: np.ndarray = native._states(self.scene.num_nodes)
         self.log: list[IterationLog] = native.log
         self.feedback_gains: list[np.ndarray] = native.feedback_gains
         self.task: list[dict] = native.task
@@ -101,12 +102,12 @@ class Plan:
 
     def summary(self) -> dict:
         """What summary.json holds for this solve (without its "files")."""
-        return json.loads(_fling._solve_summary(self.scene, self._native))
+        return json.loads(_fling._solve_summary(self._native))
 
     def write(self, folder: str | os.PathLike) -> dict:
         """The usual result folder (controls.csv, joint_trajectory.json, convergence.csv, index.html, ParaView
         series, feedback gains, summary.json last); returns its summary.json."""
-        return json.loads(_fling._write_solve_folder(os.fspath(folder), self.scene, self._native))
+        return json.loads(_fling._write_solve_folder(os.fspath(folder), self._native))
 
     def __repr__(self) -> str:
         return f"<fling.Plan {self.solver} {self.status} after {self.iterations} iterations: O = {self.objective:.6e}>"
@@ -146,12 +147,16 @@ def evaluate(scene: Scene, controls: np.ndarray | str | os.PathLike | None = Non
 def solve(scene: Scene, solver: str = "newton", *, hessian: str | None = None, max_iterations: int | None = None,
           initial: np.ndarray | str | os.PathLike | None = None, refine: int = 2,
           ipopt_options: Sequence[str] | Mapping[str, Any] = (), ipopt_gradient_scaling: bool = False,
-          ipopt_proximal: float | None = None, callback: Callable[[IterationLog], None] | None = None) -> Plan:
+          ipopt_proximal: float | None = None, knot_spacing: float | None = None, accuracy: float | None = None,
+          export_rate: float | None = None, callback: Callable[[IterationLog], None] | None = None) -> Plan:
     """Optimizes the robot's joint trajectory for the scene's objective, as ``fling solve``.
 
     ``solver``: newton, ilqr, ddp or ipopt. ``hessian``: Newton's gauss_newton, full, hybrid or adaptive (default),
     Ipopt's gauss_newton or full. ``initial``: the initial guess (steps × joints, or a CSV; default the scene's
-    controls, or hold). ``refine``: also roll the plan out at h/refine (1: not). ``callback`` is called after every
+    controls, or hold). ``refine``: also roll the plan out at h/refine (1: not). ``knot_spacing``: spline controls
+    (a cubic B-spline with knots every that many seconds); ``accuracy``: halve h until the plan's task metrics at h
+    and h/2 agree within it (m; velocities 10× in m/s); ``export_rate``: a spline plan's joint trajectory sampled
+    at that rate (Hz) in ``write()``. ``callback`` is called after every
     iteration with its :class:`IterationLog`. The GIL is released while solving; Ctrl-C (KeyboardInterrupt) ends
     the solve after the current iteration with the best iterate and status "interrupted"; an exception raised by
     the callback stops the solve and propagates.
@@ -161,10 +166,10 @@ def solve(scene: Scene, solver: str = "newton", *, hessian: str | None = None, m
     given = None if initial is None or isinstance(initial, (str, os.PathLike)) else _controls(scene, initial)
     csv = os.fspath(initial) if isinstance(initial, (str, os.PathLike)) else ""
     native = _fling._solve(scene, solver, hessian, max_iterations, given, csv, refine, list(ipopt_options),
-                           ipopt_gradient_scaling, ipopt_proximal, callback)
-    return Plan(scene, native)
+                           ipopt_gradient_scaling, ipopt_proximal, knot_spacing, accuracy, export_rate, callback)
+    return Plan(native)
 
 
 def refined_check(scene: Scene, plan: Plan, factor: int = 2) -> dict:
     """The plan's joint trajectory rolled out at h/factor: how far the states move and the task metrics there."""
-    return _fling._refined_check(scene, plan.controls, plan.states, factor)
+    return _fling._refined_check(plan._native, factor)

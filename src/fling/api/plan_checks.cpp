@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "fling/opt/spline/knot_objective.hpp"
+#include "fling/opt/spline/spline_samples.hpp"
 #include "fling/scene/refined_scene.hpp"
 
 namespace fling {
@@ -30,13 +32,16 @@ ReplayCheck replay_check(const Problem& problem, const SolveResult& result) {
   }
   c.max_state_difference = max_difference(result.trajectory.states, replay.states, 1);
   c.objective = objective_value(problem, trajectory_ref(problem, replay, result.controls));
+  if (problem.spline) c.objective += spline_terms_value(problem, result.knots);
   c.reproduced = c.max_state_difference <= 1e-6;
   return c;
 }
 
-RefinedCheck refined_check(const Scene& scene, const MatX& controls, const std::vector<VecX>& states, int factor) {
+RefinedCheck refined_check(const Scene& scene, const MatX& controls, const std::vector<VecX>& states, int factor,
+                           const ControlSpline* spline, const MatX* knots) {
   const Scene fine = build_scene(refined_spec(scene.spec, factor));
-  const MatX fine_controls = refined_controls(scene, controls, factor);
+  const MatX fine_controls = spline ? sample(step_samples(*spline, fine.spec.time_step, fine.spec.steps), *spline, *knots)
+                                    : refined_controls(scene, controls, factor);
   const Trajectory t = rollout(*fine.model, fine.initial_history, fine.step_anchors(&fine_controls));
   RefinedCheck c;
   c.factor = factor;

@@ -19,7 +19,7 @@ struct ReplayCheck {
   int failed_step = -1;     ///< else where it failed
   bool reproduced = false;  ///< states within 1e-6 m of the solver's (the step tolerance gives ≈ 1e-13)
   double max_state_difference = 0;  ///< m
-  double objective = 0;             ///< O of the replay
+  double objective = 0;             ///< O of the replay (with a spline's terms)
 };
 ReplayCheck replay_check(const Problem& problem, const SolveResult& result);
 
@@ -33,7 +33,10 @@ struct RefinedCheck {
   double max_state_difference = 0;  ///< m
   std::vector<TaskMetric> task;
 };
-RefinedCheck refined_check(const Scene& scene, const MatX& controls, const std::vector<VecX>& states, int factor);
+/// A spline plan (`spline` and its free `knots`) is sampled exactly at the finer steps; per-step controls are
+/// interpolated linearly.
+RefinedCheck refined_check(const Scene& scene, const MatX& controls, const std::vector<VecX>& states, int factor,
+                           const ControlSpline* spline = nullptr, const MatX* knots = nullptr);
 
 /// The trajectory against the URDF's limits: the smallest distance to a position bound (rad or m) and the
 /// largest |velocity| as a fraction of the velocity limit (backward differences, from u before t = 0).

@@ -104,19 +104,31 @@ void write_feedback_gains_csv(const std::string& path, const Scene& scene, const
   file.close();
 }
 
-ResultFolder write_solve_folder(const std::string& dir, const Scene& scene, const ScenePlan& plan) {
+ResultFolder write_solve_folder(const std::string& dir, const ScenePlan& plan) {
+  const Scene& scene = *plan.scene;
   begin_result_folder(dir);
   const SolveResult& r = plan.result;
   ResultFolder folder;
   ResultFiles& files = folder.files;
   files = write_result_files(dir, scene, r.trajectory.states, r.controls, "solve", r.log);
+  if (plan.exported) {
+    // The robot-rate export replaces the per-step joint trajectory: the spline's own samples and rates.
+    const SampledJointTrajectory& e = plan.exported->samples;
+    JointTrajectory jt;
+    jt.joint_names = controlled_names(*scene.robot);
+    jt.times = e.times;
+    jt.positions = e.positions;
+    write_joint_trajectory_csv(path_in(dir, "controls.csv"), jt);
+    write_ros_joint_trajectory_json(path_in(dir, "joint_trajectory.json"), jt, e.velocities, e.accelerations,
+                                    scene.robot->links.front());
+  }
   write_convergence_csv(path_in(dir, "convergence.csv"), r.log);
   if (!r.feedback_gains.empty()) {
     write_feedback_gains_csv(path_in(dir, "feedback_gains.csv"), scene, r.feedback_gains);
     files.add("feedback_gains", path_in(dir, "feedback_gains.csv"));
   }
   files.add("convergence", path_in(dir, "convergence.csv"));
-  folder.summary = solve_summary_json(scene, plan, &files);
+  folder.summary = solve_summary_json(plan, &files);
   write_text_file(summary_path(dir), folder.summary);
   return folder;
 }

@@ -45,8 +45,9 @@ struct ResultFolder {
   ResultFiles files;
   std::string summary;
 };
-/// Everything of a solve into `dir`, summary.json last.
-ResultFolder write_solve_folder(const std::string& dir, const Scene& scene, const ScenePlan& plan);
+/// Everything of a solve (on plan.scene) into `dir`, summary.json last. A spline plan's controls.csv and
+/// joint_trajectory.json are its robot-rate export (exact positions, velocities, accelerations).
+ResultFolder write_solve_folder(const std::string& dir, const ScenePlan& plan);
 /// Everything of a simulation into `dir`, summary.json last.
 ResultFolder write_simulation_folder(const std::string& dir, const Scene& scene, const SceneSimulation& simulation);
 

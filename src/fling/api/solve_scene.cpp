@@ -6,6 +6,8 @@
 #include "fling/core/error.hpp"
 #include "fling/opt/ddp_solver.hpp"
 #include "fling/opt/newton_solver.hpp"
+#include "fling/opt/spline/knot_objective.hpp"
+#include "fling/opt/spline/spline_samples.hpp"
 #ifdef FLING_WITH_IPOPT
 #include "fling/opt/collocation/ipopt_solver.hpp"
 #endif
@@ -64,56 +66,121 @@ SolveResult run_ipopt(const Problem& problem, const MatX& U0, const IpoptSolverO
 }
 #endif
 
-MatX initial_guess(const Scene& scene, const SolveSettings& settings, std::string& description) {
+MatX initial_guess(const Scene& scene, const SolveSettings& settings, std::string& description, bool& held) {
+  held = false;
   if (settings.initial_controls) {
     description = "given";
     return *settings.initial_controls;
   }
-  bool held = false;
   MatX U0 = scene_controls(scene, settings.initial_csv, held);
   description = held ? "hold" : settings.initial_csv.empty() ? "scene" : settings.initial_csv;
   return U0;
 }
 
+std::shared_ptr<const Scene> scene_with_spline(const Scene& scene, const SolveSettings& settings) {
+  if (!settings.knot_spacing) return std::make_shared<const Scene>(scene);
+  SceneSpec spec = scene.spec;
+  spec.solver.spline = SplineSpec{*settings.knot_spacing, "--knot-spacing"};
+  return std::make_shared<const Scene>(build_scene(spec));
+}
+
+std::optional<AccuracyOptions> accuracy_options(const Scene& scene, const SolveSettings& settings) {
+  if (!settings.accuracy && !scene.spec.solver.accuracy) return std::nullopt;
+  AccuracyOptions o;
+  o.tolerance = settings.accuracy.value_or(scene.spec.solver.accuracy.value_or(0));
+  o.validate(scene.spec.file, settings.accuracy ? "--accuracy" : "/solver/accuracy");
+  FLING_CHECK(settings.solver != SolverKind::ipopt, scene.spec.file, "--accuracy", std::to_string(o.tolerance),
+              "accuracy-controlled solves run Newton, iLQR or DDP");
+  return o;
+}
+
+std::optional<double> export_rate(const Scene& scene, const Problem& problem, const SolveSettings& settings) {
+  const std::optional<double> rate = settings.export_rate ? settings.export_rate : scene.spec.solver.export_rate;
+  if (rate) {
+    const std::string field = settings.export_rate ? "--export-rate" : "/solver/export_rate";
+    FLING_CHECK(*rate > 0, scene.spec.file, field, std::to_string(*rate), "the export rate must be > 0 (Hz)");
+    FLING_CHECK(problem.spline != nullptr, scene.spec.file, field, std::to_string(*rate),
+                "a robot-rate export needs spline controls (solver/controls/spline or --knot-spacing)");
+  }
+  return rate;
+}
+
 }  // namespace
 
-ScenePlan solve_scene(const Scene& scene, const SolveSettings& settings, const IterationCallback& on_iteration) {
-  const Objective objective = scene_objective(scene);
-  const Problem problem = build_problem(scene, objective);
+bool ExportReport::within_limits() const {
+  for (const SplineJointReport& j : joints)
+    if (!j.within_position_limits || !j.within_velocity_limit) return false;
+  return true;
+}
+
+ScenePlan solve_scene(const Scene& given, const SolveSettings& settings, const IterationCallback& on_iteration,
+                      const AccuracyLevelCallback& on_level) {
   ScenePlan plan;
+  plan.scene = scene_with_spline(given, settings);
+  Problem problem = build_problem(*plan.scene, scene_objective(*plan.scene));
   plan.solver = settings.solver;
-  plan.term_names = problem.term_names;
-  FLING_CHECK(settings.solver != SolverKind::ipopt || has_ipopt(), scene.spec.file, "--solver", "ipopt",
+  FLING_CHECK(settings.solver != SolverKind::ipopt || has_ipopt(), given.spec.file, "--solver", "ipopt",
               "this fling was built without Ipopt (FLING_WITH_IPOPT=OFF)");
 #ifdef FLING_WITH_IPOPT
   const IpoptSolverOptions ipopt =
-      settings.solver == SolverKind::ipopt ? ipopt_options(scene, settings) : IpoptSolverOptions{};
+      settings.solver == SolverKind::ipopt ? ipopt_options(*plan.scene, settings) : IpoptSolverOptions{};
 #endif
   const NewtonSolverOptions newton =
-      settings.solver == SolverKind::ipopt ? NewtonSolverOptions{} : newton_options(scene, settings);
-  const IlqrOptions ilqr = ilqr_options(scene, settings);
+      settings.solver == SolverKind::ipopt ? NewtonSolverOptions{} : newton_options(*plan.scene, settings);
+  const IlqrOptions ilqr = ilqr_options(*plan.scene, settings);
   plan.max_iterations = settings.solver == SolverKind::newton ? newton.max_iterations : ilqr.max_iterations;
-  const MatX U0 = initial_guess(scene, settings, plan.initial_guess);
+  const std::optional<AccuracyOptions> accuracy = accuracy_options(*plan.scene, settings);
+  const std::optional<double> rate = export_rate(*plan.scene, problem, settings);
+  bool held = false;
+  MatX U0 = initial_guess(*plan.scene, settings, plan.initial_guess, held);
+  if (problem.spline)  // the knots closest to it (exact when holding)
+    U0 = held ? problem.spline->held_knots() : fit_knots(problem_step_samples(problem), *problem.spline, U0);
 
-  const std::clock_t cpu_start = std::clock();
-  switch (settings.solver) {
-    case SolverKind::newton: plan.result = solve_newton(problem, U0, newton, on_iteration); break;
-    case SolverKind::ilqr:
-    case SolverKind::ddp: plan.result = solve_ilqr(problem, U0, ilqr, on_iteration); break;
-    case SolverKind::ipopt:
+  const auto solve_once = [&](const Problem& p, const MatX& initial) {
+    switch (settings.solver) {
+      case SolverKind::newton: return solve_newton(p, initial, newton, on_iteration);
+      case SolverKind::ilqr:
+      case SolverKind::ddp: return solve_ilqr(p, initial, ilqr, on_iteration);
+      case SolverKind::ipopt:
 #ifdef FLING_WITH_IPOPT
-      plan.result = run_ipopt(problem, U0, ipopt, on_iteration, plan);
+        return run_ipopt(p, initial, ipopt, on_iteration, plan);
 #endif
-      break;
+        break;
+    }
+    return SolveResult{};
+  };
+  const std::clock_t cpu_start = std::clock();
+  if (accuracy) {
+    // Halve h until the plan's task metrics at h and h/2 agree; each level from the previous one's knots.
+    AccuracyResult a = solve_to_accuracy(
+        *plan.scene, U0, *accuracy,
+        [&](const Scene&, const Problem& p, const MatX& initial) { return solve_once(p, initial); }, on_level);
+    plan.accuracy = AccuracyReport{*accuracy, std::move(a.levels), a.reached, std::move(a.extrapolated)};
+    plan.scene = std::make_shared<const Scene>(std::move(a.scene));
+    problem = build_problem(*plan.scene, scene_objective(*plan.scene));
+    plan.result = std::move(a.solve);
+  } else {
+    plan.result = solve_once(problem, U0);
   }
   plan.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  plan.term_names = problem.term_names;
+  plan.spline = problem.spline;
+  plan.spline_term_names = problem.spline_term_names;
 
+  const Scene& scene = *plan.scene;
   const SolveResult& r = plan.result;
   plan.task = task_metrics(scene, r.trajectory.states);
   plan.joint_limits = joint_limit_report(scene, r.controls);
   if (settings.solver != SolverKind::ipopt && r.trajectory.ok()) plan.replay = replay_check(problem, r);
   if (settings.refine > 1 && r.trajectory.ok())
-    plan.refined = refined_check(scene, r.controls, r.trajectory.states, settings.refine);
+    plan.refined = refined_check(scene, r.controls, r.trajectory.states, settings.refine, problem.spline.get(), &r.knots);
+  if (problem.spline) {
+    ExportReport e;
+    e.rate = rate.value_or(default_export_rate(*problem.spline));
+    e.samples = sample_joint_trajectory(*problem.spline, r.knots, e.rate);
+    e.joints = spline_joint_report(e.samples, controlled_limits(*scene.robot), controlled_names(*scene.robot));
+    plan.exported = std::move(e);
+  }
   return plan;
 }
 

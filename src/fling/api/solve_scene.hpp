@@ -5,6 +5,7 @@
 /// replay, refined rollout). Progress goes to a per-iteration callback; core/interrupt.hpp's stop request
 /// ends the solve after the current iteration with the best iterate.
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,8 @@
 #include "fling/api/plan_checks.hpp"
 #include "fling/api/solve_settings.hpp"
 #include "fling/opt/solve_result.hpp"
+#include "fling/opt/spline/spline_export.hpp"
+#include "fling/scene/accuracy_solve.hpp"
 #include "fling/scene/scene.hpp"
 #include "fling/scene/scene_problem.hpp"
 
@@ -31,7 +34,30 @@ struct IpoptReport {
   std::vector<std::pair<std::string, std::string>> options;  ///< as given (scene, then settings)
 };
 
+/// An accuracy-controlled solve's levels (SolveSettings::accuracy).
+struct AccuracyReport {
+  AccuracyOptions options;
+  std::vector<AccuracyLevel> levels;
+  bool reached = false;
+  std::vector<TaskMetric> extrapolated;  ///< continuous-time estimates from the last level's h and h/2
+};
+
+/// A spline plan at a robot controller's rate, exact from the spline, against the URDF's limits.
+struct ExportReport {
+  double rate = 0;  ///< Hz
+  SampledJointTrajectory samples;
+  std::vector<SplineJointReport> joints;
+  bool within_limits() const;
+};
+
 struct ScenePlan {
+  /// The scene the plan was solved on: the given one, with --knot-spacing's spline, at the accuracy loop's
+  /// final h.
+  std::shared_ptr<const Scene> scene;
+  std::shared_ptr<const ControlSpline> spline;  ///< spline controls: result.knots are its free knots
+  std::vector<std::string> spline_term_names;   ///< after term_names in result.term_values
+  std::optional<AccuracyReport> accuracy;
+  std::optional<ExportReport> exported;
   SolverKind solver = SolverKind::newton;
   std::string initial_guess;  ///< "hold", "scene" (its controls), "given", or the CSV's path
   int max_iterations = 0;     ///< the cap the solver ran with
@@ -46,9 +72,11 @@ struct ScenePlan {
 };
 
 using IterationCallback = std::function<void(const IterationLog&)>;
+using AccuracyLevelCallback = std::function<void(const AccuracyLevel&)>;
 
 /// Solves the scene's objective. InputError for bad settings or a scene without robot or objective, before
-/// any simulation.
-ScenePlan solve_scene(const Scene& scene, const SolveSettings& settings, const IterationCallback& on_iteration = {});
+/// any simulation. The plan keeps the scene it was solved on (plan.scene).
+ScenePlan solve_scene(const Scene& scene, const SolveSettings& settings, const IterationCallback& on_iteration = {},
+                      const AccuracyLevelCallback& on_level = {});
 
 }  // namespace fling

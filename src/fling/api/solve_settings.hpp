@@ -38,6 +38,14 @@ struct SolveSettings {
   std::string initial_csv;
   /// Also roll the plan out at h/refine (the refined check); ≤ 1: not.
   int refine = 2;
+  /// Spline controls with knots every this many seconds (wins over the scene's solver/controls/spline).
+  std::optional<double> knot_spacing;
+  /// Accuracy-controlled solve (scene/accuracy_solve.hpp): halve h until the plan's task metrics at h and h/2
+  /// agree within this (m; velocities 10× in m/s). Else the scene's solver/accuracy; unset: one solve.
+  std::optional<double> accuracy;
+  /// Spline controls: controls.csv and joint_trajectory.json sampled exactly at this rate (Hz). Else the
+  /// scene's solver/export_rate, else 10 samples per knot interval.
+  std::optional<double> export_rate;
 };
 
 /// The iteration cap a solve of `scene` runs with: settings.max_iterations, else the scene's

@@ -2,6 +2,7 @@
 #include "fling/api/summary.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 namespace fling {
@@ -58,9 +59,51 @@ json ipopt_json(const IpoptReport& r) {
   return j;
 }
 
+json controls_json(const ScenePlan& plan) {
+  if (!plan.spline) return {{"kind", "per_step"}};
+  const MatX& K = plan.result.knots;
+  json knots = json::array();
+  for (Eigen::Index j = 0; j < K.rows(); ++j) {
+    std::vector<double> row(static_cast<size_t>(K.cols()));
+    for (Eigen::Index c = 0; c < K.cols(); ++c) row[static_cast<size_t>(c)] = K(j, c);
+    knots.push_back(row);
+  }
+  return {{"kind", "spline"}, {"knot_spacing", plan.spline->knot_spacing()}, {"knots", K.rows()},
+          {"free_control_points", knots}};
+}
+
+json accuracy_json(const AccuracyReport& a, double final_time_step) {
+  json levels = json::array();
+  for (const AccuracyLevel& l : a.levels)
+    levels.push_back({{"time_step", l.time_step}, {"steps", l.steps}, {"status", std::string(to_string(l.status))},
+                      {"iterations", l.iterations}, {"objective", l.objective}, {"seconds", l.seconds},
+                      {"cpu_seconds", l.cpu_seconds}, {"task_at_h", metrics_json(l.at_h)},
+                      {"task_at_half_h", metrics_json(l.at_half)}, {"half_h_rollout_ok", l.half_ok},
+                      {"position_change", l.change.position}, {"velocity_change", l.change.velocity},
+                      {"agreed", l.agreed}});
+  return {{"tolerance", a.options.tolerance}, {"velocity_tolerance", a.options.velocity_factor * a.options.tolerance},
+          {"reached", a.reached}, {"final_time_step", final_time_step}, {"levels", levels},
+          {"extrapolated", metrics_json(a.extrapolated)}};
+}
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json export_json(const ExportReport& e) {
+  json joints = json::array();
+  for (const SplineJointReport& j : e.joints)
+    joints.push_back({{"joint", j.joint}, {"min_position", j.min_position}, {"max_position", j.max_position},
+                      {"position_margin", finite_or_null(j.position_margin)}, {"peak_velocity", j.peak_velocity},
+                      {"peak_velocity_time", j.peak_velocity_time}, {"velocity_limit", finite_or_null(j.velocity_limit)},
+                      {"peak_acceleration", j.peak_acceleration}, {"peak_acceleration_time", j.peak_acceleration_time},
+                      {"within_position_limits", j.within_position_limits},
+                      {"within_velocity_limit", j.within_velocity_limit}});
+  return {{"rate", e.rate}, {"samples", e.samples.times.size()}, {"joints", joints}, {"within_limits", e.within_limits()}};
+}
+
 }  // namespace
 
-std::string solve_summary_json(const Scene& scene, const ScenePlan& plan, const ResultFiles* files) {
+std::string solve_summary_json(const ScenePlan& plan, const ResultFiles* files) {
+  const Scene& scene = *plan.scene;
   const SolveResult& r = plan.result;
   const std::string solver(to_string(plan.solver));
   json summary;
@@ -102,12 +145,17 @@ std::string solve_summary_json(const Scene& scene, const ScenePlan& plan, const 
     summary["final_constraint_violation"] = {{"max", r.log.back().constraint_violation},
                                              {"norm", r.log.back().constraint_violation_norm}};
   summary["rollouts"] = rollouts;
+  std::vector<std::string> names = plan.term_names;  // term_values: the per-step terms, then the spline's
+  names.insert(names.end(), plan.spline_term_names.begin(), plan.spline_term_names.end());
   json terms = json::object();
   for (size_t i = 0; i < r.term_values.size(); ++i) {
-    const std::string name = i < plan.term_names.size() ? plan.term_names[i] : "term" + std::to_string(i);
+    const std::string name = i < names.size() ? names[i] : "term" + std::to_string(i);
     terms[name] = terms.value(name, 0.0) + r.term_values[i];
   }
   summary["terms"] = terms;
+  summary["controls"] = controls_json(plan);
+  if (plan.accuracy) summary["accuracy"] = accuracy_json(*plan.accuracy, scene.spec.time_step);
+  if (plan.exported) summary["export"] = export_json(*plan.exported);
   summary["task"] = metrics_json(plan.task);
   const JointLimitReport& jl = plan.joint_limits;
   summary["joint_limits"] = {{"min_position_margin", jl.min_position_margin},

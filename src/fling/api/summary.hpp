@@ -8,9 +8,10 @@
 
 namespace fling {
 
-/// Status, objective and its terms, task metrics, joint-limit report, replay and refined checks, timing
-/// (wall, CPU, per iteration and its split), Ipopt's report; "files" when given.
-std::string solve_summary_json(const Scene& scene, const ScenePlan& plan, const ResultFiles* files = nullptr);
+/// Status, objective and its terms, the controls (per step, or the spline's knots), task metrics, joint-limit
+/// report, replay and refined checks, the accuracy loop's levels, the robot-rate export, timing (wall, CPU,
+/// per iteration and its split), Ipopt's report; "files" when given.
+std::string solve_summary_json(const ScenePlan& plan, const ResultFiles* files = nullptr);
 /// Status, Newton iterations, sizes, timing; "files" when given.
 std::string simulation_summary_json(const Scene& scene, const SceneSimulation& simulation,
                                     const ResultFiles* files = nullptr);

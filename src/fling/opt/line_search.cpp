@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fling/opt/spline/knot_objective.hpp"
+
 namespace fling {
 namespace {
 
@@ -34,13 +36,18 @@ LineSearchStep backtracking_line_search(const Problem& problem, int halvings, co
     ++step.rollouts;
     if (!make(alpha, candidate)) continue;
     std::vector<double> terms;
-    const double value =
-        objective_value(problem, trajectory_ref(problem, candidate.trajectory, candidate.controls), &terms);
+    double value = objective_value(problem, trajectory_ref(problem, candidate.trajectory, candidate.controls), &terms);
+    if (problem.spline) {
+      std::vector<double> spline_terms;
+      value += spline_terms_value(problem, candidate.knots, &spline_terms);
+      terms.insert(terms.end(), spline_terms.begin(), spline_terms.end());
+    }
     if (!sufficient(alpha, value)) continue;
     step.accepted = true;
     step.alpha = alpha;
     step.previous_objective = result.objective;
     result.controls = std::move(candidate.controls);
+    if (problem.spline) result.knots = std::move(candidate.knots);
     result.trajectory = std::move(candidate.trajectory);
     result.objective = value;
     result.term_values = std::move(terms);

@@ -32,10 +32,12 @@ struct Damping {
   bool last_attempt(double by) const { return lambda * by > ceiling; }
 };
 
-/// One candidate of a line search: its controls and their rollout.
+/// One candidate of a line search: its controls, their rollout, and with spline controls (Problem::spline) its
+/// knots (whose spline terms count in its objective).
 struct Candidate {
   MatX controls;
   Trajectory trajectory;
+  MatX knots;
 };
 
 struct LineSearchStep {
@@ -51,7 +53,7 @@ using CandidateMaker = std::function<bool(double alpha, Candidate& candidate)>;
 using DecreaseTest = std::function<bool(double alpha, double objective)>;
 
 /// Tries α = 1, ½, ¼, … (`halvings` candidates); the first candidate that `sufficient` accepts becomes
-/// result's iterate (controls, trajectory, objective, term values).
+/// result's iterate (controls, knots, trajectory, objective, term values).
 LineSearchStep backtracking_line_search(const Problem& problem, int halvings, const CandidateMaker& make,
                                         const DecreaseTest& sufficient, SolveResult& result);
 

@@ -14,6 +14,7 @@
 #include "fling/opt/line_search.hpp"
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/objective_derivatives.hpp"
+#include "fling/opt/spline/decision_map.hpp"
 
 namespace fling {
 
@@ -35,33 +36,22 @@ void NewtonSolverOptions::validate(const std::string& where) const {
 
 namespace {
 
-/// U as one vector, row by row (u_0, u_1, …), the ordering of dO/dU.
-VecX flatten(const MatX& U) {
-  VecX v(U.size());
-  for (Eigen::Index i = 0; i < U.rows(); ++i) v.segment(i * U.cols(), U.cols()) = U.row(i).transpose();
-  return v;
-}
-MatX unflatten(const VecX& v, Eigen::Index rows, Eigen::Index cols) {
-  MatX U(rows, cols);
-  for (Eigen::Index i = 0; i < rows; ++i) U.row(i) = v.segment(i * cols, cols).transpose();
-  return U;
-}
-
-/// H at the iterate: Gauss–Newton, or (with `tensor`) the exact Hessian where `hessian` asks for it.
-/// `exact` reports which one it is.
-MatX newton_hessian(const Problem& problem, SolveResult& result, const TrajectoryLinearization& lin,
-                    const ObjectiveDerivatives& d, const std::vector<VecX>& lambdas, bool tensor, NewtonHessian hessian,
-                    double lambda, bool& exact) {
+/// H in the decision variables v at the iterate: Gauss–Newton, or (with `tensor`) the exact Hessian where
+/// `hessian` asks for it. `exact` reports which one it is.
+MatX newton_hessian(const Problem& problem, const DecisionMap& map, const VecX& v, SolveResult& result,
+                    const TrajectoryLinearization& lin, const ObjectiveDerivatives& d, const std::vector<VecX>& lambdas,
+                    bool tensor, NewtonHessian hessian, double lambda, bool& exact) {
   exact = false;
   if (!tensor) {
     // Gauss–Newton needs only the rows of S the objective's curvature touches (a few targets' nodes).
     const std::vector<int> rows = hessian_state_rows(d);
-    return gauss_newton_hessian(sensitivity_rows(problem, result.trajectory, lin, rows), rows, d);
+    return map.hessian(v, gauss_newton_hessian(sensitivity_rows(problem, result.trajectory, lin, rows), rows, d));
   }
   // The tensor terms need every block of S.
   const MatX S = sensitivity_matrix(problem, result.trajectory, lin);
-  MatX H = gauss_newton_hessian(S, d);
-  MatX H_full = H + adjoint_tensor_terms(problem, result.trajectory, result.controls, S, lambdas);
+  const MatX H_gn = gauss_newton_hessian(S, d);
+  MatX H_full = map.hessian(v, H_gn + adjoint_tensor_terms(problem, result.trajectory, result.controls, S, lambdas));
+  MatX H = map.hessian(v, H_gn);
   // hybrid: the exact Hessian where it is positive definite with the current λ (the damping the step gets
   // anyway), Gauss–Newton elsewhere. Unshifted, a slightly indefinite exact Hessian in a curved valley sent
   // every iteration back to Gauss–Newton, whose model misses the valley's curvature: the two-arm cloth
@@ -95,6 +85,8 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
   SolveResult result;
   IterationLog log;
   if (!start_solve(problem, U0, result, log)) return result;
+  // The decision variables: U, or the spline's knots (U = B K + F, gradient and Hessian by the chain rule).
+  const DecisionMap map(problem);
 
   const double factor = options.lambda_factor;
   Damping damping;
@@ -107,10 +99,12 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
     const bool tensor = exact_terms;
     std::vector<VecX> lambdas;
+    const VecX u = map.flatten(map.is_spline() ? result.knots : result.controls);
     const VecX gradient =
-        adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU, tensor ? &lambdas : nullptr);
+        map.gradient(u, adjoint_gradient(problem, result.trajectory, lin, d.dO_dX, d.dO_dU, tensor ? &lambdas : nullptr));
     bool exact = false;
-    const MatX H = newton_hessian(problem, result, lin, d, lambdas, tensor, options.hessian, damping.lambda, exact);
+    const MatX H =
+        newton_hessian(problem, map, u, result, lin, d, lambdas, tensor, options.hessian, damping.lambda, exact);
     log.derivative_seconds = seconds_since(t0);
     log.iteration = iteration;
     log.objective = result.objective;
@@ -137,7 +131,6 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     damping.floor = options.lambda_min * scale;
     damping.ceiling = options.lambda_max * scale;
     if (damping.lambda < damping.floor) damping.lambda = 0.0;
-    const VecX u = flatten(result.controls);
     double solve_seconds = 0.0;
     int rollouts = 0;
     t0 = Clock::now();
@@ -169,7 +162,9 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       const LineSearchStep step = backtracking_line_search(
           problem, line_search_halvings(last_attempt, options.max_line_search),
           [&](double alpha, Candidate& c) {
-            c.controls = unflatten(u + alpha * direction, result.controls.rows(), result.controls.cols());
+            const VecX v = u + alpha * direction;
+            c.controls = map.controls(v);
+            if (map.is_spline()) c.knots = map.unflatten(v);
             c.trajectory = simulate(problem, c.controls, true);
             return c.trajectory.ok();
           },
