@@ -226,10 +226,10 @@ PYBIND11_MODULE(_fling, m) {
         py::arg("ipopt_proximal"), py::arg("knot_spacing"), py::arg("accuracy"), py::arg("export_rate"),
         py::arg("callback"));
   m.def("_solve_summary", [](const ScenePlan& plan) { return solve_summary_json(plan); });
-  m.def("_write_solve_folder", [](const std::string& dir, const ScenePlan& plan) {
+  m.def("_write_solve_folder", [](const std::string& dir, const ScenePlan& plan, int every) {
     py::gil_scoped_release release;
-    return write_solve_folder(dir, plan).summary;
-  });
+    return write_solve_folder(dir, plan, every).summary;
+  }, py::arg("dir"), py::arg("plan"), py::arg("every") = 1);
 
   py::class_<SceneSimulation, std::shared_ptr<SceneSimulation>>(m, "_Simulation")
       .def_property_readonly("status", [](const SceneSimulation& s) { return s.status; })
@@ -253,10 +253,10 @@ PYBIND11_MODULE(_fling, m) {
         py::arg("scene"), py::arg("controls"), py::arg("controls_csv"), py::arg("explicit_euler"));
   m.def("_simulation_summary",
         [](const Scene& scene, const SceneSimulation& sim) { return simulation_summary_json(scene, sim); });
-  m.def("_write_simulation_folder", [](const std::string& dir, const Scene& scene, const SceneSimulation& sim) {
+  m.def("_write_simulation_folder", [](const std::string& dir, const Scene& scene, const SceneSimulation& sim, int every) {
     py::gil_scoped_release release;
-    return write_simulation_folder(dir, scene, sim).summary;
-  });
+    return write_simulation_folder(dir, scene, sim, every).summary;
+  }, py::arg("dir"), py::arg("scene"), py::arg("simulation"), py::arg("every") = 1);
 
   m.def("_evaluate",
         [](ScenePtr scene, const MatX& controls, bool gradient) {

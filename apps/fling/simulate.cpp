@@ -19,6 +19,7 @@ struct SimulateArgs {
   std::string out = "out/simulate";
   int steps = 0;
   bool explicit_euler = false;
+  int every = 1;  ///< ParaView series: every N-th frame (and the last)
   bool quiet = false;
 };
 
@@ -48,7 +49,7 @@ void run_simulate(const SimulateArgs& args) {
                  elapsed / (i + 1) * (spec.steps - i - 1));
   };
   const SceneSimulation sim = simulate_scene(scene, settings);
-  const ResultFolder folder = write_simulation_folder(args.out, scene, sim);
+  const ResultFolder folder = write_simulation_folder(args.out, scene, sim, args.every);
   if (folder.files.viewer_frame_stride > 1)
     std::fprintf(stderr, "fling: index.html shows every %d-th frame (and the last) of %zu: its size budget\n",
                  folder.files.viewer_frame_stride, sim.states.size());
@@ -70,6 +71,10 @@ void add_simulate(CLI::App& app) {
   cmd->add_option("--controls", args->controls, "joint trajectory CSV (time, one column per controlled joint)");
   cmd->add_option("--steps", args->steps, "override the scene's number of steps")->check(CLI::PositiveNumber);
   cmd->add_flag("--explicit", args->explicit_euler, "use explicit Euler (Eq. 2) instead: to see it blow up");
+  cmd->add_option("--every", args->every, "ParaView series: write every N-th frame (and the last); the CSVs and the "
+                  "viewer keep all")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
   cmd->callback([args] { run_simulate(*args); });
 }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "fling/api/checkpoint.hpp"
 #include "fling/api/result_folder.hpp"
 #include "fling/api/solve_scene.hpp"
 #include "fling/core/error.hpp"
@@ -19,6 +20,7 @@ namespace {
 struct SolveArgs {
   std::string scene;
   std::string out = "out/solve";
+  bool out_given = false;
   std::string solver = "newton";
   std::string initial;
   int max_iterations = -1;
@@ -30,6 +32,8 @@ struct SolveArgs {
   std::optional<double> accuracy;      ///< else the scene's solver/accuracy; unset: one solve at the scene's h
   std::optional<double> export_rate;   ///< Hz, else the scene's solver/export_rate, else 10 per knot interval
   std::optional<double> knot_spacing;  ///< s: spline controls with this spacing (wins over the scene's)
+  std::string resume;  ///< a result folder holding a checkpoint.json
+  int every = 1;  ///< ParaView series: every N-th frame (and the last)
   bool quiet = false;
 };
 
@@ -97,8 +101,29 @@ void print_accuracy(const AccuracyReport& a, double final_time_step) {
   std::printf("\n");
 }
 
-void run_solve(const SolveArgs& args) {
-  const SolveSettings settings = settings_of(args);
+/// `--resume DIR`: the checkpoint's scene, settings, iterate and state; the command line may raise the
+/// iteration cap and choose another output folder (default: DIR itself).
+void resume_from(SolveArgs& args, SolveSettings& settings) {
+  SolveCheckpoint c = read_checkpoint(args.resume + "/checkpoint.json");
+  FLING_CHECK(args.scene.empty() || args.scene == c.scene_file, args.resume + "/checkpoint.json", "scene_file",
+              c.scene_file, "the checkpoint is of another scene than ", args.scene);
+  args.scene = c.scene_file;
+  if (!args.out_given) args.out = args.resume;
+  const std::optional<int> cap = settings.max_iterations;
+  settings = c.settings;
+  if (cap) settings.max_iterations = cap;
+  settings.initial_controls = std::move(c.decision);
+  settings.resume = std::move(c.resume);
+  if (!args.quiet)
+    std::fprintf(stderr, "fling solve: resuming %s at iteration %d (O = %.6e) from %s/checkpoint.json\n",
+                 args.scene.c_str(), settings.resume->state.iteration, settings.resume->log.back().objective,
+                 args.resume.c_str());
+}
+
+void run_solve(SolveArgs args) {
+  SolveSettings settings = settings_of(args);
+  if (!args.resume.empty()) resume_from(args, settings);
+  FLING_CHECK(!args.scene.empty(), "", "scene", "", "give a scene file (or --resume DIR)");
   const Scene scene = load_scene(args.scene);
   const int cap = iteration_cap(scene, settings);
   if (!args.quiet) {
@@ -152,13 +177,19 @@ void run_solve(const SolveArgs& args) {
                  l.cpu_seconds, 1e3 * l.change.position, l.change.position_metric.c_str(), l.change.velocity,
                  l.change.velocity_metric.c_str(), !l.half_ok ? "the rollout failed" : l.agreed ? "agreed" : "halving h");
   };
+  // The folder is unfinished from here on (no summary.json) until the new results land; meanwhile the
+  // checkpoint holds the best iterate, for --resume after a kill.
+  begin_result_folder(args.out);
+  const std::string checkpoint = args.out + "/checkpoint.json";
+  settings.checkpoint = checkpoint;
   const ScenePlan plan = solve_scene(scene, settings, progress, on_level);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (stop_requested() && !args.quiet) std::fprintf(stderr, "fling solve: interrupted, writing the best iterate\n");
   if (plan.replay) print_replay_warning(*plan.replay);
 
-  const ResultFolder folder = write_solve_folder(args.out, plan);
+  const ResultFolder folder = write_solve_folder(args.out, plan, args.every);
+  std::remove(checkpoint.c_str());  // the folder is complete: summary.json is its mark
   if (folder.files.viewer_frame_stride > 1)
     std::fprintf(stderr, "fling: index.html shows every %d-th frame (and the last) of %zu: its size budget\n",
                  folder.files.viewer_frame_stride, plan.result.trajectory.states.size());
@@ -188,8 +219,11 @@ void run_solve(const SolveArgs& args) {
 void add_solve(CLI::App& app) {
   auto args = std::make_shared<SolveArgs>();
   CLI::App* cmd = app.add_subcommand("solve", "Optimize the robot's joint trajectory for the scene's objective");
-  cmd->add_option("scene", args->scene, "scene file (.json) with a robot and an objective")->required();
+  cmd->add_option("scene", args->scene, "scene file (.json) with a robot and an objective (not with --resume)");
   cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
+  cmd->add_option("--resume", args->resume,
+                  "continue the interrupted or killed solve whose output folder DIR holds a checkpoint.json (its "
+                  "scene, solver and settings; the results go to DIR unless --out is given)");
   cmd->add_option("--solver", args->solver, "newton, ilqr, ddp or ipopt (direct collocation)")->capture_default_str();
   cmd->add_option("--ipopt-option", args->ipopt_options,
                   "an Ipopt option name=value (repeatable; after the scene's \"solver\": {\"ipopt\": {...}}), "
@@ -223,8 +257,15 @@ void add_solve(CLI::App& app) {
   cmd->add_option("--knot-spacing", args->knot_spacing,
                   "spline controls with knots every S seconds (a cubic B-spline; wins over the scene's "
                   "solver/controls/spline)");
+  cmd->add_option("--every", args->every, "ParaView series: write every N-th frame (and the last); the CSVs and the "
+                  "viewer keep all")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
-  cmd->callback([args] { run_solve(*args); });
+  cmd->callback([args, cmd] {
+    args->out_given = cmd->count("--out") > 0;
+    run_solve(*args);
+  });
 }
 
 }  // namespace fling::cli

@@ -73,9 +73,10 @@ class Simulation:
         """What summary.json holds for this simulation (without its "files")."""
         return json.loads(_fling._simulation_summary(self.scene, self._native))
 
-    def write(self, folder: str | os.PathLike) -> dict:
-        """The usual result folder (index.html, states.csv, ParaView series, ...); returns its summary.json."""
-        return json.loads(_fling._write_simulation_folder(os.fspath(folder), self.scene, self._native))
+    def write(self, folder: str | os.PathLike, every: int = 1) -> dict:
+        """The usual result folder (index.html, states.csv, ParaView series of every ``every``-th frame, ...);
+        returns its summary.json."""
+        return json.loads(_fling._write_simulation_folder(os.fspath(folder), self.scene, self._native, every))
 
     def __repr__(self) -> str:
         return f"<fling.Simulation {self.status}: {len(self.states) - 1} steps>"
@@ -104,10 +105,10 @@ class Plan:
         """What summary.json holds for this solve (without its "files")."""
         return json.loads(_fling._solve_summary(self._native))
 
-    def write(self, folder: str | os.PathLike) -> dict:
+    def write(self, folder: str | os.PathLike, every: int = 1) -> dict:
         """The usual result folder (controls.csv, joint_trajectory.json, convergence.csv, index.html, ParaView
-        series, feedback gains, summary.json last); returns its summary.json."""
-        return json.loads(_fling._write_solve_folder(os.fspath(folder), self._native))
+        series of every ``every``-th frame, feedback gains, summary.json last); returns its summary.json."""
+        return json.loads(_fling._write_solve_folder(os.fspath(folder), self._native, every))
 
     def __repr__(self) -> str:
         return f"<fling.Plan {self.solver} {self.status} after {self.iterations} iterations: O = {self.objective:.6e}>"

@@ -285,3 +285,25 @@ TEST(Cli, EvaluatePrintsTermsAndTheGradient) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, EveryWritesEveryNthFrameOfTheSeriesAndTheLast) {
+  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_every";
+  std::filesystem::remove_all(dir);
+  const CliRun r = run("simulate " + kScenes + "pendulum_swing.json --steps 53 --every 10 --quiet --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  int vtu = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) vtu += entry.path().extension() == ".vtu";
+  EXPECT_EQ(vtu, 7);  // frames 0, 10, …, 50 and the last, 53
+  EXPECT_TRUE(std::filesystem::exists(dir / "mesh_0053.vtu"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "mesh_0001.vtu"));
+  std::ifstream states(dir / "states.csv");
+  int lines = 0;
+  for (std::string line; std::getline(states, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 54);  // the CSV keeps every state
+  EXPECT_NE(run("simulate " + kScenes + "pendulum_swing.json --every 0 --out " + dir.string()).code, 0);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

@@ -31,11 +31,11 @@ void begin_result_folder(const std::string& dir) {
 
 ResultFiles write_result_files(const std::string& dir, const Scene& scene, const std::vector<VecX>& states,
                                const MatX& controls, const std::string& command,
-                               const std::vector<IterationLog>& convergence) {
+                               const std::vector<IterationLog>& convergence, int every) {
   const double h = scene.spec.time_step;
   ResultFiles files;
   ensure_directory(dir);
-  files.add("mesh", write_vtk_series(dir, "mesh", scene.mesh, states, h));
+  files.add("mesh", write_vtk_series(dir, "mesh", scene.mesh, states, h, VecX(), every));
   write_states_csv(path_in(dir, "states.csv"), states, h);
   files.add("states", path_in(dir, "states.csv"));
   std::vector<std::vector<Eigen::Isometry3d>> frames;  // robot links or handles, per frame
@@ -53,7 +53,7 @@ ResultFiles write_result_files(const std::string& dir, const Scene& scene, const
       used.times.push_back(static_cast<double>(k) * h);
       used.positions.row(static_cast<Eigen::Index>(k)) = u.transpose();
     }
-    files.add("robot", write_robot_series(dir, "robot", frames, parent_links(robot), h));
+    files.add("robot", write_robot_series(dir, "robot", frames, parent_links(robot), h, every));
     write_link_frames_csv(path_in(dir, "robot_frames.csv"), robot.links, frames, h);
     write_joint_trajectory_csv(path_in(dir, "controls.csv"), used);
     write_ros_joint_trajectory_json(path_in(dir, "joint_trajectory.json"), used, robot.links.front());
@@ -104,13 +104,13 @@ void write_feedback_gains_csv(const std::string& path, const Scene& scene, const
   file.close();
 }
 
-ResultFolder write_solve_folder(const std::string& dir, const ScenePlan& plan) {
+ResultFolder write_solve_folder(const std::string& dir, const ScenePlan& plan, int every) {
   const Scene& scene = *plan.scene;
   begin_result_folder(dir);
   const SolveResult& r = plan.result;
   ResultFolder folder;
   ResultFiles& files = folder.files;
-  files = write_result_files(dir, scene, r.trajectory.states, r.controls, "solve", r.log);
+  files = write_result_files(dir, scene, r.trajectory.states, r.controls, "solve", r.log, every);
   if (plan.exported) {
     // The robot-rate export replaces the per-step joint trajectory: the spline's own samples and rates.
     const SampledJointTrajectory& e = plan.exported->samples;
@@ -133,10 +133,11 @@ ResultFolder write_solve_folder(const std::string& dir, const ScenePlan& plan) {
   return folder;
 }
 
-ResultFolder write_simulation_folder(const std::string& dir, const Scene& scene, const SceneSimulation& simulation) {
+ResultFolder write_simulation_folder(const std::string& dir, const Scene& scene, const SceneSimulation& simulation,
+                                     int every) {
   begin_result_folder(dir);
   ResultFolder folder;
-  folder.files = write_result_files(dir, scene, simulation.states, simulation.controls, "simulate", {});
+  folder.files = write_result_files(dir, scene, simulation.states, simulation.controls, "simulate", {}, every);
   folder.summary = simulation_summary_json(scene, simulation, &folder.files);
   write_text_file(summary_path(dir), folder.summary);
   return folder;

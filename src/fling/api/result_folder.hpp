@@ -30,10 +30,11 @@ void begin_result_folder(const std::string& dir);
 
 /// The folder's series, CSVs and viewer page for `states` (x_0 … x_k) and, for robot scenes, `controls`
 /// (rows u_0 … u_{n−1}). `command`: "simulate" or "solve", for the viewer's title; `convergence`: the
-/// solver's log (the viewer's convergence plot), empty for a simulation.
+/// solver's log (the viewer's convergence plot), empty for a simulation. `every`: the ParaView series hold every
+/// every-th frame (and the last) — a long simulation's thousands of files; the CSVs and the viewer all of them.
 ResultFiles write_result_files(const std::string& dir, const Scene& scene, const std::vector<VecX>& states,
                                const MatX& controls, const std::string& command,
-                               const std::vector<IterationLog>& convergence);
+                               const std::vector<IterationLog>& convergence, int every = 1);
 
 /// One row per iteration: objective, gradient norm, λ, α, rollouts, the time split, the dynamics' violation.
 void write_convergence_csv(const std::string& path, const std::vector<IterationLog>& log);
@@ -47,8 +48,9 @@ struct ResultFolder {
 };
 /// Everything of a solve (on plan.scene) into `dir`, summary.json last. A spline plan's controls.csv and
 /// joint_trajectory.json are its robot-rate export (exact positions, velocities, accelerations).
-ResultFolder write_solve_folder(const std::string& dir, const ScenePlan& plan);
+ResultFolder write_solve_folder(const std::string& dir, const ScenePlan& plan, int every = 1);
 /// Everything of a simulation into `dir`, summary.json last.
-ResultFolder write_simulation_folder(const std::string& dir, const Scene& scene, const SceneSimulation& simulation);
+ResultFolder write_simulation_folder(const std::string& dir, const Scene& scene, const SceneSimulation& simulation,
+                                     int every = 1);
 
 }  // namespace fling

@@ -3,6 +3,7 @@
 
 #include <ctime>
 
+#include "fling/api/checkpoint.hpp"
 #include "fling/core/error.hpp"
 #include "fling/opt/ddp_solver.hpp"
 #include "fling/opt/newton_solver.hpp"
@@ -133,14 +134,31 @@ ScenePlan solve_scene(const Scene& given, const SolveSettings& settings, const I
   const std::optional<double> rate = export_rate(*plan.scene, problem, settings);
   bool held = false;
   MatX U0 = initial_guess(*plan.scene, settings, plan.initial_guess, held);
-  if (problem.spline)  // the knots closest to it (exact when holding)
+  if (settings.resume) {
+    FLING_CHECK(settings.solver != SolverKind::ipopt && !accuracy, given.spec.file, "--resume", "",
+                "only single Newton, iLQR and DDP solves continue from a checkpoint");
+    FLING_CHECK(settings.initial_controls.has_value(), given.spec.file, "--resume", "", "the checkpoint has no iterate");
+    plan.initial_guess = "checkpoint";
+  } else if (problem.spline) {  // the knots closest to the initial guess (exact when holding)
     U0 = held ? problem.spline->held_knots() : fit_knots(problem_step_samples(problem), *problem.spline, U0);
+  }
+  SolveHooks hooks;
+  if (settings.resume) hooks.resume = &*settings.resume;
+  if (!settings.checkpoint.empty() && settings.solver != SolverKind::ipopt && !accuracy)
+    hooks.on_iterate = [&](const SolveResult& best, const SolverState& state) {
+      SolveCheckpoint c;
+      c.scene_file = given.spec.file;
+      c.settings = settings;
+      c.decision = problem.spline ? best.knots : best.controls;
+      c.resume = {state, best.log};
+      write_checkpoint(settings.checkpoint, c);
+    };
 
   const auto solve_once = [&](const Problem& p, const MatX& initial) {
     switch (settings.solver) {
-      case SolverKind::newton: return solve_newton(p, initial, newton, on_iteration);
+      case SolverKind::newton: return solve_newton(p, initial, newton, on_iteration, hooks);
       case SolverKind::ilqr:
-      case SolverKind::ddp: return solve_ilqr(p, initial, ilqr, on_iteration);
+      case SolverKind::ddp: return solve_ilqr(p, initial, ilqr, on_iteration, hooks);
       case SolverKind::ipopt:
 #ifdef FLING_WITH_IPOPT
         return run_ipopt(p, initial, ipopt, on_iteration, plan);

@@ -11,6 +11,7 @@
 #include "fling/core/types.hpp"
 #include "fling/opt/ddp_solver.hpp"
 #include "fling/opt/newton_solver.hpp"
+#include "fling/opt/solve_result.hpp"
 #include "fling/scene/scene.hpp"
 
 namespace fling {
@@ -46,6 +47,12 @@ struct SolveSettings {
   /// Spline controls: controls.csv and joint_trajectory.json sampled exactly at this rate (Hz). Else the
   /// scene's solver/export_rate, else 10 samples per knot interval.
   std::optional<double> export_rate;
+  /// Newton, iLQR, DDP (not the accuracy loop): after every iteration, the best iterate and the solver's
+  /// state are written here (api/checkpoint.hpp), atomically. Empty: none.
+  std::string checkpoint;
+  /// Continue a checkpointed solve: its state and log; initial_controls is then its iterate (U, or a
+  /// spline's free knots, as they are).
+  std::optional<SolveResume> resume;
 };
 
 /// The iteration cap a solve of `scene` runs with: settings.max_iterations, else the scene's

@@ -98,8 +98,9 @@ void write_vtp_robot_frame(const std::string& path, const std::vector<Eigen::Iso
 
 std::string write_robot_series(const std::string& dir, const std::string& name,
                                const std::vector<std::vector<Eigen::Isometry3d>>& link_frames_per_frame,
-                               const std::vector<int>& parent_of_link, double time_step) {
+                               const std::vector<int>& parent_of_link, double time_step, int stride) {
   detail::check_plain_name(name, "/\\", dir, "series name");
+  FLING_CHECK(stride >= 1, dir, "every", std::to_string(stride), "the frame stride must be >= 1");
   FLING_CHECK(std::isfinite(time_step) && time_step > 0.0, dir, "time_step", std::to_string(time_step),
               "must be positive");
   check_parents(parent_of_link, dir);
@@ -112,6 +113,7 @@ std::string write_robot_series(const std::string& dir, const std::string& name,
   std::vector<std::string> files;
   std::vector<double> times;
   for (std::size_t k = 0; k < link_frames_per_frame.size(); ++k) {
+    if (k % static_cast<std::size_t>(stride) != 0 && k + 1 != link_frames_per_frame.size()) continue;
     files.push_back(vtk_frame_name(name, static_cast<int>(k), ".vtp"));
     times.push_back(static_cast<double>(k) * time_step);
     write_vtp_robot_frame(path_in(dir, files.back()), link_frames_per_frame[k], parent_of_link, times.back());

@@ -30,10 +30,11 @@ void write_vtp_robot_frame(const std::string& path, const std::vector<Eigen::Iso
 ///                               links as parent_of_link
 /// @param parent_of_link         per link: parent link index or −1 (see parent_links)
 /// @param time_step              h > 0, s
+/// @param stride                 write every stride-th frame (and the last), ≥ 1; file k stays frame k
 /// @return path of the .pvd file
 /// @throws InputError naming the directory or file that cannot be written, or the frame with a wrong link count.
 std::string write_robot_series(const std::string& dir, const std::string& name,
                                const std::vector<std::vector<Eigen::Isometry3d>>& link_frames_per_frame,
-                               const std::vector<int>& parent_of_link, double time_step);
+                               const std::vector<int>& parent_of_link, double time_step, int stride = 1);
 
 }  // namespace fling

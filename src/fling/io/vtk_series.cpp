@@ -105,7 +105,9 @@ std::string vtk_frame_name(const std::string& name, int k, const std::string& ex
 }
 
 std::string write_vtk_series(const std::string& dir, const std::string& name, const TetMesh& mesh,
-                             const std::vector<VecX>& states, double time_step, const VecX& state_before_first) {
+                             const std::vector<VecX>& states, double time_step, const VecX& state_before_first,
+                             int stride) {
+  FLING_CHECK(stride >= 1, dir, "every", std::to_string(stride), "the frame stride must be >= 1");
   detail::check_plain_name(name, "/\\", dir, "series name");
   FLING_CHECK(std::isfinite(time_step) && time_step > 0.0, dir, "time_step", std::to_string(time_step),
               "must be positive");
@@ -118,6 +120,7 @@ std::string write_vtk_series(const std::string& dir, const std::string& name, co
   std::vector<double> times;
   VecX velocity(3 * mesh.num_nodes());
   for (std::size_t k = 0; k < states.size(); ++k) {
+    if (k % static_cast<std::size_t>(stride) != 0 && k + 1 != states.size()) continue;
     if (k > 0) {
       velocity = (states[k] - states[k - 1]) / time_step;
     } else if (state_before_first.size() != 0) {

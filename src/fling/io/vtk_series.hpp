@@ -41,10 +41,11 @@ std::string vtk_frame_name(const std::string& name, int k, const std::string& ex
 /// @param states              each 3·#nodes, m (e.g. Trajectory::states)
 /// @param time_step           h > 0, s
 /// @param state_before_first  empty, or 3·#nodes, m
+/// @param stride              write every stride-th frame (and the last), ≥ 1; file k stays frame k
 /// @return path of the .pvd file
 /// @throws InputError naming the directory or file that cannot be written, or the state of the wrong size.
 std::string write_vtk_series(const std::string& dir, const std::string& name, const TetMesh& mesh,
                              const std::vector<VecX>& states, double time_step,
-                             const VecX& state_before_first = VecX());
+                             const VecX& state_before_first = VecX(), int stride = 1);
 
 }  // namespace fling

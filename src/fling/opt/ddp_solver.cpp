@@ -205,12 +205,12 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
 }  // namespace
 
 SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions& options,
-                       const std::function<void(const IterationLog&)>& on_iteration) {
+                       const std::function<void(const IterationLog&)>& on_iteration, const SolveHooks& hooks) {
   options.validate();
   FLING_CHECK(!problem.spline, "", "/solver/controls/spline", "",
               "iLQR/DDP on spline controls is not implemented yet (derived in docs/derivatives.md); use --solver newton");
   const StageLayout layout = make_stage_layout(problem);
-  const auto start = Clock::now();
+  auto start = Clock::now();
   SolveResult result;
   IterationLog log;
   if (!start_solve(problem, U0, result, log)) return result;
@@ -226,8 +226,18 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
   // barriers than it gains, 3× slower on a loaded 2-core machine (measured). Stages run in parallel instead
   // (all_stage_transitions); the sweep itself is sequential by nature.
   const SerialEigenProducts serial_products;
+  int first_iteration = 0;
+  if (hooks.resume) {
+    const SolverState& s = hooks.resume->state;
+    result.log = hooks.resume->log;
+    damping.lambda = s.lambda;
+    full_step_seen = s.full_step_seen;
+    tensor_terms = s.exact_terms;
+    first_iteration = s.iteration;
+    if (!result.log.empty()) start = started_seconds_ago(result.log.back().seconds);
+  }
 
-  for (int iteration = 0;; ++iteration) {
+  for (int iteration = first_iteration;; ++iteration) {
     t0 = Clock::now();
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
     const ObjectiveDerivatives d = objective_derivatives(problem, trajectory_ref(problem, result.trajectory, result.controls), false);
@@ -244,8 +254,11 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
     }
     log.derivative_seconds = seconds_since(t0);
     log.seconds = seconds_since(start);
-    result.log.push_back(log);
-    if (on_iteration) on_iteration(log);
+    if (!(hooks.resume && iteration == first_iteration)) {  // the resumed iteration's entry is the checkpoint's last
+      result.log.push_back(log);
+      if (on_iteration) on_iteration(log);
+    }
+    if (hooks.on_iterate) hooks.on_iterate(result, SolverState{iteration, damping.lambda, tensor_terms, full_step_seen});
     if (done) {
       result.status = log.gradient_norm <= options.gradient_tolerance ? SolveStatus::converged_gradient
                                                                       : SolveStatus::max_iterations;

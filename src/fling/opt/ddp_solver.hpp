@@ -39,7 +39,9 @@ struct IlqrOptions {
 };
 
 /// iLQR or, with options.second_order, DDP.
+/// With hooks.resume, U0 is the checkpoint's iterate and the solve continues from its state and log.
 SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions& options = {},
-                       const std::function<void(const IterationLog&)>& on_iteration = {});
+                       const std::function<void(const IterationLog&)>& on_iteration = {},
+                       const SolveHooks& hooks = {});
 
 }  // namespace fling

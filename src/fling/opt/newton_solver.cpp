@@ -79,9 +79,9 @@ void update_damping(Damping& damping, double alpha, double factor) {
 }  // namespace
 
 SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSolverOptions& options,
-                         const std::function<void(const IterationLog&)>& on_iteration) {
+                         const std::function<void(const IterationLog&)>& on_iteration, const SolveHooks& hooks) {
   options.validate();
-  const auto start = Clock::now();
+  auto start = Clock::now();
   SolveResult result;
   IterationLog log;
   if (!start_solve(problem, U0, result, log)) return result;
@@ -91,7 +91,16 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
   const double factor = options.lambda_factor;
   Damping damping;
   bool exact_terms = options.hessian == NewtonHessian::full || options.hessian == NewtonHessian::hybrid;
-  for (int iteration = 0;; ++iteration) {
+  int first_iteration = 0;
+  if (hooks.resume) {
+    const SolverState& s = hooks.resume->state;
+    result.log = hooks.resume->log;
+    damping.lambda = s.lambda;
+    exact_terms = exact_terms || s.exact_terms;
+    first_iteration = s.iteration;
+    if (!result.log.empty()) start = started_seconds_ago(result.log.back().seconds);
+  }
+  for (int iteration = first_iteration;; ++iteration) {
     // Derivatives at the current (best) iterate.
     auto t0 = Clock::now();
     const TrajectoryRef t = trajectory_ref(problem, result.trajectory, result.controls);
@@ -111,10 +120,13 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     record_dynamics_residual(result.trajectory, log);
     log.gradient_norm = gradient.norm();
     log.seconds = seconds_since(start);
-    if (iteration > 0 || result.log.empty()) {
+    // The resumed iteration's entry is the checkpoint's last.
+    const bool resumed_here = hooks.resume && iteration == first_iteration;
+    if ((iteration > 0 || result.log.empty()) && !resumed_here) {
       result.log.push_back(log);
       if (on_iteration) on_iteration(log);
     }
+    if (hooks.on_iterate) hooks.on_iterate(result, SolverState{iteration, damping.lambda, exact_terms, false});
     if (log.gradient_norm <= options.gradient_tolerance) {
       result.status = SolveStatus::converged_gradient;
       return result;

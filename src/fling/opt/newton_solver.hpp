@@ -53,7 +53,9 @@ struct NewtonSolverOptions {
 /// the knots from U0 = K0 (m × n_c), by the chain rule through U = B K + F. Every iterate is a converged rollout; a
 /// candidate whose rollout fails is rejected like one that does not decrease O. The best iterate is
 /// always returned. on_iteration is called after every iteration (and for the initial guess).
+/// With hooks.resume, U0 is the checkpoint's iterate and the solve continues from its state and log.
 SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSolverOptions& options = {},
-                         const std::function<void(const IterationLog&)>& on_iteration = {});
+                         const std::function<void(const IterationLog&)>& on_iteration = {},
+                         const SolveHooks& hooks = {});
 
 }  // namespace fling

@@ -2,6 +2,7 @@
 #pragma once
 /// What every trajectory-optimization solver returns (Ceres-style summary): a status, the best iterate
 /// (always kept, also when stopped early), and a per-iteration log.
+#include <functional>
 #include <string_view>
 #include <vector>
 
@@ -58,6 +59,29 @@ struct SolveResult {
   /// pass — a local feedback controller around the returned trajectory, ū_i = u_i + K_i (z̄_i − z_i).
   std::vector<MatX> feedback_gains;
   int iterations() const { return log.empty() ? 0 : log.back().iteration; }
+};
+
+/// A single-shooting solver's own state at the start of an iteration: with the iterate (controls, or a
+/// spline's knots) all it needs to continue exactly as if it had not stopped.
+struct SolverState {
+  int iteration = 0;
+  double lambda = 0;            ///< the λ its next step starts from
+  bool exact_terms = false;     ///< Newton: the exact Hessian's tensor terms are on; DDP: its tensor terms are
+  bool full_step_seen = false;  ///< DDP: a full step has been accepted (its tensor terms may start)
+};
+
+/// Where a solve continues (a checkpoint): the state and the log so far, its last entry the iterate's own.
+/// The iterate itself is the solver's initial guess.
+struct SolveResume {
+  SolverState state;
+  std::vector<IterationLog> log;
+};
+
+/// Optional hooks of a single-shooting solve: continue from a checkpoint, and see the best iterate with the
+/// solver's state after every iteration's log entry (to write a checkpoint).
+struct SolveHooks {
+  const SolveResume* resume = nullptr;
+  std::function<void(const SolveResult& best, const SolverState& state)> on_iterate;
 };
 
 }  // namespace fling

@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: MIT
+// `fling solve` killed with SIGKILL at random moments: the output folder always holds either a complete result
+// (summary.json) or a resumable checkpoint, never an old or half result that looks finished, and
+// `fling solve --resume` then reaches the uninterrupted solve's optimum.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "support/cli_run.hpp"
+
+namespace fling::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Starts `fling solve SCENE --out DIR --quiet --refine 1`, kills it with SIGKILL after `delay` (or lets it
+/// finish first), and waits for it.
+void solve_and_kill(const std::string& scene, const fs::path& dir, std::chrono::microseconds delay) {
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    dup2(null, 1), dup2(null, 2);
+    execl(FLING_CLI_PATH, FLING_CLI_PATH, "solve", scene.c_str(), "--out", dir.c_str(), "--quiet", "--refine", "1",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(delay);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);  // throws on a partial file
+}
+
+TEST(KillResume, EveryKillLeavesACompleteResultOrAResumableCheckpoint) {
+  const std::string scene = kScenes + "pendulum_hit_2.json";
+  const fs::path root = fs::temp_directory_path() / ("fling_kill_resume_" + std::to_string(getpid()));
+  fs::remove_all(root);
+  // The uninterrupted solve, and how long it takes.
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliRun reference = run_cli("solve " + scene + " --out " + (root / "reference").string() + " --quiet --refine 1");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(reference.code, 0) << reference.output;
+  const double optimum = read_json(root / "reference" / "summary.json")["objective"].get<double>();
+  ASSERT_FALSE(fs::exists(root / "reference" / "checkpoint.json"));
+
+  std::mt19937 rng(20261217);
+  std::uniform_real_distribution<double> moment(0.0, 1.1 * seconds);
+  int complete = 0, resumed = 0, nothing = 0;
+  for (int k = 0; k < 20; ++k) {
+    const fs::path dir = root / ("run" + std::to_string(k));
+    // Half of the runs go into a folder holding an earlier, finished result: it must not survive as one.
+    if (k % 2 == 1) fs::copy(root / "reference", dir);
+    solve_and_kill(scene, dir, std::chrono::microseconds(static_cast<long>(1e6 * moment(rng))));
+    const bool has_summary = fs::exists(dir / "summary.json");
+    const bool has_checkpoint = fs::exists(dir / "checkpoint.json");
+    if (has_summary) {
+      const nlohmann::json summary = read_json(dir / "summary.json");
+      EXPECT_EQ(summary["objective"].get<double>(), optimum) << "run " << k;
+      ++complete;
+      continue;
+    }
+    if (!has_checkpoint) {  // killed before its first iteration: nothing that looks like a result
+      ++nothing;
+      continue;
+    }
+    const CliRun again = run_cli("solve --resume " + dir.string() + " --quiet");
+    ASSERT_EQ(again.code, 0) << "run " << k << ": " << again.output;
+    const double objective = read_json(dir / "summary.json")["objective"].get<double>();
+    EXPECT_NEAR(objective, optimum, 1e-9 * std::abs(optimum)) << "run " << k;
+    EXPECT_FALSE(fs::exists(dir / "checkpoint.json"));
+    ++resumed;
+  }
+  std::printf("[kill/resume] %.2f s per solve; 20 kills: %d complete, %d resumed, %d before the first iteration\n",
+              seconds, complete, resumed, nothing);
+  EXPECT_GT(resumed, 0);
+  fs::remove_all(root);
+}
+
+TEST(KillResume, ABadCheckpointIsAClearError) {
+  const fs::path dir = fs::temp_directory_path() / ("fling_bad_checkpoint_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "checkpoint.json") << "{\"format\": \"fling-solve-checkpoint-1\", \"scene_file\": 3}";
+  const CliRun r = run_cli("solve --resume " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("checkpoint.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("scene_file"), std::string::npos) << r.output;
+  const CliRun none = run_cli("solve --resume " + (dir / "missing").string());
+  EXPECT_EQ(none.code, 2) << none.output;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace fling::testing
