@@ -15,6 +15,7 @@ option(FLING_BUILD_TESTS "Build the test suite" ON)
 option(FLING_BUILD_BENCH "Build the benchmarks" ON)
 option(FLING_BUILD_VIEWER "Bundle the browser viewer into fling (web/viewer; needs Node.js and npm)" ON)
 option(FLING_BUILD_PYTHON "Build the Python module fling (pybind11 and numpy from Debian)" ON)
+option(FLING_BUILD_FUZZ "Build the libFuzzer targets (fuzz/; needs clang; `make fuzz`)" OFF)
 option(FLING_WITH_IPOPT "Build the direct-collocation solver on Ipopt (fling_ipopt, `fling solve --solver ipopt`)" ON)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
@@ -95,6 +96,9 @@ if(FLING_BUILD_BENCH)
 endif()
 if(FLING_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+if(FLING_BUILD_TESTS OR FLING_BUILD_FUZZ)
+  add_subdirectory(fuzz)  # the corpus replays (with the tests) and the libFuzzer targets (FLING_BUILD_FUZZ)
 endif()
 
 # Installation: headers, the libraries (fling::fling, fling::ipopt, fling::api), the CLI, the Python package

@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps configure build build-demo demo test bench experiments install clean
+.PHONY: all deps configure build build-demo demo test sanitize fuzz bench experiments install clean
 
 all: build
 
@@ -31,6 +31,36 @@ demo: build-demo
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+# The whole test suite built with AddressSanitizer + UndefinedBehaviorSanitizer (g++, -O1, asserts on) in its
+# own build folder; benchmarks and the browser viewer off. CI runs it after `make test` (.ci/run).
+SANITIZE_BUILD ?= build-sanitize
+SANITIZE_FLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
+SANITIZE_CTEST_ARGS ?=
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$(SANITIZE_FLAGS)" \
+	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
+	  -DFLING_BUILD_BENCH=OFF -DFLING_BUILD_VIEWER=OFF -DFLING_BUILD_PYTHON=OFF $(CMAKE_ARGS) > $(SANITIZE_BUILD).configure.log 2>&1 \
+	  || (cat $(SANITIZE_BUILD).configure.log; exit 1)
+	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp \
+	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
+
+# The fuzz targets (fuzz/, libFuzzer with clang-14, ASan + UBSan) in their own build folder, each run for
+# FUZZ_SECONDS from its committed seeds (fuzz/run.sh; FUZZ_TARGETS="msh urdf" for a subset).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= scene_json msh tetgen urdf controls_csv
+FUZZ_FLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+fuzz: deps
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+	  -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$(FUZZ_FLAGS)" -DFLING_BUILD_FUZZ=ON -DFLING_BUILD_TESTS=OFF \
+	  -DFLING_BUILD_BENCH=OFF -DFLING_BUILD_VIEWER=OFF -DFLING_BUILD_PYTHON=OFF -DFLING_WITH_IPOPT=OFF $(CMAKE_ARGS) \
+	  > $(FUZZ_BUILD).configure.log 2>&1 || (cat $(FUZZ_BUILD).configure.log; exit 1)
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	@bash fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
 bench: build
 	@bash bench/run.sh $(BUILD)
 
@@ -47,4 +77,4 @@ install: build
 	@bash scripts/python-path.sh $(PREFIX)
 
 clean:
-	rm -rf $(BUILD) $(BUILD).configure.log
+	rm -rf $(BUILD) $(BUILD).configure.log $(SANITIZE_BUILD) $(SANITIZE_BUILD).configure.log $(FUZZ_BUILD) $(FUZZ_BUILD).configure.log

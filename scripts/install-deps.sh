@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages fling needs to build, test and benchmark.
+# Installs the Debian 12 packages fling needs to build, test and benchmark (and, for `make fuzz`, clang-14 with
+# libFuzzer and the sanitizer runtimes, and clang's OpenMP).
 # Does nothing when they are all present. Needs root (or sudo) only when something is missing.
 # The browser viewer (web/viewer) also needs Node.js and npm, which these machines already have (nodejs from
 # NodeSource, npm with it, not as Debian packages): they are checked, not installed. Its npm packages come
@@ -17,6 +18,7 @@ packages=(
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   libopenblas0-pthread
   chromium
+  clang-14 libclang-rt-14-dev libomp-14-dev
 )
 
 for tool in node npm; do

@@ -30,6 +30,14 @@ void add_check(CLI::App& app) {
     std::printf("%s: ok — %s\n", scene_path->c_str(), scene.spec.name.c_str());
     std::printf("  object: %d nodes, %d tets, mass %.6g kg, %d dofs\n", scene.mesh.num_nodes(), scene.mesh.num_tets(),
                 model.system().node_mass.sum(), model.system().num_dofs());
+    if (scene.mesh.num_tets() > 0) {
+      int worst = -1;
+      const double quality = worst_tet_quality(scene.mesh, &worst);
+      std::printf("  mesh quality: worst tet %d, %.3g of a regular tet's volume for its longest edge\n", worst, quality);
+      if (quality < kPoorTetQuality)
+        std::printf("  warning: tet %d is a sliver (quality %.3g < %g): expect stiff, slow Newton steps there\n", worst,
+                    quality, kPoorTetQuality);
+    }
     std::printf("  energy terms:");
     for (const auto& term : model.system().terms) std::printf(" %s", std::string(term->name()).c_str());
     std::printf("\n  anchors: %zu points on %zu handle(s)\n", scene.anchor_points.size(), scene.spec.handles.size());
@@ -50,6 +58,12 @@ void add_check(CLI::App& app) {
                 scene.spec.scheme.name.c_str(), scene.spec.time_step, scene.spec.steps,
                 scene.spec.steps * scene.spec.time_step, scene.spec.damping,
                 std::string(model.linear_solver_name()).c_str());
+    if (scene.has_robot() && !scene.spec.controls_csv.empty()) {
+      bool held = false;
+      const MatX U = scene_controls(scene, "", held);  // reads, samples and checks it against the joint limits
+      std::printf("  controls: %s, %d steps x %d joints, within the URDF's position limits\n",
+                  scene.spec.controls_csv.c_str(), static_cast<int>(U.rows()), static_cast<int>(U.cols()));
+    }
     if (scene.spec.objective) {
       const Objective objective = scene_objective(scene);  // builds it: objective errors surface here too
       std::printf("  objective: %d terms:", objective.size());

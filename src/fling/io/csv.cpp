@@ -5,10 +5,12 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <string_view>
 #include <unordered_map>
 
 #include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
 #include "fling/io/output_file.hpp"
 
 namespace fling {
@@ -65,7 +67,7 @@ double parse_number(std::string_view token, const std::string& file, const std::
 }
 
 /// The next line that is neither blank nor a comment, trimmed; false at the end of the file.
-bool next_line(std::ifstream& in, std::string& line, int& line_number) {
+bool next_line(std::istream& in, std::string& line, int& line_number) {
   std::string raw;
   while (std::getline(in, raw)) {
     ++line_number;
@@ -103,8 +105,11 @@ void write_states_csv(const std::string& path, const std::vector<VecX>& states, 
 }
 
 JointTrajectory read_joint_trajectory_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  FLING_CHECK(in.is_open(), path, "", "", "cannot open file");
+  return read_joint_trajectory_csv_text(read_input_file(path, "joint trajectory file", kMaxTextInputBytes), path);
+}
+
+JointTrajectory read_joint_trajectory_csv_text(std::string text, const std::string& path) {
+  std::istringstream in(std::move(text));
   JointTrajectory traj;
   traj.source_file = path;
 

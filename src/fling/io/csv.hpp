@@ -36,6 +36,10 @@ struct JointTrajectory {
 ///         a row has the wrong number of fields; a value is not a finite number; times do not increase strictly.
 JointTrajectory read_joint_trajectory_csv(const std::string& path);
 
+/// The same from the file's text (read_joint_trajectory_csv reads a regular file of at most kMaxTextInputBytes);
+/// `path` names it in errors.
+JointTrajectory read_joint_trajectory_csv_text(std::string text, const std::string& path);
+
 /// Writes `trajectory` in the format read_joint_trajectory_csv reads (which returns it unchanged, apart from
 /// source_file).
 /// @throws InputError naming the path when it cannot be written, or when the trajectory would not read back:

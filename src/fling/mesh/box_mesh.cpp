@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "fling/mesh/box_mesh.hpp"
 
+#include <cstdint>
+
 #include "fling/core/error.hpp"
+#include "fling/core/limits.hpp"
 
 namespace fling {
 
@@ -10,6 +13,10 @@ TetMesh box_mesh(int nx, int ny, int nz, const Vec3& size, const Vec3& origin) {
               "a box needs at least 2 nodes along each axis");
   FLING_CHECK((size.array() > 0).all(), "", "mesh/size", detail::concat("[", size.transpose(), "]"),
               "box size must be positive");
+  const std::string shown = detail::concat("[", nx, ", ", ny, ", ", nz, "]");
+  check_count(std::int64_t{nx} * ny * nz, kMaxNodes, "", "mesh/nodes", shown, "the number of nodes");
+  check_count(6 * std::int64_t{nx - 1} * (ny - 1) * (nz - 1), kMaxCount, "", "mesh/nodes", shown,
+              "the number of tets (6 per cell)");
   TetMesh mesh;
   mesh.rest.resize(nx * ny * nz, 3);
   auto id = [&](int i, int j, int k) { return i + nx * (j + ny * k); };

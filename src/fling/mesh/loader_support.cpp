@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
 
 namespace fling::detail {
 namespace {
@@ -20,9 +21,11 @@ std::string_view trim(std::string_view s) {
 
 }  // namespace
 
-LineReader::LineReader(const std::string& path, char comment) : path_(path), in_(path), comment_(comment) {
-  FLING_CHECK(in_.is_open(), path, "", "", "cannot open file");
-}
+LineReader::LineReader(const std::string& path, char comment)
+    : LineReader(read_input_file(path, "mesh file", kMaxMeshInputBytes), path, comment) {}
+
+LineReader::LineReader(std::string text, const std::string& path, char comment)
+    : path_(path), size_(text.size()), in_(std::move(text)), comment_(comment) {}
 
 bool LineReader::next(std::string& line) {
   std::string raw;
@@ -105,8 +108,16 @@ void validate_loaded_mesh(TetMesh& mesh, const std::string& file, const std::vec
     int t = -1;
     char close = '\0';
     if (std::sscanf(e.field().c_str(), "tets[%d%c", &t, &close) == 2 && close == ']' && t >= 0 &&
-        t < static_cast<int>(tet_fields.size()))
-      throw InputError(e.file(), tet_fields[t], e.value(), e.message());
+        t < static_cast<int>(tet_fields.size())) {
+      // A message that names another tet ("the same 4 nodes as tets[u]") names its line too.
+      std::string message = e.message();
+      const size_t at = message.find("tets[");
+      int u = -1;
+      if (at != std::string::npos && std::sscanf(message.c_str() + at, "tets[%d%c", &u, &close) == 2 &&
+          close == ']' && u >= 0 && u < static_cast<int>(tet_fields.size()))
+        message.replace(at, message.find(']', at) + 1 - at, tet_fields[u]);
+      throw InputError(e.file(), tet_fields[t], e.value(), message);
+    }
     throw;
   }
 }

@@ -4,7 +4,7 @@
 /// parsing whose errors name file, field and value, and mesh assembly/validation that maps a rejected tet back
 /// to the line it came from. Internal to mesh/: not part of the public API.
 #include <array>
-#include <fstream>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -13,12 +13,14 @@
 
 namespace fling::detail {
 
-/// Reads a text file line by line and counts lines (1-based) for error messages.
+/// Reads a text line by line and counts lines (1-based) for error messages.
 class LineReader {
  public:
-  /// Opens `path`; throws InputError naming it when it cannot be opened. Text from `comment` to the end of a
-  /// line is dropped ('\0': no comments).
+  /// Reads `path` whole (read_input_file: a regular file of at most kMaxMeshInputBytes); throws InputError naming
+  /// it when it cannot. Text from `comment` to the end of a line is dropped ('\0': no comments).
   explicit LineReader(const std::string& path, char comment = '\0');
+  /// The lines of `text`; `path` names it in errors.
+  LineReader(std::string text, const std::string& path, char comment);
 
   /// The next line that is not blank, trimmed (a trailing '\r' is whitespace). False at the end of the file.
   bool next(std::string& line);
@@ -26,10 +28,13 @@ class LineReader {
   /// Number of the line last returned by next() (or of the last line read, at the end), 1-based.
   int line_number() const { return line_number_; }
   const std::string& path() const { return path_; }
+  /// Size of the whole text, bytes: a bound on how many records it can hold.
+  std::size_t size() const { return size_; }
 
  private:
   std::string path_;
-  std::ifstream in_;
+  std::size_t size_;
+  std::istringstream in_;
   char comment_;
   int line_number_ = 0;
 };

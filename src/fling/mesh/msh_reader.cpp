@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
 #include "fling/mesh/loader_support.hpp"
 #include "fling/mesh/msh_sections.hpp"
 
@@ -69,7 +70,11 @@ TetMesh resolve(const MshContent& c, const std::string& path) {
 }  // namespace
 
 TetMesh read_msh(const std::string& path) {
-  LineReader in(path);
+  return read_msh_text(read_input_file(path, "mesh file", kMaxMeshInputBytes), path);
+}
+
+TetMesh read_msh_text(std::string text, const std::string& path) {
+  LineReader in(std::move(text), path, '\0');
   MshContent c;
   std::string line;
   while (in.next(line)) {

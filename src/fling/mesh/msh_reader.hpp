@@ -16,4 +16,7 @@ namespace fling {
 ///         malformed or binary file, a file without tetrahedra, or a zero-volume tetrahedron.
 TetMesh read_msh(const std::string& path);
 
+/// The same from the file's text; `path` names it in errors.
+TetMesh read_msh_text(std::string text, const std::string& path);
+
 }  // namespace fling

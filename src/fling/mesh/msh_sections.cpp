@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "fling/core/error.hpp"
+#include "fling/core/limits.hpp"
 
 namespace fling::detail {
 namespace {
@@ -84,6 +85,17 @@ long long parse_count(std::string_view token, const LineReader& in, const std::s
   return n;
 }
 
+/// A header's count of records (lines of at least `min_bytes` bytes each), checked against the int range
+/// and against what the file can hold, before it bounds any loop.
+long long parse_header_count(std::string_view token, const LineReader& in, const std::string& section,
+                             const std::string& what, std::size_t min_bytes) {
+  const long long n = parse_count(token, in, section, what);
+  check_count(n, kMaxNodes, in.path(), at(in, section), std::string(token), what);
+  FLING_CHECK(static_cast<std::size_t>(n) <= in.size() / min_bytes, in.path(), at(in, section), std::string(token),
+              what, " is more than the file's ", in.size(), " bytes can hold (truncated file or a wrong header?)");
+  return n;
+}
+
 long long parse_tag(std::string_view token, const LineReader& in, const std::string& section, const char* what) {
   const long long tag = parse_integer(token, in.path(), at(in, section), what);
   FLING_CHECK(tag > 0, in.path(), at(in, section), std::string(token), what, " must be positive");
@@ -101,7 +113,7 @@ void read_nodes_v2(LineReader& in, MshContent& c) {
   const std::string header = record(in, s, "the number of nodes");
   const Tokens head = split_tokens(header);
   expect_tokens(head, 1, in, s, "the number of nodes");
-  const long long n = parse_count(head[0], in, s, "the number of nodes");
+  const long long n = parse_header_count(head[0], in, s, "the number of nodes", 8);
   for (long long i = 0; i < n; ++i) {
     const std::string line = record(in, s, concat("node ", i + 1, " of ", n));
     const Tokens tok = split_tokens(line);
@@ -119,7 +131,7 @@ void read_nodes_v4(LineReader& in, MshContent& c) {
   expect_tokens(head, 4, in, s, "'numEntityBlocks numNodes minNodeTag maxNodeTag'");
   const int header_line = in.line_number();
   const long long blocks = parse_count(head[0], in, s, "the number of entity blocks");
-  const long long total = parse_count(head[1], in, s, "the number of nodes");
+  const long long total = parse_header_count(head[1], in, s, "the number of nodes", 8);
   long long read = 0;
   for (long long b = 0; b < blocks; ++b) {
     const std::string block = record(in, s, concat("entity block ", b + 1, " of ", blocks));
@@ -158,7 +170,7 @@ void read_elements_v2(LineReader& in, MshContent& c) {
   const std::string header = record(in, s, "the number of elements");
   const Tokens head = split_tokens(header);
   expect_tokens(head, 1, in, s, "the number of elements");
-  const long long n = parse_count(head[0], in, s, "the number of elements");
+  const long long n = parse_header_count(head[0], in, s, "the number of elements", 6);
   for (long long i = 0; i < n; ++i) {
     const std::string line = record(in, s, concat("element ", i + 1, " of ", n));
     const Tokens tok = split_tokens(line);
@@ -166,7 +178,7 @@ void read_elements_v2(LineReader& in, MshContent& c) {
                 "expected 'tag type number-of-tags tags… node-tags…'");
     const long long type = parse_integer(tok[1], in.path(), at(in, s), "an element type");
     const long long num_tags = parse_count(tok[2], in, s, "the number of tags");
-    FLING_CHECK(static_cast<long long>(tok.size()) >= 3 + num_tags, in.path(), at(in, s), shown(line),
+    FLING_CHECK(num_tags <= static_cast<long long>(tok.size()) - 3, in.path(), at(in, s), shown(line),
                 "the line has fewer than the ", num_tags, " tags it declares");
     check_element_type(type, in);
     if (type != kMshTet4) {
@@ -190,7 +202,7 @@ void read_elements_v4(LineReader& in, MshContent& c) {
   expect_tokens(head, 4, in, s, "'numEntityBlocks numElements minElementTag maxElementTag'");
   const int header_line = in.line_number();
   const long long blocks = parse_count(head[0], in, s, "the number of entity blocks");
-  const long long total = parse_count(head[1], in, s, "the number of elements");
+  const long long total = parse_header_count(head[1], in, s, "the number of elements", 2);
   long long read = 0;
   for (long long b = 0; b < blocks; ++b) {
     const std::string block = record(in, s, concat("entity block ", b + 1, " of ", blocks));

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
 #include "fling/mesh/msh_reader.hpp"
 #include "fling/mesh/tetgen_reader.hpp"
 
@@ -11,9 +12,8 @@ namespace fling {
 
 TetMesh read_mesh(const std::string& path) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  FLING_CHECK(fs::exists(path, ec), path, "", "", "mesh file not found");
-  FLING_CHECK(!fs::is_directory(path, ec), path, "", "", "is a directory, not a mesh file");
+  const std::string problem = input_file_problem(path);
+  FLING_CHECK(problem.empty(), path, "", "", "mesh file ", problem);
   const std::string ext = fs::path(path).extension().string();
   if (ext == ".msh") return read_msh(path);
   if (ext == ".node" || ext == ".ele") return read_tetgen(path);

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 
 #include "fling/core/error.hpp"
@@ -15,6 +16,28 @@ double tet_volume(const MatX3& x, const Tets& tets, int t) {
   Mat3 D;
   for (int k = 0; k < 3; ++k) D.col(k) = x.row(tets(t, k + 1)).transpose() - x0;
   return D.determinant() / 6.0;
+}
+
+double tet_quality(const MatX3& x, const Tets& tets, int t) {
+  double longest = 0.0;
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) longest = std::max(longest, (x.row(tets(t, a)) - x.row(tets(t, b))).norm());
+  if (!(longest > 0)) return 0.0;
+  return 6.0 * std::sqrt(2.0) * std::abs(tet_volume(x, tets, t)) / (longest * longest * longest);
+}
+
+double worst_tet_quality(const TetMesh& mesh, int* worst) {
+  double q = 1.0;
+  int w = -1;
+  for (int t = 0; t < mesh.num_tets(); ++t) {
+    const double qt = tet_quality(mesh.rest, mesh.tets, t);
+    if (w < 0 || qt < q) {
+      q = qt;
+      w = t;
+    }
+  }
+  if (worst) *worst = w;
+  return q;
 }
 
 void validate_tet_mesh(TetMesh& mesh, const std::string& source, bool fix_orientation) {
@@ -33,11 +56,26 @@ void validate_tet_mesh(TetMesh& mesh, const std::string& source, bool fix_orient
     double vol = tet_volume(mesh.rest, mesh.tets, t);
     FLING_CHECK(std::abs(vol) > volume_floor, source, detail::concat("tets[", t, "]"), detail::concat("volume ", vol),
                 "tetrahedron has zero volume");
+    // Flat against its own size (a sliver, needle or cap): its deformation gradient would be round-off.
+    const double q = tet_quality(mesh.rest, mesh.tets, t);
+    FLING_CHECK(q >= kMinTetQuality, source, detail::concat("tets[", t, "]"), detail::concat("quality ", q),
+                "tetrahedron is degenerate (a sliver: volume ", std::abs(vol), ", ", q,
+                " of a regular tet's with its longest edge; at least ", kMinTetQuality, " is needed)");
     if (vol < 0) {
       FLING_CHECK(fix_orientation, source, detail::concat("tets[", t, "]"), detail::concat("volume ", vol),
                   "tetrahedron is inverted (negative volume)");
       std::swap(mesh.tets(t, 2), mesh.tets(t, 3));
     }
+  }
+  // The same tet twice would add its mass and stiffness twice, silently.
+  std::map<std::array<int, 4>, int> seen;
+  for (int t = 0; t < mesh.num_tets(); ++t) {
+    std::array<int, 4> key{mesh.tets(t, 0), mesh.tets(t, 1), mesh.tets(t, 2), mesh.tets(t, 3)};
+    std::sort(key.begin(), key.end());
+    const auto [it, inserted] = seen.emplace(key, t);
+    FLING_CHECK(inserted, source, detail::concat("tets[", t, "]"),
+                detail::concat("[", key[0], ", ", key[1], ", ", key[2], ", ", key[3], "]"),
+                "tetrahedron listed twice (the same 4 nodes as tets[", it->second, "])");
   }
   if (mesh.boundary.rows() == 0 && mesh.num_tets() > 0) mesh.boundary = boundary_faces(mesh.tets);
 }

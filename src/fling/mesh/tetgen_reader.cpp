@@ -2,10 +2,11 @@
 #include "fling/mesh/tetgen_reader.hpp"
 
 #include <array>
-#include <filesystem>
 #include <vector>
 
 #include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
+#include "fling/core/limits.hpp"
 #include "fling/mesh/loader_support.hpp"
 
 namespace fling {
@@ -53,8 +54,8 @@ struct Points {
   long long first = 0;  // number of the first point: 0 or 1
 };
 
-Points read_node_file(const std::string& path) {
-  LineReader in(path, '#');
+Points read_node_file(std::string text, const std::string& path) {
+  LineReader in(std::move(text), path, '#');
   const std::string header = record(in, "header", "the header '#points dimension #attributes #markers'");
   const Tokens head = split_tokens(header);
   FLING_CHECK(head.size() <= 4, in.path(), at(in, "header"), shown(header),
@@ -69,6 +70,11 @@ Points read_node_file(const std::string& path) {
   FLING_CHECK(markers <= 1, in.path(), at(in, "header"), std::to_string(markers),
               "the number of boundary markers must be 0 or 1");
 
+  // A header count is checked before it sizes anything: it must fit an int, and the file must be able to hold
+  // that many lines (so a header of 1e9 points fails here, not in an allocation).
+  check_count(n, kMaxNodes, in.path(), at(in, "header"), std::to_string(n), "the number of points");
+  FLING_CHECK(static_cast<std::size_t>(n) <= in.size() / 8, in.path(), at(in, "header"), std::to_string(n),
+              "more points than the file's ", in.size(), " bytes can hold (truncated file or a wrong header?)");
   Points p;
   p.x.reserve(static_cast<size_t>(n));
   const size_t columns = 4 + static_cast<size_t>(attributes + markers);
@@ -101,8 +107,9 @@ struct Tetrahedra {
   std::vector<std::string> fields;       // "tetrahedra line N" of each tet
 };
 
-Tetrahedra read_ele_file(const std::string& path, const Points& points, const std::string& node_path) {
-  LineReader in(path, '#');
+Tetrahedra read_ele_file(std::string text, const std::string& path, const Points& points,
+                         const std::string& node_path) {
+  LineReader in(std::move(text), path, '#');
   const std::string header = record(in, "header", "the header '#tetrahedra nodes-per-tetrahedron #attributes'");
   const Tokens head = split_tokens(header);
   FLING_CHECK(head.size() <= 3, in.path(), at(in, "header"), shown(header),
@@ -114,6 +121,9 @@ Tetrahedra read_ele_file(const std::string& path, const Points& points, const st
               "10-node (quadratic) tetrahedra are not supported; mesh with linear tetrahedra (tetgen without -o2)");
   FLING_CHECK(per_tet == 4, in.path(), at(in, "header"), std::to_string(per_tet), "nodes per tetrahedron must be 4");
   FLING_CHECK(n > 0, in.path(), at(in, "header"), "0", "no tetrahedra");
+  check_count(n, kMaxCount, in.path(), at(in, "header"), std::to_string(n), "the number of tetrahedra");
+  FLING_CHECK(static_cast<std::size_t>(n) <= in.size() / 10, in.path(), at(in, "header"), std::to_string(n),
+              "more tetrahedra than the file's ", in.size(), " bytes can hold (truncated file or a wrong header?)");
 
   const long long first = points.first;
   const long long last = first + static_cast<long long>(points.x.size()) - 1;
@@ -151,11 +161,19 @@ TetMesh read_tetgen(const std::string& path) {
     base.resize(base.size() - 4);
   const std::string node_path = base + ".node";
   const std::string ele_path = base + ".ele";
-  for (const std::string& file : {node_path, ele_path})
-    FLING_CHECK(std::filesystem::is_regular_file(file), file, "", "", "file not found (a TetGen mesh needs both ",
-                node_path, " and ", ele_path, ")");
-  const Points points = read_node_file(node_path);
-  Tetrahedra tetrahedra = read_ele_file(ele_path, points, node_path);
+  for (const std::string& file : {node_path, ele_path}) {
+    const std::string problem = input_file_problem(file);
+    FLING_CHECK(problem.empty(), file, "", "", "file ", problem, " (a TetGen mesh needs both ", node_path, " and ",
+                ele_path, ")");
+  }
+  return read_tetgen_text(read_input_file(node_path, "mesh file", kMaxMeshInputBytes),
+                          read_input_file(ele_path, "mesh file", kMaxMeshInputBytes), node_path, ele_path);
+}
+
+TetMesh read_tetgen_text(std::string node_text, std::string ele_text, const std::string& node_path,
+                         const std::string& ele_path) {
+  const Points points = read_node_file(std::move(node_text), node_path);
+  Tetrahedra tetrahedra = read_ele_file(std::move(ele_text), ele_path, points, node_path);
   TetMesh mesh = detail::assemble_used_nodes(points.x, tetrahedra.tets);
   detail::validate_loaded_mesh(mesh, ele_path, tetrahedra.fields);
   return mesh;

@@ -15,4 +15,8 @@ namespace fling {
 /// @throws InputError naming the .node or .ele file, the part and line ("tetrahedra line 7") and the bad value.
 TetMesh read_tetgen(const std::string& path);
 
+/// The same from the two files' texts; the paths name them in errors.
+TetMesh read_tetgen_text(std::string node_text, std::string ele_text, const std::string& node_path,
+                         const std::string& ele_path);
+
 }  // namespace fling

@@ -6,11 +6,12 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
-#include <fstream>
 #include <mutex>
-#include <sstream>
+#include <unordered_map>
 
 #include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
+#include "fling/robot/xml_nesting.hpp"
 
 namespace fling {
 namespace {
@@ -69,6 +70,7 @@ Joint convert_joint(const urdf::Joint& src, const std::string& file) {
     default: throw InputError(file, field, "unknown", "joint type is not supported");
   }
   joint.origin = to_isometry(src.parent_to_joint_origin_transform);
+  FLING_CHECK(joint.origin.matrix().allFinite(), file, field + " origin", "", "the origin must be finite");
   if (joint.movable()) {
     const Vec3 axis(src.axis.x, src.axis.y, src.axis.z);
     FLING_CHECK(axis.allFinite() && axis.norm() > 1e-12, file, field + " axis", detail::concat(axis.transpose()),
@@ -93,6 +95,7 @@ Joint convert_joint(const urdf::Joint& src, const std::string& file) {
 }  // namespace
 
 RobotModel load_urdf_string(const std::string& xml, const std::string& file) {
+  detail::check_xml_nesting(xml, file);  // before TinyXML's unbounded recursion
   std::string diagnostics;
   const urdf::ModelInterfaceSharedPtr urdf = parse(xml, diagnostics);
   if (!urdf) throw InputError(file, "", "", "not a valid URDF" + (diagnostics.empty() ? "" : " (" + diagnostics + ")"));
@@ -108,19 +111,37 @@ RobotModel load_urdf_string(const std::string& xml, const std::string& file) {
   model.links.push_back(root->name);
   std::unordered_map<std::string, int> index{{root->name, 0}};
   std::vector<urdf::JointConstSharedPtr> stack(root->child_joints.rbegin(), root->child_joints.rend());
+  std::unordered_map<std::string, std::string> reached_by;  // link -> the joint it was reached through
   while (!stack.empty()) {
     const urdf::Joint& src = *stack.back();
     stack.pop_back();
+    const std::string field = "joint '" + src.name + "'";
+    // urdfdom builds the tree from each joint's parent and child without checking that it is one: a link that
+    // is the child of two joints, or a cycle, would make this walk revisit links (or never end).
+    const auto parent = index.find(src.parent_link_name);
+    FLING_CHECK(parent != index.end(), file, field + " parent", src.parent_link_name,
+                "the parent link is not reached from the root link '", root->name, "'");
+    FLING_CHECK(src.child_link_name != root->name, file, field + " child", src.child_link_name,
+                "the joints form a cycle: this joint leads back to the root link");
+    const auto [seen, first] = reached_by.emplace(src.child_link_name, src.name);
+    FLING_CHECK(first, file, field + " child", src.child_link_name, "link reached twice (also through joint '",
+                seen->second, "'): the joints form a cycle or the link has two parents; a URDF must be a tree");
+    const urdf::LinkConstSharedPtr child = urdf->getLink(src.child_link_name);
+    FLING_CHECK(child != nullptr, file, field + " child", src.child_link_name, "no such link");
     Joint joint = convert_joint(src, file);
-    joint.parent_link = index.at(src.parent_link_name);
+    joint.parent_link = parent->second;
     joint.child_link = static_cast<int>(model.links.size());
     model.links.push_back(src.child_link_name);
     index[src.child_link_name] = joint.child_link;
     model.joints.push_back(std::move(joint));
-    const urdf::LinkConstSharedPtr child = urdf->getLink(src.child_link_name);
     stack.insert(stack.end(), child->child_joints.rbegin(), child->child_joints.rend());
   }
   finalize_tree(model);
+
+  // urdfdom accepts joints that hang off no link of the tree (e.g. a cycle of links besides the root's tree).
+  for (const auto& [name, src] : urdf->joints_)
+    FLING_CHECK(model.joint_index.count(name) > 0, file, "joint '" + name + "'", src->parent_link_name,
+                "not reached from the root link '", root->name, "': its links form a cycle or are disconnected");
 
   // Mimics are resolved once every joint has its index.
   for (const auto& [name, src] : urdf->joints_) {
@@ -147,11 +168,7 @@ RobotModel load_urdf_string(const std::string& xml, const std::string& file) {
 }
 
 RobotModel load_urdf(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  FLING_CHECK(in.good(), path, "", "", "cannot open the URDF file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return load_urdf_string(text.str(), path);
+  return load_urdf_string(read_input_file(path, "URDF file", kMaxTextInputBytes), path);
 }
 
 }  // namespace fling

@@ -6,6 +6,8 @@
 #include <memory>
 
 #include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
+#include "fling/core/limits.hpp"
 #include "fling/mesh/box_mesh.hpp"
 #include "fling/mesh/read_mesh.hpp"
 #include "fling/physics/cable_energy.hpp"
@@ -37,8 +39,9 @@ TetMesh make_mesh(const SceneSpec& spec) {
   }
   std::filesystem::path file(o.mesh_file);
   if (file.is_relative()) file = std::filesystem::path(spec.folder) / file;
-  FLING_CHECK(std::filesystem::is_regular_file(file), spec.file, "/object/mesh/file", o.mesh_file,
-              "mesh file not found (looked for ", file.string(), ")");
+  const std::string problem = input_file_problem(file.string());
+  FLING_CHECK(problem.empty(), spec.file, "/object/mesh/file", o.mesh_file, "mesh file ", problem, " (looked for ",
+              file.string(), ")");
   try {
     return read_mesh(file.string());
   } catch (const InputError& e) {
@@ -67,7 +70,8 @@ std::vector<int> select(const Scene& scene, const NodeSelector& sel, const std::
 /// that name the scene file and the field.
 VecX setup_robot(const SceneSpec& spec, RobotModel& robot) {
   const RobotSpec& r = *spec.robot;
-  FLING_CHECK(std::filesystem::is_regular_file(r.urdf), spec.file, r.where + "/urdf", r.urdf, "URDF file not found");
+  const std::string problem = input_file_problem(r.urdf);
+  FLING_CHECK(problem.empty(), spec.file, r.where + "/urdf", r.urdf, "URDF file ", problem);
   robot = load_urdf(r.urdf);  // its errors name the URDF file and the item
   auto relocate = [&](const InputError& e, const std::string& field) {
     return InputError(spec.file, r.where + "/" + field, e.value(), e.what());
@@ -162,6 +166,17 @@ MatX scene_controls(const Scene& scene, const std::string& csv_override, bool& h
   for (int i = 0; i < n; ++i) times[i] = (i + 1) * scene.spec.time_step;
   const MatX samples = sample_joint_trajectory(traj, times);
   for (int i = 0; i < nc; ++i) U.col(i) = samples.col(column[i]);
+  // Before any rollout: a plan beyond the URDF's position limits is not one the robot can run (a rollout of
+  // it would fail later, in Newton's terms). Soft limits in an objective keep a margin inside these bounds.
+  const ControlLimits limits = controlled_limits(*scene.robot);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < nc; ++j) {
+      const double q = U(i, j), lo = limits.lower[j], hi = limits.upper[j];
+      const double tol = 1e-9 * std::max(1.0, std::max(std::abs(lo), std::abs(hi)));
+      FLING_CHECK(q >= lo - tol && q <= hi + tol, csv, names[j] + " at step " + std::to_string(i + 1),
+                  detail::concat(q), "outside the joint's position limits [", lo, ", ", hi, "] of ",
+                  scene.robot->source_file, " (t = ", (i + 1) * scene.spec.time_step, " s)");
+    }
   if (std::abs(traj.times.front()) <= 1e-12) {  // a sample at t = 0 must be the initial configuration
     for (int i = 0; i < nc; ++i)
       FLING_CHECK(std::abs(traj.positions(0, column[i]) - scene.initial_controls[i]) <= 1e-9, csv, names[i] + " at t = 0",
@@ -180,7 +195,15 @@ std::vector<Eigen::Isometry3d> Scene::handle_frames(double t) const {
 Scene build_scene(const SceneSpec& spec) {
   Scene scene;
   scene.spec = spec;
+  FLING_CHECK(spec.steps >= 1, spec.file, "/integrator/steps", std::to_string(spec.steps), "must be at least 1");
+  check_count(spec.steps, kMaxSteps, spec.file, "/integrator/steps", std::to_string(spec.steps), "the number of steps");
   scene.mesh = make_mesh(spec);
+  {  // before the step model and the equilibrium: does a trajectory of this size fit at all?
+    const double nodes = scene.mesh.num_nodes(), tets = scene.mesh.num_tets();
+    check_memory(nodes * kBytesPerNode + tets * kBytesPerTet + (spec.steps + 1.0) * nodes * kBytesPerNodeStep,
+                 spec.file, "/integrator/steps", std::to_string(spec.steps),
+                 detail::concat("a trajectory of ", spec.steps, " steps of ", scene.mesh.num_nodes(), " nodes"));
+  }
   const ObjectSpec& o = spec.object;
   for (const auto& [name, sel] : o.node_sets) scene.node_sets[name] = select(scene, sel, "/object/node_sets/" + name);
 

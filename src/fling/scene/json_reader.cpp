@@ -2,25 +2,41 @@
 #include "fling/scene/json_reader.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <cstdint>
+#include <limits>
+
+#include "fling/core/input_file.hpp"
+#include "fling/scene/json_structure.hpp"
 
 namespace fling::scene_detail {
 
 std::string show(const json& value) {
-  std::string s = value.dump();
+  // Invalid UTF-8 in a string would make dump() throw: replace it. Depth is bounded by check_json_structure.
+  std::string s = value.dump(-1, ' ', false, json::error_handler_t::replace);
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }
 
+bool fits_int(const json& v, int& out) {
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<std::uint64_t>();
+    if (u > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) return false;
+    out = static_cast<int>(u);
+    return true;
+  }
+  if (!v.is_number_integer()) return false;
+  const auto i = v.get<std::int64_t>();
+  if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max()) return false;
+  out = static_cast<int>(i);
+  return true;
+}
+
 json parse_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "", "cannot open the scene file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_json_text(text, path);
+  return parse_json_text(read_input_file(path, "JSON file", kMaxTextInputBytes), path);
 }
 
 json parse_json_text(const std::string& text, const std::string& name) {
+  check_json_structure(text, name);
   try {
     return json::parse(text, nullptr, true, /*ignore_comments=*/true);
   } catch (const json::parse_error& e) {
@@ -28,8 +44,11 @@ json parse_json_text(const std::string& text, const std::string& name) {
     size_t line = 1;
     for (size_t i = 0; i < std::min(text.size(), static_cast<size_t>(e.byte)); ++i) line += text[i] == '\n';
     throw InputError(name, "", "", "JSON syntax error at line " + std::to_string(line) + ": " + e.what());
+  } catch (const json::exception& e) {  // e.g. out_of_range for a number the structure scan let through
+    throw InputError(name, "", "", std::string("JSON error: ") + e.what());
   }
 }
+
 
 JsonObject::JsonObject(const json& value, std::string file, std::string pointer)
     : value_(value), file_(std::move(file)), pointer_(std::move(pointer)) {
@@ -80,7 +99,9 @@ double JsonObject::positive(const std::string& key, double fallback) const {
 int JsonObject::integer(const std::string& key) const {
   const json& v = require(key);
   if (!v.is_number_integer()) throw error(key, "expected an integer");
-  return v.get<int>();
+  int out = 0;
+  if (!fits_int(v, out)) throw error(key, "integer out of range (at most 2147483647 in magnitude)");
+  return out;
 }
 int JsonObject::integer(const std::string& key, int fallback) const { return has(key) ? integer(key) : fallback; }
 
@@ -117,7 +138,9 @@ std::vector<int> JsonObject::integers(const std::string& key) const {
   std::vector<int> out;
   for (const auto& e : v) {
     if (!e.is_number_integer()) throw error(key, "expected an array of integers");
-    out.push_back(e.get<int>());
+    int i = 0;
+    if (!fits_int(e, i)) throw error(key, "integer out of range (at most 2147483647 in magnitude)");
+    out.push_back(i);
   }
   return out;
 }

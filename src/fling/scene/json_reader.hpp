@@ -59,9 +59,14 @@ class JsonObject {
 /// Short rendering of a JSON value for error messages.
 std::string show(const json& value);
 
-/// Parses a JSON file; errors name the file and the line/column of a syntax error.
-json parse_json_file(const std::string& path);
-/// The same for JSON text; `name` stands for the file in errors.
+/// Whether `v` is an integer that fits an int; then sets `out`.
+bool fits_int(const json& v, int& out);
+
+/// Parses JSON text (comments allowed) after check_json_structure; every error is an InputError naming `name`
+/// and, where the parser reports one, the line.
 json parse_json_text(const std::string& text, const std::string& name);
+
+/// parse_json_text of a file read by read_input_file (a regular file of at most kMaxTextInputBytes).
+json parse_json_file(const std::string& path);
 
 }  // namespace fling::scene_detail

@@ -25,9 +25,8 @@ StepSpec read_when(const JsonObject& o) {
     if (v.get<std::string>() != "final") throw o.error(key, "expected a number or \"final\"");
     when.kind = StepSpec::Kind::final;
   } else if (key == "step") {
-    if (!v.is_number_integer()) throw o.error(key, "expected an integer step index or \"final\"");
+    if (!scene_detail::fits_int(v, when.step)) throw o.error(key, "expected an integer step index or \"final\"");
     when.kind = StepSpec::Kind::step;
-    when.step = v.get<int>();
   } else {
     when.kind = StepSpec::Kind::time;
     when.time = o.number(key);

@@ -2,9 +2,12 @@
 // JSON → SceneSpec. The only place (with apps/) that sees JSON.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 
+#include "fling/core/input_file.hpp"
+#include "fling/core/limits.hpp"
 #include "fling/scene/json_reader.hpp"
 #include "fling/scene/scene_readers.hpp"
 #include "fling/scene/scene_spec.hpp"
@@ -17,8 +20,9 @@ NodeSelector scene_detail::read_selector(const JsonObject& parent, const std::st
   if (v.is_array()) {
     NodeIndexList list;
     for (const auto& e : v) {
-      if (!e.is_number_integer()) throw parent.error(key, "a node list holds integer node indices");
-      list.indices.push_back(e.get<int>());
+      int index = 0;
+      if (!scene_detail::fits_int(e, index)) throw parent.error(key, "a node list holds integer node indices");
+      list.indices.push_back(index);
     }
     return list;
   }
@@ -63,6 +67,14 @@ void read_object(const JsonObject& o, ObjectSpec& spec) {
       const std::vector<int> n = box.integers("nodes");
       if (n.size() != 3 || n[0] < 2 || n[1] < 2 || n[2] < 2)
         throw box.error("nodes", "expected [nx, ny, nz], each at least 2");
+      // Before anything is allocated: the node and tet counts must fit the int indices, the mesh the memory.
+      const std::int64_t nodes = std::int64_t{n[0]} * n[1] * n[2];
+      const std::int64_t tets = 6 * (std::int64_t{n[0]} - 1) * (n[1] - 1) * (n[2] - 1);
+      const std::string shown_nodes = show(box.raw("nodes"));
+      check_count(nodes, kMaxNodes, box.file(), box.field("nodes"), shown_nodes, "the number of nodes");
+      check_count(tets, kMaxCount, box.file(), box.field("nodes"), shown_nodes, "the number of tets (6 per cell)");
+      check_memory(static_cast<double>(nodes) * kBytesPerNode + static_cast<double>(tets) * kBytesPerTet, box.file(),
+                   box.field("nodes"), shown_nodes, "a box mesh of " + std::to_string(nodes) + " nodes");
       BoxMeshSpec b;
       b.nodes = {n[0], n[1], n[2]};
       b.size = box.vec3("size");
@@ -130,7 +142,7 @@ std::string resolve(const std::string& folder, const std::string& file) {
 /// "arms": names resolved through arms.json beside the URDF (arm name → joint names, in control order).
 std::vector<std::string> read_arms(const JsonObject& r, const std::string& urdf) {
   const std::string arms_file = (std::filesystem::path(urdf).parent_path() / "arms.json").string();
-  if (!std::filesystem::exists(arms_file))
+  if (!is_regular_input_file(arms_file))
     throw r.error("arms", "needs " + arms_file + " (arm name -> joint names); or give \"controlled_joints\"");
   const json doc = scene_detail::parse_json_file(arms_file);
   const JsonObject arms(doc, arms_file, "");
@@ -202,6 +214,8 @@ SolverSpec read_solver(const JsonObject& o) {
         text = value.get<std::string>();
       } else if (value.is_boolean()) {
         text = value.get<bool>() ? "yes" : "no";
+      } else if (value.is_number_unsigned()) {
+        text = std::to_string(value.get<unsigned long long>());
       } else if (value.is_number_integer()) {
         text = std::to_string(value.get<long long>());
       } else if (value.is_number()) {
@@ -300,6 +314,7 @@ SceneSpec read_scene_document(const json& doc, const std::string& path, const st
     if (!(s.damping >= 0) || !std::isfinite(s.damping)) throw in.error("damping", "must be a finite number >= 0 (1/s)");
     s.steps = in.integer("steps", s.steps);
     if (s.steps < 1) throw in.error("steps", "must be at least 1");
+    check_count(s.steps, kMaxSteps, path, in.field("steps"), std::to_string(s.steps), "the number of steps");
     in.finish();
   }
   if (root.has("newton")) {
@@ -332,7 +347,7 @@ SceneSpec read_scene_document(const json& doc, const std::string& path, const st
 
 SceneSpec read_scene(const std::string& path) {
   try {
-    return read_scene_document(scene_detail::parse_json_file(path), path,
+    return read_scene_document(scene_detail::parse_json_file(path), path,  // a regular file, bounded in size
                                std::filesystem::path(path).parent_path().string());
   } catch (const InputError& e) {
     if (e.file().empty()) throw e.located(path);

@@ -127,7 +127,8 @@ struct SceneSpec {
   SolverSpec solver;
 };
 
-/// Reads and validates a scene file; every error names the file, the JSON pointer and the value.
+/// Reads and validates a scene file; every error names the file, the JSON pointer and the value. The file
+/// must be a regular file of at most kMaxTextInputBytes (core/input_file.hpp).
 SceneSpec read_scene(const std::string& path);
 /// A scene from JSON text: `name` stands for the file in errors (and is the default scene name's source);
 /// relative paths inside resolve against `folder`.

@@ -1,0 +1,1 @@
+<robot name="c"><link name="base"/><link name="a"/><link name="b"/><joint name="j0" type="fixed"><parent link="base"/><child link="a"/></joint><joint name="j1" type="continuous"><parent link="a"/><child link="b"/></joint><joint name="j2" type="continuous"><parent link="b"/><child link="a"/></joint></robot>

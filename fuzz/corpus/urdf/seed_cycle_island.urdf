@@ -1,0 +1,1 @@
+<robot name="i"><link name="base"/><link name="a"/><link name="b"/><link name="c"/><joint name="j0" type="fixed"><parent link="base"/><child link="a"/></joint><joint name="j1" type="continuous"><parent link="b"/><child link="c"/></joint><joint name="j2" type="continuous"><parent link="c"/><child link="b"/></joint></robot>
