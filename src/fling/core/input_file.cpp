@@ -70,8 +70,8 @@ std::string input_file_problem(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
     if (errno == ENOENT) return "not found";
-    if (errno == ELOOP) return "too many levels of symbolic links (a symlink loop?)";
-    return std::strerror(errno);
+    if (errno == ELOOP) return "is in a symlink loop (too many levels of symbolic links)";
+    return std::string("cannot be read: ") + std::strerror(errno);
   }
   if (!S_ISREG(st.st_mode)) return std::string("is ") + kind_of(st.st_mode) + ", not a regular file";
   return "";
