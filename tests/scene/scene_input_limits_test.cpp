@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 
 #include "fling/core/error.hpp"
+#include "fling/core/limits.hpp"
 #include "fling/mesh/box_mesh.hpp"
 #include "fling/scene/scene.hpp"
 #include "fling/scene/scene_spec.hpp"
@@ -100,15 +102,23 @@ TEST(SceneInputLimits, HugeStepCountIsASizeErrorAtOnce) {
   const auto e = scene_error(box_scene("[3, 2, 2]", "{\"steps\": 1000000000}"));
   ASSERT_TRUE(e);
   EXPECT_TRUE(contains(e->what(), "/integrator/steps = 1000000000: the number of steps is 1000000000, more than"));
-  // Steps set in code (fling simulate --steps) are checked by build_scene, with the memory a trajectory needs.
+  // Steps set in code (fling simulate --steps) are checked by build_scene: the whole trajectory must fit an
+  // int index (the optimizers' stacked X) and the memory.
   TempDir tmp;
   SceneSpec spec = read_scene(tmp.write("s.json", box_scene()));
   spec.steps = 100000000;
   spec.object.box->nodes = {100, 100, 10};
-  const auto memory = input_error_of([&] { build_scene(spec); });
-  ASSERT_TRUE(memory);
-  EXPECT_TRUE(contains(memory->what(), "/integrator/steps = 100000000: a trajectory of 100000000 steps of 100000 "
-                                       "nodes needs about"));
+  const auto index = input_error_of([&] { build_scene(spec); });
+  ASSERT_TRUE(index);
+  EXPECT_TRUE(contains(index->what(), "/integrator/steps = 100000000: the size of the whole trajectory (3 x 100000 "
+                                      "nodes x 100000000 steps + 1) is 30000000300000"));
+  if (physical_memory_bytes() < std::int64_t{40} << 30) {  // 7000 steps of 1e5 nodes fit the ints, need ~51 GB
+    spec.steps = 7000;
+    const auto memory = input_error_of([&] { build_scene(spec); });
+    ASSERT_TRUE(memory);
+    EXPECT_TRUE(contains(memory->what(), "/integrator/steps = 7000: a trajectory of 7000 steps of 100000 nodes "
+                                         "needs about"));
+  }
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -199,6 +200,11 @@ Scene build_scene(const SceneSpec& spec) {
   check_count(spec.steps, kMaxSteps, spec.file, "/integrator/steps", std::to_string(spec.steps), "the number of steps");
   scene.mesh = make_mesh(spec);
   {  // before the step model and the equilibrium: does a trajectory of this size fit at all?
+    // The optimizers stack all states in one vector indexed by int (X, #steps·3·#nodes).
+    check_count((spec.steps + std::int64_t{1}) * 3 * scene.mesh.num_nodes(), 0x7fffffff, spec.file,
+                "/integrator/steps", std::to_string(spec.steps),
+                detail::concat("the size of the whole trajectory (3 x ", scene.mesh.num_nodes(), " nodes x ",
+                               spec.steps, " steps + 1)"));
     const double nodes = scene.mesh.num_nodes(), tets = scene.mesh.num_tets();
     check_memory(nodes * kBytesPerNode + tets * kBytesPerTet + (spec.steps + 1.0) * nodes * kBytesPerNodeStep,
                  spec.file, "/integrator/steps", std::to_string(spec.steps),
