@@ -24,6 +24,9 @@ find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(urdfdom REQUIRED CONFIG)
+# TinyXML 2.6 (urdfdom's parser, Debian's libtinyxml-dev): robot/urdf_tree.cpp reads the joint tree with it first.
+find_path(FLING_TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
+find_library(FLING_TINYXML_LIBRARY tinyxml REQUIRED)
 if(FLING_WITH_IPOPT)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
@@ -55,7 +58,9 @@ target_include_directories(fling PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(fling
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE CHOLMOD::CHOLMOD nlohmann_json::nlohmann_json urdfdom::urdfdom_model $<BUILD_INTERFACE:fling_warnings>)
+  PRIVATE CHOLMOD::CHOLMOD nlohmann_json::nlohmann_json urdfdom::urdfdom_model ${FLING_TINYXML_LIBRARY}
+          $<BUILD_INTERFACE:fling_warnings>)
+target_include_directories(fling SYSTEM PRIVATE ${FLING_TINYXML_INCLUDE_DIR})
 target_compile_definitions(fling PUBLIC $<BUILD_INTERFACE:FLING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}">)
 set_target_properties(fling PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

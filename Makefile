@@ -48,9 +48,11 @@ sanitize: deps
 	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
 
 # The fuzz targets (fuzz/, libFuzzer with clang-14, ASan + UBSan) in their own build folder, each run for
-# FUZZ_SECONDS from its committed seeds (fuzz/run.sh; FUZZ_TARGETS="msh urdf" for a subset).
+# FUZZ_SECONDS from its committed seeds (fuzz/run.sh; FUZZ_TARGETS="msh urdf" for a subset; FUZZ_RUNS=N to stop
+# each after N inputs instead).
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
+FUZZ_RUNS ?=
 FUZZ_TARGETS ?= scene_json msh tetgen urdf controls_csv
 FUZZ_FLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
 fuzz: deps
@@ -59,7 +61,7 @@ fuzz: deps
 	  -DFLING_BUILD_BENCH=OFF -DFLING_BUILD_VIEWER=OFF -DFLING_BUILD_PYTHON=OFF -DFLING_WITH_IPOPT=OFF $(CMAKE_ARGS) \
 	  > $(FUZZ_BUILD).configure.log 2>&1 || (cat $(FUZZ_BUILD).configure.log; exit 1)
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
-	@bash fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+	@FUZZ_RUNS=$(FUZZ_RUNS) bash fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 bench: build
 	@bash bench/run.sh $(BUILD)

@@ -3,7 +3,7 @@
 # (fuzz/corpus/<name>/, read only) and a working corpus in BUILD/corpus/<name>/ that grows across runs.
 # A crash, leak, timeout or out-of-memory stops with the reproducer in BUILD/artifacts/; fix it and copy the
 # file into fuzz/corpus/<name>/ as a regression input (the replay test in `make test` runs it from then on).
-# Usage: fuzz/run.sh BUILD SECONDS NAME...
+# Usage: fuzz/run.sh BUILD SECONDS NAME...   (FUZZ_RUNS=N in the environment: also stop each after N inputs)
 set -euo pipefail
 build=$1
 seconds=$2
@@ -18,7 +18,9 @@ for name in "$@"; do
   log="$build/fuzz_$name.log"
   echo "fuzz: $name for ${seconds}s (log: $log)"
   status=0
-  "$build/fuzz/fuzz_$name" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  runs_flag=()
+  if [ -n "${FUZZ_RUNS:-}" ]; then runs_flag=(-runs="$FUZZ_RUNS"); fi
+  "$build/fuzz/fuzz_$name" -max_total_time="$seconds" "${runs_flag[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$build/artifacts/$name-" "${dict[@]}" \
     "$build/corpus/$name" "$here/corpus/$name" > "$log" 2>&1 || status=$?
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")

@@ -13,7 +13,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev
   nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
+  liburdfdom-dev libtinyxml-dev liborocos-kdl-dev libkdl-parser-dev
   coinor-libipopt-dev
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   libopenblas0-pthread

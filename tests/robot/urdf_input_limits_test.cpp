@@ -51,7 +51,17 @@ TEST(UrdfInputLimits, CycleBesideTheTreeIsNamedNotAnInternalError) {
                      "island.urdf");
   });
   ASSERT_TRUE(e);
-  EXPECT_TRUE(contains(e->what(), "not reached from the root link 'base'"));
+  EXPECT_TRUE(contains(e->what(), "island.urdf: joint '"));
+  EXPECT_TRUE(contains(e->what(), "the joints form a cycle through this link"));
+  // Only a cycle, no root at all.
+  const auto ring = input_error_of([] {
+    load_urdf_string(robot(link("a") + link("b") + joint("j1", "a", "b") + joint("j2", "b", "a")), "ring.urdf");
+  });
+  ASSERT_TRUE(ring);
+  EXPECT_TRUE(contains(ring->what(), "the joints form a cycle"));
+  const auto self = input_error_of([] { load_urdf_string(robot(link("a") + joint("j", "a", "a")), "self.urdf"); });
+  ASSERT_TRUE(self);
+  EXPECT_TRUE(contains(self->what(), "self.urdf: joint 'j' child = a: a joint cannot connect a link to itself"));
 }
 
 }  // namespace

@@ -63,6 +63,8 @@ Points read_node_file(std::string text, const std::string& path) {
   const long long n = header_value(head, 0, 0, in, "the number of points");
   const long long dim = header_value(head, 1, 3, in, "the dimension");
   const long long attributes = header_value(head, 2, 0, in, "the number of attributes");
+  check_count(attributes, kMaxCount, in.path(), at(in, "header"), std::to_string(attributes),
+              "the number of attributes");  // so that the column count below cannot overflow
   const long long markers = header_value(head, 3, 0, in, "the number of boundary markers");
   FLING_CHECK(n > 0, in.path(), at(in, "header"), std::to_string(n),
               "no points (a .node file that leaves the points to a .poly file is not supported)");
@@ -117,6 +119,8 @@ Tetrahedra read_ele_file(std::string text, const std::string& path, const Points
   const long long n = header_value(head, 0, 0, in, "the number of tetrahedra");
   const long long per_tet = header_value(head, 1, 4, in, "the number of nodes per tetrahedron");
   const long long attributes = header_value(head, 2, 0, in, "the number of attributes");
+  check_count(attributes, kMaxCount, in.path(), at(in, "header"), std::to_string(attributes),
+              "the number of attributes");
   FLING_CHECK(per_tet != 10, in.path(), at(in, "header"), "10 nodes per tetrahedron",
               "10-node (quadratic) tetrahedra are not supported; mesh with linear tetrahedra (tetgen without -o2)");
   FLING_CHECK(per_tet == 4, in.path(), at(in, "header"), std::to_string(per_tet), "nodes per tetrahedron must be 4");
