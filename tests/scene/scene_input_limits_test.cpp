@@ -33,13 +33,13 @@ std::string box_scene(const std::string& nodes = "[3, 2, 2]", const std::string&
 }
 
 std::optional<InputError> scene_error(const std::string& text) {
-  return input_error_of([&] { read_scene_text(text, "s.json"); });
+  return input_error_of([&] { read_scene_text(text, "s.json", "."); });
 }
 
 /// Whether `text` reads without error (the message of the error otherwise).
 ::testing::AssertionResult reads(const std::string& text) {
   try {
-    read_scene_text(text, "s.json");
+    read_scene_text(text, "s.json", ".");
   } catch (const std::exception& e) {
     return ::testing::AssertionFailure() << e.what();
   }
