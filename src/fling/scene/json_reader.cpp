@@ -31,8 +31,8 @@ bool fits_int(const json& v, int& out) {
   return true;
 }
 
-json parse_json_file(const std::string& path) {
-  return parse_json_text(read_input_file(path, "JSON file", kMaxTextInputBytes), path);
+json parse_json_file(const std::string& path, const std::string& what) {
+  return parse_json_text(read_input_file(path, what, kMaxTextInputBytes), path);
 }
 
 json parse_json_text(const std::string& text, const std::string& name) {

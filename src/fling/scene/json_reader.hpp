@@ -66,7 +66,8 @@ bool fits_int(const json& v, int& out);
 /// and, where the parser reports one, the line.
 json parse_json_text(const std::string& text, const std::string& name);
 
-/// parse_json_text of a file read by read_input_file (a regular file of at most kMaxTextInputBytes).
-json parse_json_file(const std::string& path);
+/// parse_json_text of a file read by read_input_file (a regular file of at most kMaxTextInputBytes); `what`
+/// names the kind of file in its errors.
+json parse_json_file(const std::string& path, const std::string& what = "JSON file");
 
 }  // namespace fling::scene_detail

@@ -347,7 +347,7 @@ SceneSpec read_scene_document(const json& doc, const std::string& path, const st
 
 SceneSpec read_scene(const std::string& path) {
   try {
-    return read_scene_document(scene_detail::parse_json_file(path), path,  // a regular file, bounded in size
+    return read_scene_document(scene_detail::parse_json_file(path, "scene file"), path,  // regular, bounded
                                std::filesystem::path(path).parent_path().string());
   } catch (const InputError& e) {
     if (e.file().empty()) throw e.located(path);
