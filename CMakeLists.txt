@@ -15,6 +15,7 @@ option(FLING_BUILD_TESTS "Build the test suite" ON)
 option(FLING_BUILD_BENCH "Build the benchmarks" ON)
 option(FLING_BUILD_VIEWER "Bundle the browser viewer into fling (web/viewer; needs Node.js and npm)" ON)
 option(FLING_BUILD_PYTHON "Build the Python module fling (pybind11 and numpy from Debian)" ON)
+option(FLING_BUILD_FUZZ "Build the libFuzzer targets (fuzz/; needs clang; `make fuzz`)" OFF)
 option(FLING_WITH_IPOPT "Build the direct-collocation solver on Ipopt (fling_ipopt, `fling solve --solver ipopt`)" ON)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
@@ -23,6 +24,9 @@ find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(urdfdom REQUIRED CONFIG)
+# TinyXML 2.6 (urdfdom's parser, Debian's libtinyxml-dev): robot/urdf_tree.cpp reads the joint tree with it first.
+find_path(FLING_TINYXML_INCLUDE_DIR tinyxml.h REQUIRED)
+find_library(FLING_TINYXML_LIBRARY tinyxml REQUIRED)
 if(FLING_WITH_IPOPT)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
@@ -54,7 +58,9 @@ target_include_directories(fling PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(fling
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE CHOLMOD::CHOLMOD nlohmann_json::nlohmann_json urdfdom::urdfdom_model $<BUILD_INTERFACE:fling_warnings>)
+  PRIVATE CHOLMOD::CHOLMOD nlohmann_json::nlohmann_json urdfdom::urdfdom_model ${FLING_TINYXML_LIBRARY}
+          $<BUILD_INTERFACE:fling_warnings>)
+target_include_directories(fling SYSTEM PRIVATE ${FLING_TINYXML_INCLUDE_DIR})
 set_target_properties(fling PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(FLING_WITH_IPOPT)
@@ -94,6 +100,9 @@ if(FLING_BUILD_BENCH)
 endif()
 if(FLING_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+if(FLING_BUILD_TESTS OR FLING_BUILD_FUZZ)
+  add_subdirectory(fuzz)  # the corpus replays (with the tests) and the libFuzzer targets (FLING_BUILD_FUZZ)
 endif()
 
 # Installation: headers, the libraries (fling::fling, fling::ipopt, fling::api), the CLI, the Python package
