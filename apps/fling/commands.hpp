@@ -10,6 +10,8 @@ void add_simulate(CLI::App& app);
 void add_solve(CLI::App& app);
 /// `fling evaluate SCENE --controls FILE [--gradient]`: the objective, each term, and optionally dO/dU.
 void add_evaluate(CLI::App& app);
+/// `fling identify SCENE --data MOTION.csv --markers M.csv --params mu,kappa`: material identification.
+void add_identify(CLI::App& app);
 /// `fling check SCENE`: validates and builds a scene, prints what it holds, runs nothing.
 void add_check(CLI::App& app);
 

@@ -6,7 +6,9 @@
 #include <string>
 
 #include "commands.hpp"
+#include "fling/api/identify_scene.hpp"
 #include "fling/api/result_folder.hpp"
+#include "fling/io/output_file.hpp"
 #include "fling/api/simulate_scene.hpp"
 #include "fling/core/error.hpp"
 
@@ -21,6 +23,9 @@ struct SimulateArgs {
   bool explicit_euler = false;
   int every = 1;  ///< ParaView series: every N-th frame (and the last)
   bool quiet = false;
+  std::string markers, motion_out;
+  double capture_rate = 100, noise = 0;
+  unsigned long long seed = 1;
 };
 
 void run_simulate(const SimulateArgs& args) {
@@ -58,6 +63,13 @@ void run_simulate(const SimulateArgs& args) {
               spec.name.c_str(), sim.ok() ? "ok" : (sim.failure.empty() ? "blew up" : sim.failure.c_str()), done,
               spec.steps, sim.seconds, done > 0 ? 1e3 * sim.seconds / done : 0.0, args.out.c_str(),
               scene.has_robot() ? ", robot.pvd, controls.csv" : "");
+  if (!args.markers.empty() && sim.steps_done() > 0) {
+    const MotionData motion = capture_scene_motion(scene, sim.states, args.markers, args.capture_rate, args.noise, args.seed);
+    const std::string path = args.motion_out.empty() ? path_in(args.out, "motion.csv") : args.motion_out;
+    write_text_file(path, format_motion_csv(motion));
+    std::printf("motion capture: %d markers, %d samples at %g Hz, noise %g m (seed %llu) in %s\n", motion.num_markers(),
+                static_cast<int>(motion.times.size()), args.capture_rate, args.noise, args.seed, path.c_str());
+  }
   if (!sim.ok()) set_exit_code(1);
 }
 
@@ -75,6 +87,11 @@ void add_simulate(CLI::App& app) {
                   "viewer keep all")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--markers", args->markers, "markers CSV: also write a motion-capture CSV of them (motion.csv)");
+  cmd->add_option("--capture-rate", args->capture_rate, "motion capture rate, Hz")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--noise", args->noise, "Gaussian noise on every captured coordinate, standard deviation, m")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", args->seed, "seed of the noise")->capture_default_str();
+  cmd->add_option("--motion-out", args->motion_out, "where the motion CSV goes (default: OUT/motion.csv)");
   cmd->add_flag("--quiet,-q", args->quiet, "no progress output");
   cmd->callback([args] { run_simulate(*args); });
 }

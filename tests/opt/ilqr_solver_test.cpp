@@ -205,8 +205,10 @@ namespace {
 // perturb x_i … x_{i+1−k} and u_i, solve the step again, compare x_{i+1}.
 TEST(StageTransition, MatchesFiniteDifferencesOfTheStepSolve) {
   const CarriedSystem c = yumi_gripped_bar();
+  for (const double eta : {0.0, 30.0})  // viscous damping: lag blocks (c_l/h²)M + (b_l/h)D
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
     Problem p = carried_problem(c, scheme, 0.01, 4);
+    if (eta > 0) p = with_viscosity(p, c.mesh, eta);
     p.terms.push_back(test_node_term(0, 4, c.x0.head<3>(), 1, 0));
     MatX U(4, p.num_controls());
     for (int k = 0; k < 4; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.03, 0.03) * (k + 1)).transpose();
@@ -248,8 +250,11 @@ namespace {
 // random directions, x_{i+1}(w) being the step solve.
 TEST(StageTransition, CurvatureMatchesSecondDifferencesOfTheStepSolve) {
   for (const CarriedSystem& c : {yumi_gripped_bar(), yumi_tcp_pendulum()})
+    for (const double eta : {0.0, 30.0})
     for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+      if (eta > 0 && c.mesh.num_tets() == 0) continue;
       Problem p = carried_problem(c, scheme, 0.01, 3);
+      if (eta > 0) p = with_viscosity(p, c.mesh, eta);
       p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
       MatX U(3, p.num_controls());
       for (int k = 0; k < 3; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.05, 0.05) * (k + 1)).transpose();
@@ -297,8 +302,10 @@ namespace {
 
 TEST(StageTransition, StructuredRiccatiProductsEqualDenseOnes) {
   const CarriedSystem c = yumi_gripped_bar();
+  for (const double eta : {0.0, 30.0})
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
     Problem p = carried_problem(c, scheme, 0.01, 3);
+    if (eta > 0) p = with_viscosity(p, c.mesh, eta);
     p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
     for (int k = 0; k < 3; ++k) p.terms.push_back(test_control_term(k, 0, 1.0, 0.0));  // two control lags
     MatX U(3, p.num_controls());

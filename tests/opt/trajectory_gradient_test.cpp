@@ -21,6 +21,7 @@ struct GradientCase {
   CarriedSystem carried;
   BdfScheme scheme;
   bool contact;
+  double viscosity = 0;  ///< η, Pa·s
 };
 void PrintTo(const GradientCase& c, std::ostream* os) { *os << c.name; }
 
@@ -32,6 +33,8 @@ std::vector<GradientCase> gradient_cases() {
     cases.push_back({"pendulum_cable_" + scheme.name, yumi_tcp_pendulum(), scheme, false});
     // Mass-proportional damping changes every c_j (make_problem's h = 0.01).
     cases.push_back({"bar_coupling_contact_damped_" + scheme.name, yumi_gripped_bar(), scheme.with_damping(5.0, 0.01), true});
+    // Viscous material damping (Kelvin–Voigt): the lag blocks gain (b_l/h)D, both dampings together.
+    cases.push_back({"bar_coupling_contact_viscous_" + scheme.name, yumi_gripped_bar(), scheme.with_damping(5.0, 0.01), true, 40.0});
   }
   return cases;
 }
@@ -52,6 +55,7 @@ Problem make_problem(const GradientCase& c, int steps) {
     for (int i = 0; i < system.num_nodes(); ++i) nodes[i] = i;
     system.terms.push_back(std::make_shared<PlaneContactEnergy>(plane, nodes));
   }
+  if (c.viscosity > 0) system.viscosity = std::make_shared<const ViscousDamping>(c.carried.mesh, c.viscosity);
   Problem p;
   p.model = std::make_shared<const StepModel>(system, c.scheme, 0.01);
   p.points = c.carried.points;

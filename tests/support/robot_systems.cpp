@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "fling/mesh/box_mesh.hpp"
+#include "fling/physics/viscous_damping.hpp"
 #include "fling/physics/cable_energy.hpp"
 #include "fling/physics/coupling_energy.hpp"
 #include "fling/physics/gravity_energy.hpp"
@@ -68,7 +69,7 @@ CarriedSystem yumi_gripped_bar() {
   system.num_anchors = static_cast<int>(gripped.size());
 
   auto points = std::make_shared<const RobotPoints>(arm.model, attach_points(*arm.model, arm.data, arm.tcp, world));
-  return {"yumi_gripped_bar", std::move(system), points, arm.u0, flatten(mesh.rest)};
+  return {"yumi_gripped_bar", std::move(system), points, arm.u0, flatten(mesh.rest), mesh};
 }
 
 CarriedSystem yumi_tcp_pendulum(double cable_transition) {
@@ -107,7 +108,7 @@ CarriedSystem yumi_hanging_rod() {
   system.terms.push_back(std::make_shared<CouplingEnergy>(couplings));
   system.num_anchors = static_cast<int>(world.size());
   auto points = std::make_shared<const RobotPoints>(arm.model, attach_points(*arm.model, arm.data, arm.tcp, world));
-  return {"yumi_hanging_rod", std::move(system), points, arm.u0, flatten(mesh.rest)};
+  return {"yumi_hanging_rod", std::move(system), points, arm.u0, flatten(mesh.rest), mesh};
 }
 
 std::vector<int> hanging_rod_tip(const CarriedSystem& rod) {
@@ -117,6 +118,14 @@ std::vector<int> hanging_rod_tip(const CarriedSystem& rod) {
   for (Eigen::Index i = 0; i < rod.x0.size() / 3; ++i)
     if (rod.x0[3 * i + 2] < bottom + 1e-9) tip.push_back(static_cast<int>(i));
   return tip;
+}
+
+Problem with_viscosity(const Problem& p, const TetMesh& mesh, double eta) {
+  MechanicalSystem system = p.model->system();
+  system.viscosity = std::make_shared<const ViscousDamping>(mesh, eta);
+  Problem out = p;
+  out.model = std::make_shared<const StepModel>(system, p.model->scheme(), p.model->time_step(), p.model->options());
+  return out;
 }
 
 std::vector<CarriedSystem> all_carried_systems() { return {yumi_gripped_bar(), yumi_tcp_pendulum(), yumi_hanging_rod()}; }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "fling/mesh/tet_mesh.hpp"
 #include "fling/opt/problem.hpp"
 #include "fling/physics/mechanical_system.hpp"
 #include "fling/robot/robot_points.hpp"
@@ -19,7 +20,11 @@ struct CarriedSystem {
   std::shared_ptr<const RobotPoints> points;  ///< anchor j of the system is point j
   VecX u0;  ///< the configuration at which the points were attached (n_c)
   VecX x0;  ///< the initial state (#nodes·3, m): the gripped nodes coincide with their points at u0
+  TetMesh mesh;  ///< the object's mesh (no tets for a point mass)
 };
+
+/// `p` with viscous material damping η (Pa·s) on `mesh`'s tets: the same system, scheme, h and options.
+Problem with_viscosity(const Problem& p, const TetMesh& mesh, double eta);
 
 inline void PrintTo(const CarriedSystem& c, std::ostream* os) { *os << c.name; }
 

@@ -43,7 +43,7 @@ VecX adjoint_gradient(const Problem& problem, Trajectory& traj, const Trajectory
   for (int j = n - 1; j >= 0; --j) {
     // x_{j+1} enters g_j (as the unknown) and g_{j+l} (as lag l).
     rhs = -dO_dX.segment(static_cast<Eigen::Index>(j) * nx, nx);
-    for (int l = 1; l <= k && j + l < n; ++l) rhs -= model.lag_mass(l).cwiseProduct(lambda[j + l]);
+    for (int l = 1; l <= k && j + l < n; ++l) model.add_lag_block_times(l, lambda[j + l], -1.0, rhs);  // B_l symmetric
     traj.data[j].factor->solve(rhs, lambda[j]);  // ∂g_j/∂x_{j+1} is symmetric
   }
   VecX grad = dO_dU;
@@ -72,7 +72,7 @@ MatX sensitivity_rows(const Problem& problem, Trajectory& traj, const Trajectory
     rhs.setZero();
     for (Eigen::Index c = 0; c < m; ++c)
       if (rows[c] / nx == j) rhs(rows[c] % nx, c) = -1.0;
-    for (int l = 1; l <= k && j + l < n; ++l) rhs -= model.lag_mass(l).asDiagonal() * Lambda[j + l];
+    for (int l = 1; l <= k && j + l < n; ++l) model.add_lag_block_times(l, Lambda[j + l], -1.0, rhs);
     traj.data[j].factor->solve(rhs, Lambda[j]);
   }
   for (int i = 0; i < n; ++i) out.middleCols(static_cast<Eigen::Index>(i) * nc, nc) = Lambda[i].transpose() * lin.dg_du[i];
@@ -84,16 +84,20 @@ MatX sensitivity_matrix(const Problem& problem, Trajectory& traj, const Trajecto
   const int k = problem.model->scheme().history_size();
   const StepModel& model = *problem.model;
   MatX S = MatX::Zero(static_cast<Eigen::Index>(n) * nx, static_cast<Eigen::Index>(n) * nc);
-  MatX rhs(nx, nc), block(nx, nc);
+  MatX rhs(nx, nc), block(nx, nc), lag_in, lag_out;
   // Block (j, i) = dx_{j+1}/du_i: A_j S_{j,i} = −δ_{ji} ∂g_j/∂u_j − Σ_l B_l S_{j−l,i}.
   for (int j = 0; j < n; ++j) {
     // All columns i ≤ j of block row j at once: one multi right-hand-side solve.
     const Eigen::Index cols = static_cast<Eigen::Index>(j + 1) * nc;
     rhs.setZero(nx, cols);
     rhs.rightCols(nc) = -lin.dg_du[j];
-    for (int l = 1; l <= k && j - l >= 0; ++l)
-      rhs.leftCols(static_cast<Eigen::Index>(j - l + 1) * nc) -=
-          model.lag_mass(l).asDiagonal() * S.block(static_cast<Eigen::Index>(j - l) * nx, 0, nx, static_cast<Eigen::Index>(j - l + 1) * nc);
+    for (int l = 1; l <= k && j - l >= 0; ++l) {
+      const Eigen::Index lag_cols = static_cast<Eigen::Index>(j - l + 1) * nc;
+      lag_in = S.block(static_cast<Eigen::Index>(j - l) * nx, 0, nx, lag_cols);
+      lag_out.setZero(nx, lag_cols);
+      model.add_lag_block_times(l, lag_in, -1.0, lag_out);
+      rhs.leftCols(lag_cols) += lag_out;
+    }
     traj.data[j].factor->solve(rhs, block);
     S.block(static_cast<Eigen::Index>(j) * nx, 0, nx, cols) = block;
   }

@@ -4,7 +4,8 @@
 /// rollout, which every solver consumes (Newton's sensitivities here, DDP's f_x, f_u later):
 ///   ∂g_i/∂x_{i+1}      the step's own factorization of the exact matrix at its solution (kept by the
 ///                       rollout, never refactored: Trajectory::data[i].factor);
-///   ∂g_i/∂x_{i+1−l}    = (c_l/h²) M, diagonal and constant (l = 1…k; StepModel::lag_mass);
+///   ∂g_i/∂x_{i+1−l}    = B_l = (c_l/h²) M + (b_l/h) D, constant (l = 1…k; StepModel::add_lag_block_times),
+///                       diagonal without viscous damping D;
 ///   ∂g_i/∂u_i          dense #x × n_c, through the coupling and the kinematics.
 #include <vector>
 

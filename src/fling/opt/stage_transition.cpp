@@ -10,6 +10,12 @@ void stage_transition_blocks(const Problem& p, Trajectory& traj, const Trajector
                              StageTransition& out) {
   const MatX mass_over_h2 = p.model->mass_over_h2().asDiagonal();
   traj.data[i].factor->solve(mass_over_h2, out.P);
+  if (p.model->has_viscosity()) {
+    const MatX D = p.model->viscous_matrix();
+    traj.data[i].factor->solve(D, out.Q);
+  } else {
+    out.Q.resize(0, 0);
+  }
   traj.data[i].factor->solve(lin.dg_du[i], out.Xu);
   out.Xu = -out.Xu;
 }
@@ -22,7 +28,10 @@ void stage_transition(const Problem& p, const StageLayout& L, Trajectory& traj, 
   stage_transition_blocks(p, traj, lin, i, t);
   Fz.setZero(nz, nz);
   Fu.setZero(nz, nc);
-  for (int l = 1; l <= hist; ++l) Fz.block(0, L.state_offset(l - 1), nx, nx) = -p.model->scheme().c[l] * t.P;
+  for (int l = 1; l <= hist; ++l) {
+    Fz.block(0, L.state_offset(l - 1), nx, nx) = -p.model->scheme().c[l] * t.P;
+    if (t.Q.size() > 0) Fz.block(0, L.state_offset(l - 1), nx, nx) -= p.model->viscous_weight(l) * t.Q;
+  }
   Fu.topRows(nx) = t.Xu;
   for (int l = 1; l < L.state_blocks; ++l) Fz.block(L.state_offset(l), L.state_offset(l - 1), nx, nx).setIdentity();
   if (L.control_blocks > 0) Fu.block(L.control_offset(0), 0, nc, nc).setIdentity();
@@ -37,6 +46,10 @@ void transition_transpose_times(const Problem& p, const StageLayout& L, const St
   const VecX Ptv = t.P.transpose() * v.head(nx);
   Fz_t_v.setZero(L.size());
   for (int l = 1; l <= hist; ++l) Fz_t_v.segment(L.state_offset(l - 1), nx) = -c[l] * Ptv;
+  if (t.Q.size() > 0) {
+    const VecX Qtv = t.Q.transpose() * v.head(nx);
+    for (int l = 1; l <= hist; ++l) Fz_t_v.segment(L.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * Qtv;
+  }
   for (int l = 1; l < L.state_blocks; ++l) Fz_t_v.segment(L.state_offset(l - 1), nx) += v.segment(L.state_offset(l), nx);
   for (int m = 1; m < L.control_blocks; ++m)
     Fz_t_v.segment(L.control_offset(m - 1), nc) += v.segment(L.control_offset(m), nc);
@@ -55,6 +68,11 @@ void riccati_products(const Problem& p, const StageLayout& L, const StageTransit
   out.VP.noalias() = V.leftCols(nx) * t.P;
   out.VFz.setZero(nz, nz);
   for (int l = 1; l <= hist; ++l) out.VFz.middleCols(L.state_offset(l - 1), nx) = -c[l] * out.VP;
+  const bool viscous = t.Q.size() > 0;
+  if (viscous) {
+    out.VQ.noalias() = V.leftCols(nx) * t.Q;
+    for (int l = 1; l <= hist; ++l) out.VFz.middleCols(L.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * out.VQ;
+  }
   for (int l = 1; l < L.state_blocks; ++l) out.VFz.middleCols(L.state_offset(l - 1), nx) += V.middleCols(L.state_offset(l), nx);
   for (int m = 1; m < L.control_blocks; ++m)
     out.VFz.middleCols(L.control_offset(m - 1), nc) += V.middleCols(L.control_offset(m), nc);
@@ -64,6 +82,11 @@ void riccati_products(const Problem& p, const StageLayout& L, const StageTransit
   out.PtVFz.noalias() = t.P.transpose() * out.VFz.topRows(nx);
   out.FzVFz.setZero(nz, nz);
   for (int l = 1; l <= hist; ++l) out.FzVFz.middleRows(L.state_offset(l - 1), nx) = -c[l] * out.PtVFz;
+  if (viscous) {
+    out.QtVFz.noalias() = t.Q.transpose() * out.VFz.topRows(nx);
+    for (int l = 1; l <= hist; ++l)
+      out.FzVFz.middleRows(L.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * out.QtVFz;
+  }
   for (int l = 1; l < L.state_blocks; ++l)
     out.FzVFz.middleRows(L.state_offset(l - 1), nx) += out.VFz.middleRows(L.state_offset(l), nx);
   for (int m = 1; m < L.control_blocks; ++m)
@@ -106,6 +129,21 @@ MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Traje
     const int ol = L.state_offset(l - 1);
     for (int m = 1; m <= hist; ++m) C.block(ol, L.state_offset(m - 1), nx, nx) = (c[l] * c[m]) * PtTP;
     C.block(ol, nz, nx, nc) = -c[l] * (PtTXu + Pt_d2g_xu);  // the x–u block seen through G, and T's
+  }
+  if (t.Q.size() > 0) {
+    // Viscous damping: lag l's x rows are −Y_l = −(c_l P + w_l Q), so Y_lᵀTY_m gains the Q products.
+    const MatX TQ = T * t.Q;
+    const MatX PtTQ = t.P.transpose() * TQ, QtTQ = t.Q.transpose() * TQ;
+    const MatX Qt_xu = t.Q.transpose() * (TXu + cd.d2g_xu);
+    for (int l = 1; l <= hist; ++l) {
+      const int ol = L.state_offset(l - 1);
+      const double wl = p.model->viscous_weight(l);
+      for (int m = 1; m <= hist; ++m) {
+        const double wm = p.model->viscous_weight(m);
+        C.block(ol, L.state_offset(m - 1), nx, nx) += (c[l] * wm) * PtTQ + (wl * c[m]) * PtTQ.transpose() + (wl * wm) * QtTQ;
+      }
+      C.block(ol, nz, nx, nc) -= wl * Qt_xu;
+    }
   }
   C.bottomRightCorner(nc, nc) = XutTXu + Xut_d2g_xu + Xut_d2g_xu.transpose() + cd.d2g_uu;
   C.bottomLeftCorner(nc, nz) = C.topRightCorner(nz, nc).transpose();

@@ -2,9 +2,10 @@
 #pragma once
 /// The transition z_{i+1} = f(z_i, u_i) of the augmented state (Eq. 28) to first and second order, by the
 /// implicit function theorem (Eq. 30). F_z = ∂z_{i+1}/∂z_i and F_u = ∂z_{i+1}/∂u_i are a shift of z plus
-/// one dense block row (the x_{i+1} rows); since every lag's ∂g/∂x_{i+1−l} = (c_l/h²)M, all lags share
-/// one dense block, so a stage's transition is two dense blocks:
-///   P   = (∂g_i/∂x_{i+1})⁻¹ M / h²       (#x × #x; the x_{i+1} rows of F_z are −c_l P, l = 1…k)
+/// one dense block row (the x_{i+1} rows); since every lag's ∂g/∂x_{i+1−l} = (c_l/h²)M + (b_l/h)D, all lags
+/// share one dense block (two with viscous damping D), so a stage's transition is two (three) dense blocks:
+///   P   = (∂g_i/∂x_{i+1})⁻¹ M / h²       (#x × #x; the x_{i+1} rows of F_z are −c_l P − (b_l/h) Q, l = 1…k)
+///   Q   = (∂g_i/∂x_{i+1})⁻¹ D            (#x × #x; empty without viscous damping)
 ///   X_u = −(∂g_i/∂x_{i+1})⁻¹ ∂g_i/∂u_i   (#x × n_c; the x_{i+1} rows of F_u)
 /// from the step's kept factor by multi right-hand-side solves (no refactorization). The Riccati sweep
 /// works on these blocks and never forms F_z.
@@ -15,6 +16,7 @@ namespace fling {
 
 struct StageTransition {
   MatX P;   ///< (∂g_i/∂x_{i+1})⁻¹ M / h²
+  MatX Q;   ///< (∂g_i/∂x_{i+1})⁻¹ D, empty without viscous damping
   MatX Xu;  ///< −(∂g_i/∂x_{i+1})⁻¹ ∂g_i/∂u_i
 };
 
@@ -39,7 +41,7 @@ struct RiccatiProducts {
   MatX FzVFz;  ///< F_zᵀ V F_z
   MatX FuVFz;  ///< F_uᵀ V F_z, n_c × #z
   MatX FuVFu;  ///< F_uᵀ V F_u
-  MatX VP, PtVFz;  ///< scratch
+  MatX VP, PtVFz, VQ, QtVFz;  ///< scratch
 };
 void riccati_products(const Problem& problem, const StageLayout& layout, const StageTransition& t, const MatX& V,
                       RiccatiProducts& out);

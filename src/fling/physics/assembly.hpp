@@ -20,13 +20,17 @@ class SystemPattern {
   /// Value-array index of the diagonal entry (i, i) of the Hessian.
   const std::vector<int>& diagonal_slots() const { return diagonal_slots_; }
 
+  /// Value-array index of each entry of the system's ViscousDamping::matrix_pattern (empty without one): the
+  /// Hessian's structure holds D's stencil, so D, the step Jacobian and the lag blocks share one pattern.
+  const std::vector<int>& viscous_slots() const { return viscous_slots_; }
+
   const std::vector<int>& hessian_slots(size_t term) const { return hessian_slots_[term]; }
   const std::vector<int>& anchor_slots(size_t term) const { return anchor_slots_[term]; }
   size_t max_term_entries() const { return max_entries_; }
 
  private:
   SpMat hessian_, anchor_jacobian_;
-  std::vector<int> diagonal_slots_;
+  std::vector<int> diagonal_slots_, viscous_slots_;
   std::vector<std::vector<int>> hessian_slots_, anchor_slots_;
   size_t max_entries_ = 0;
 };

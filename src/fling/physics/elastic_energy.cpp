@@ -53,6 +53,18 @@ void ElasticEnergy::add_gradient(const VecX& x, const VecX& /*anchors*/, VecX& g
   }
 }
 
+void ElasticEnergy::add_parameter_gradients(const VecX& x, VecX& g_mu, VecX& g_kappa) const {
+  for (int t = 0; t < num_tets(); ++t) {
+    const Eigen::Matrix<double, 3, 4> X = corners(x, t);
+    const Vec12 gm = tet_gradient(X, rest_[t], 1.0, 0.0);
+    const Vec12 gk = tet_gradient(X, rest_[t], 0.0, 1.0);
+    for (int k = 0; k < 4; ++k) {
+      g_mu.segment<3>(3 * tets_[t][k]) += gm.segment<3>(3 * k);
+      g_kappa.segment<3>(3 * tets_[t][k]) += gk.segment<3>(3 * k);
+    }
+  }
+}
+
 void ElasticEnergy::hessian_pattern(std::vector<SparseEntry>& entries) const {
   entries.reserve(entries.size() + 144 * tets_.size());
   for (const auto& tet : tets_)

@@ -24,6 +24,10 @@ class ElasticEnergy final : public EnergyTerm {
   /// Per tet, tet_hessian_directional with dX the corners of v (analytic third derivative of Eq. 1).
   void hessian_directional_values(const VecX& x, const VecX& anchors, const VecX& v, double* out) const override;
 
+  /// ∂(∇ₓE_el)/∂μ and ∂(∇ₓE_el)/∂κ (Eq. 1 is linear in both): g_mu += ∇ₓE_el at (μ, κ) = (1, 0), g_kappa += at
+  /// (0, 1). For material identification (ident/parameter_sensitivity.hpp). @param x admissible (no inverted tet)
+  void add_parameter_gradients(const VecX& x, VecX& g_mu, VecX& g_kappa) const;
+
   int num_tets() const { return static_cast<int>(rest_.size()); }
   double mu() const { return mu_; }
   double kappa() const { return kappa_; }

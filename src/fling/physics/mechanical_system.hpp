@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// The mechanical system (a model: fixed after set-up): nodes with lumped masses, the potential-energy
-/// terms W = Σ_k W_k(x, a) acting on them, and the number of anchor points the terms read.
+/// terms W = Σ_k W_k(x, a) acting on them, the number of anchor points the terms read, and the optional viscous
+/// material damping.
 #include <memory>
 #include <vector>
 
 #include "fling/physics/energy_term.hpp"
+#include "fling/physics/viscous_damping.hpp"
 
 namespace fling {
 
@@ -13,6 +15,9 @@ struct MechanicalSystem {
   VecX node_mass;  ///< #nodes, kg (> 0)
   int num_anchors = 0;
   std::vector<std::shared_ptr<const EnergyTerm>> terms;
+  /// Viscous material damping D (Kelvin–Voigt); null: none. Not a potential of x: the step model folds it in
+  /// with the scheme's velocity (sim/step_model.hpp).
+  std::shared_ptr<const ViscousDamping> viscosity;
 
   int num_nodes() const { return static_cast<int>(node_mass.size()); }
   int num_dofs() const { return 3 * num_nodes(); }

@@ -13,6 +13,7 @@
 #include "fling/physics/elastic_energy.hpp"
 #include "fling/physics/gravity_energy.hpp"
 #include "fling/physics/plane_contact_energy.hpp"
+#include "fling/physics/viscous_damping.hpp"
 #include "fling/scene/handle_path.hpp"
 #include "fling/scene/scene.hpp"
 #include "fling/io/csv.hpp"
@@ -191,6 +192,7 @@ Scene build_scene(const SceneSpec& spec) {
     system.node_mass = lumped_node_masses(scene.mesh, o.density);
     try {
       system.terms.push_back(std::make_shared<ElasticEnergy>(scene.mesh, o.shear_modulus, o.bulk_modulus));
+      if (o.viscosity > 0) system.viscosity = std::make_shared<const ViscousDamping>(scene.mesh, o.viscosity);
     } catch (const InputError& e) {
       throw e.located(spec.file, "/object");
     }

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "fling/scene/json_reader.hpp"
+#include "fling/scene/material_override.hpp"
 #include "fling/scene/scene_readers.hpp"
 #include "fling/scene/scene_spec.hpp"
 
@@ -79,6 +80,8 @@ void read_object(const JsonObject& o, ObjectSpec& spec) {
     spec.shear_modulus = mat.positive("shear_modulus");
     spec.bulk_modulus = mat.number("bulk_modulus");
     if (spec.bulk_modulus < 0) throw mat.error("bulk_modulus", "must be non-negative");
+    spec.viscosity = mat.number("viscosity", 0.0);
+    if (!(spec.viscosity >= 0) || !std::isfinite(spec.viscosity)) throw mat.error("viscosity", "must be a finite number >= 0 (Pa·s)");
     mat.finish();
   }
   if (o.has("node_sets")) {
@@ -345,6 +348,11 @@ SceneSpec read_scene_document(const json& doc, const std::string& path, const st
   const std::string init = root.string("initial_state", "equilibrium");
   if (init != "equilibrium" && init != "rest") throw root.error("initial_state", "expected \"equilibrium\" or \"rest\"");
   s.initial_state = init == "equilibrium" ? InitialState::equilibrium : InitialState::rest;
+  if (root.has("material_override")) {  // identified parameters (`fling identify`'s identified.json) win
+    const std::string file = resolve(s.folder, root.string("material_override"));
+    if (!std::filesystem::is_regular_file(file)) throw root.error("material_override", "file not found: " + file);
+    for (const auto& [p, value] : read_material_override(file)) set_material_parameter(s, p, value);
+  }
   root.finish();
   return s;
 }

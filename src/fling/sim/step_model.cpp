@@ -22,12 +22,47 @@ StepModel::StepModel(MechanicalSystem system, BdfScheme scheme, double time_step
   force_scale_ = 9.81 * system_.node_mass.norm();
   pattern_ = std::make_shared<const SystemPattern>(system_);
   symbolic_ = make_factorization(options_.linear_solver, pattern_->hessian_structure());
+  viscous_ = pattern_->hessian_structure();
+  has_viscosity_ = system_.viscosity && system_.viscosity->viscosity() > 0;
+  viscous_weight_.assign(scheme_.c.size(), 0.0);
+  if (has_viscosity_) {
+    std::vector<double> values(pattern_->viscous_slots().size());
+    system_.viscosity->matrix_values(values.data());
+    double* v = viscous_.valuePtr();
+    for (size_t e = 0; e < values.size(); ++e) v[pattern_->viscous_slots()[e]] += values[e];
+    for (size_t l = 0; l < scheme_.b.size() && l < viscous_weight_.size(); ++l) viscous_weight_[l] = scheme_.b[l] / h_;
+  }
+}
+
+void StepModel::add_lag_block_times(int l, const MatX& in, double scale, MatX& out) const {
+  out.noalias() += (scale * lag_mass(l)).asDiagonal() * in;
+  const double w = viscous_weight(l);
+  if (w != 0.0) out.noalias() += (scale * w) * (viscous_ * in);
+}
+
+void StepModel::add_lag_block_times(int l, const VecX& in, double scale, VecX& out) const {
+  out.array() += scale * lag_mass(l).array() * in.array();
+  const double w = viscous_weight(l);
+  if (w != 0.0) out.noalias() += (scale * w) * (viscous_ * in);
+}
+
+void StepModel::lag_block(int l, SpMat& matrix) const {
+  assert(matrix.nonZeros() == viscous_.nonZeros());
+  const double w = viscous_weight(l);
+  Eigen::Map<VecX>(matrix.valuePtr(), matrix.nonZeros()) = w * Eigen::Map<const VecX>(viscous_.valuePtr(), viscous_.nonZeros());
+  const std::vector<int>& diagonal = pattern_->diagonal_slots();
+  for (size_t r = 0; r < diagonal.size(); ++r) matrix.valuePtr()[diagonal[r]] += lag_mass(l)[static_cast<Eigen::Index>(r)];
 }
 
 void StepModel::residual(std::span<const VecX* const> states, const VecX& anchors, VecX& g) const {
   assert(static_cast<int>(states.size()) == scheme_.history_size() + 1);
   system_.gradient(*states[0], anchors, g);
   for (size_t l = 0; l < states.size(); ++l) g.array() += lag_mass_[l].array() * states[l]->array();
+  if (!has_viscosity_) return;
+  VecX velocity = VecX::Zero(g.size());  // ẋ_{i+1} = Σ_l (b_l/h) x_{i+1−l}
+  for (size_t l = 0; l < states.size(); ++l)
+    if (viscous_weight_[l] != 0.0) velocity += viscous_weight_[l] * *states[l];
+  g.noalias() += viscous_ * velocity;
 }
 
 void StepModel::step_jacobian(const VecX& x, const VecX& anchors, SpMat& matrix, AssemblyScratch& scratch) const {
@@ -35,6 +70,7 @@ void StepModel::step_jacobian(const VecX& x, const VecX& anchors, SpMat& matrix,
   double* values = matrix.valuePtr();
   const std::vector<int>& diagonal = pattern_->diagonal_slots();
   for (size_t r = 0; r < diagonal.size(); ++r) values[diagonal[r]] += lag_mass_[0][static_cast<Eigen::Index>(r)];
+  if (has_viscosity_) Eigen::Map<VecX>(values, matrix.nonZeros()) += viscous_weight_[0] * Eigen::Map<const VecX>(viscous_.valuePtr(), viscous_.nonZeros());
 }
 
 StepData::StepData(const StepModel& model)
@@ -49,28 +85,49 @@ void inertial_target(const BdfScheme& scheme, std::span<const VecX* const> histo
   for (int j = 1; j <= scheme.history_size(); ++j) y.noalias() -= (scheme.c[j] / scheme.c[0]) * *history[j - 1];
 }
 
+void viscous_target(const BdfScheme& scheme, std::span<const VecX* const> history, VecX& z) {
+  z.setZero(history[0]->size());
+  for (size_t j = 1; j < scheme.b.size() && j <= history.size(); ++j) z.noalias() -= (scheme.b[j] / scheme.b[0]) * *history[j - 1];
+}
+
 namespace {
 
-/// U(x) = (w/2)(x − y)ᵀM(x − y) + W(x, a) and its derivatives; w = 0 for statics.
+/// U(x) = (w/2)(x − y)ᵀM(x − y) + (wv/2)(x − z)ᵀD(x − z) + W(x, a) and its derivatives; w = wv = 0 for
+/// statics. The viscous part's gradient is D·(b₀x + Σ_{j≥1} b_j x_{i+1−j})/h = D ẋ_{i+1} with wv = b₀/h.
 struct IncrementalPotential {
   const StepModel& model;
   double w;
   const VecX& y;
   const VecX& anchors;
+  double wv = 0.0;
+  const VecX* z = nullptr;
 
   double value(const VecX& x) const {
     const double W = model.system().energy(x, anchors);
     if (!std::isfinite(W)) return std::numeric_limits<double>::infinity();
     if (w == 0.0) return W;
-    return 0.5 * w * (x - y).cwiseAbs2().dot(model.mass_diagonal()) + W;
+    double U = 0.5 * w * (x - y).cwiseAbs2().dot(model.mass_diagonal()) + W;
+    if (wv != 0.0) {
+      const VecX d = x - *z;
+      const VecX Dd = model.viscous_matrix() * d;
+      U += 0.5 * wv * d.dot(Dd);
+    }
+    return U;
   }
   void gradient(const VecX& x, VecX& g) const {
     model.system().gradient(x, anchors, g);
     if (w != 0.0) g.array() += w * model.mass_diagonal().array() * (x - y).array();
+    if (wv != 0.0) {
+      const VecX d = x - *z;
+      g.noalias() += wv * (model.viscous_matrix() * d);
+    }
   }
   void hessian(const VecX& x, HessianMode mode, StepData& data, double shift) const {
     assemble_hessian(model.system(), model.pattern(), x, anchors, mode, data.dg_dx, data.scratch);
     double* values = data.dg_dx.valuePtr();
+    if (wv != 0.0)
+      Eigen::Map<VecX>(values, data.dg_dx.nonZeros()) +=
+          wv * Eigen::Map<const VecX>(model.viscous_matrix().valuePtr(), model.viscous_matrix().nonZeros());
     const auto& diag = model.pattern().diagonal_slots();
     for (size_t i = 0; i < diag.size(); ++i) values[diag[i]] += w * model.mass_diagonal()[i] + shift;
   }
@@ -194,7 +251,10 @@ StepStatus solve_step_at(const StepModel& model, const BdfScheme& scheme, double
                          std::span<const VecX* const> history, const VecX& anchors, const VecX& previous_anchors,
                          int depth, StepData& data, bool factor_at_solution, const VecX* guess, StepCounts& counts) {
   inertial_target(scheme, history, data.target);
-  const IncrementalPotential U{model, scheme.inertia_weight(h), data.target, anchors};
+  const bool viscous = model.has_viscosity();
+  if (viscous) viscous_target(scheme, history, data.viscous_target);
+  const IncrementalPotential U{model, scheme.inertia_weight(h), data.target, anchors, viscous ? scheme.b[0] / h : 0.0,
+                               &data.viscous_target};
   const auto start_value = [&]() {  // U at data.x, else at x_i (an inverted element at the start)
     double value = U.value(data.x);
     if (!std::isfinite(value)) {
@@ -215,7 +275,7 @@ StepStatus solve_step_at(const StepModel& model, const BdfScheme& scheme, double
 
   // Two half steps (BDF history at spacing h/2: x_i, x_{i−1/2}, x_{i−1}, the midpoint interpolated through
   // the last three states), the anchors halfway at the first; then the full step from where they end.
-  const VecX target = data.target;  // the half steps reuse data's buffers
+  const VecX target = data.target, target_viscous = data.viscous_target;  // the half steps reuse data's buffers
   const VecX& x0 = *history[0];
   const VecX& x1 = *history[1];
   const VecX x_half_before = history.size() >= 3 ? VecX((3.0 * x0 + 6.0 * x1 - *history[2]) / 8.0) : VecX(0.5 * (x0 + x1));
@@ -231,6 +291,7 @@ StepStatus solve_step_at(const StepModel& model, const BdfScheme& scheme, double
                            anchors_half, depth - 1, data, false, nullptr, counts);
   }
   data.target = target;
+  data.viscous_target = target_viscous;
   // A failed half step has nothing to say about the branch: the full step from the extrapolation, as always.
   if (status != StepStatus::converged) from_extrapolation();
   status = newton_minimize(U, data, factor_at_solution, start_value());

@@ -5,6 +5,10 @@
 /// The model is the single source of truth for the step residual
 ///   g(x_{i+1}; x_i … x_{i+1−k}, a) = M ẍ_{i+1} + ∇W(x_{i+1}, a)
 /// and its blocks: ∂g/∂x_{i+1} = (c₀/h²) M + ∇²W, ∂g/∂x_{i+1−j} = (c_j/h²) M, ∂g/∂a = ∂(∇W)/∂a.
+/// With viscous material damping D (physics/viscous_damping.hpp) g gains D ẋ_{i+1} = D Σ_j (b_j/h) x_{i+1−j}:
+/// ∂g/∂x_{i+1} += (b₀/h) D and the lag blocks become B_j = (c_j/h²) M + (b_j/h) D, sparse in the Hessian's
+/// pattern instead of diagonal. g stays linear in the lagged states. Every consumer of the lag blocks goes
+/// through `add_lag_block_times` / `lag_block`.
 #include <memory>
 #include <span>
 #include <vector>
@@ -32,9 +36,21 @@ class StepModel {
   const VecX& lag_mass(int l) const { return lag_mass_[static_cast<size_t>(l)]; }
   /// M/h²: c_l times it is lag_mass(l), so one solve with it serves every lag (the stage transitions).
   const VecX& mass_over_h2() const { return mass_over_h2_; }
-  /// g = Σ_{l=0..k} (c_l/h²) M x_{i+1−l} + ∇W(x_{i+1}, a), with states[l] = x_{i+1−l} (k + 1 of them).
+  /// True when the system has viscous damping D with η > 0.
+  bool has_viscosity() const { return has_viscosity_; }
+  /// D = η Σ_t V_t G_t G_tᵀ ⊗ I₃ in pattern().hessian_structure() (all zeros without viscosity), N·s/m.
+  const SpMat& viscous_matrix() const { return viscous_; }
+  /// b_l/h, the weight of D in ∂g/∂x_{i+1−l} (l = 0…k; 0 beyond the velocity stencil or without viscosity), 1/s.
+  double viscous_weight(int l) const { return viscous_weight_[static_cast<size_t>(l)]; }
+  /// out += scale · B_l · in, B_l = ∂g/∂x_{i+1−l} = (c_l/h²) M + (b_l/h) D (l = 1…k). @param in #x × m
+  void add_lag_block_times(int l, const MatX& in, double scale, MatX& out) const;
+  void add_lag_block_times(int l, const VecX& in, double scale, VecX& out) const;
+  /// B_l as a matrix of pattern().hessian_structure() (overwrites its values).
+  void lag_block(int l, SpMat& matrix) const;
+  /// g = Σ_{l=0..k} (c_l/h²) M x_{i+1−l} + (b_l/h) D x_{i+1−l} + ∇W(x_{i+1}, a), with states[l] = x_{i+1−l}
+  /// (k + 1 of them).
   void residual(std::span<const VecX* const> states, const VecX& anchors, VecX& g) const;
-  /// ∂g/∂x_{i+1} = (c₀/h²) M + ∇²W(x, a), the exact (never projected) matrix, into `matrix` of
+  /// ∂g/∂x_{i+1} = (c₀/h²) M + (b₀/h) D + ∇²W(x, a), the exact (never projected) matrix, into `matrix` of
   /// pattern().hessian_structure().
   void step_jacobian(const VecX& x, const VecX& anchors, SpMat& matrix, AssemblyScratch& scratch) const;
   /// f_ref of NewtonOptions::tolerance, N.
@@ -53,6 +69,9 @@ class StepModel {
   std::vector<VecX> lag_mass_;
   VecX mass_over_h2_;
   double force_scale_;
+  bool has_viscosity_ = false;
+  SpMat viscous_;
+  std::vector<double> viscous_weight_;
   std::shared_ptr<const SystemPattern> pattern_;
   std::shared_ptr<const SpdFactorization> symbolic_;
 };
@@ -75,13 +94,16 @@ struct StepData {
   StepStatus status = StepStatus::converged;
 
   // Scratch, reused.
-  VecX target, direction, trial, trial_g;
+  VecX target, viscous_target, direction, trial, trial_g;
   AssemblyScratch scratch;
 };
 
 /// The inertial target y and weight w of a step: the inertia term of U is (w/2)(x − y)ᵀM(x − y), i.e.
 /// w = c₀/h² and y = −(Σ_{j≥1} c_j x_{i+1−j}) / c₀. history[0] = x_i, history[1] = x_{i−1}, …
 void inertial_target(const BdfScheme& scheme, std::span<const VecX* const> history, VecX& y);
+
+/// The target z of the viscous term (b₀/2h)(x − z)ᵀD(x − z): z = −(Σ_{j≥1} b_j x_{i+1−j}) / b₀.
+void viscous_target(const BdfScheme& scheme, std::span<const VecX* const> history, VecX& z);
 
 /// Solves one implicit step: x_{i+1} = argmin U(x) by Newton's method with a backtracking (Armijo) line
 /// search that never accepts an inverted element, from `guess` or, if null, the constant-velocity

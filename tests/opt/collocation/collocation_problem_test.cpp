@@ -10,6 +10,7 @@
 #include "fling/opt/objective_derivatives.hpp"
 #include "support/pendulum_problem.hpp"
 #include "support/random.hpp"
+#include "support/robot_systems.hpp"
 #include "support/whip_problem.hpp"
 
 namespace fling::testing {
@@ -124,6 +125,20 @@ TEST_P(Collocation, ARolloutSatisfiesTheConstraints) {
   // The step's own convergence test: ‖g_i‖₂ ≤ tolerance · f_ref.
   EXPECT_LT(constraint_violation(g).max, 1e-9 * p.model->force_scale() * 1.0001);
   EXPECT_NEAR(objective_value(p, collocation_trajectory(cp, data)), objective_value(p, trajectory_ref(p, traj, U)), 1e-14);
+}
+
+TEST_P(Collocation, ViscousConstraintJacobianMatchesFiniteDifferences) {
+  // Viscous damping makes the lag blocks (c_l/h²)M + (b_l/h)D sparse in the Hessian's pattern.
+  const Problem p = with_viscosity(whip_problem(scheme(), 4), yumi_hanging_rod().mesh, 20.0);
+  const CollocationProblem cp(p);
+  const VecX z = perturbed_point(p, cp);
+  CollocationData d(cp);
+  decode_variables(cp, z, d);
+  VecX values(static_cast<Eigen::Index>(cp.jacobian_pattern().size()));
+  jacobian_values(cp, d, values);
+  const MatX J = dense(cp.num_constraints(), cp.num_variables(), cp.jacobian_pattern(), values, false);
+  const FdReport r = check_jacobian([&](const VecX& v) { return constraints_at(cp, v); }, z, J, {.step = 1e-6});
+  EXPECT_TRUE(r.passes(1e-6)) << r.summary();
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, Collocation, ::testing::Values("bdf1", "bdf2"));

@@ -39,8 +39,15 @@ CollocationProblem::CollocationProblem(const Problem& problem, CollocationHessia
     const int row0 = i * nx;
     for (int c = 0; c < A.outerSize(); ++c)
       for (SpMat::InnerIterator it(A, c); it; ++it) jacobian_.push_back({row0 + static_cast<int>(it.row()), state_offset(i + 1) + c});
-    for (int l = 1; l <= lags && i >= l; ++l)
-      for (int r = 0; r < nx; ++r) jacobian_.push_back({row0 + r, state_offset(i + 1 - l) + r});
+    for (int l = 1; l <= lags && i >= l; ++l) {
+      if (problem.model->viscous_weight(l) != 0.0) {  // B_l = (c_l/h²)M + (b_l/h)D: the Hessian's pattern
+        for (int c = 0; c < A.outerSize(); ++c)
+          for (SpMat::InnerIterator it(A, c); it; ++it)
+            jacobian_.push_back({row0 + static_cast<int>(it.row()), state_offset(i + 1 - l) + c});
+      } else {
+        for (int r = 0; r < nx; ++r) jacobian_.push_back({row0 + r, state_offset(i + 1 - l) + r});
+      }
+    }
     for (int r : anchor_rows_)
       for (int c = 0; c < nc; ++c) jacobian_.push_back({row0 + r, control_offset(i) + c});
   }
@@ -163,8 +170,14 @@ void jacobian_values(const CollocationProblem& cp, CollocationData& data, Eigen:
     values.segment(v, nnz) = Eigen::Map<const VecX>(data.dg_dx.valuePtr(), nnz);
     v += nnz;
     for (int l = 1; l <= model.scheme().history_size() && i >= l; ++l) {
-      values.segment(v, nx) = model.lag_mass(l);
-      v += nx;
+      if (model.viscous_weight(l) != 0.0) {
+        model.lag_block(l, data.dg_dx);
+        values.segment(v, nnz) = Eigen::Map<const VecX>(data.dg_dx.valuePtr(), nnz);
+        v += nnz;
+      } else {
+        values.segment(v, nx) = model.lag_mass(l);
+        v += nx;
+      }
     }
     // ∂g_i/∂u_i = ∂(∇ₓW)/∂a · ∂a/∂u.
     robot_points_forward(*p.points, data.controls.row(i).transpose(), data.points);

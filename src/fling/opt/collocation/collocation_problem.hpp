@@ -40,8 +40,9 @@ class CollocationProblem {
   int control_offset(int i) const { return num_steps() * num_dofs() + i * num_controls(); }
 
   /// The constraint Jacobian's pattern, one (row, col) per value, in the order jacobian_values writes.
-  /// Per step i: ∂g_i/∂x_{i+1} (the model's fixed ∇²W pattern, full, column by column), the diagonal lag
-  /// blocks ∂g_i/∂x_{i+1−l} = (c_l/h²) M for the lags that are variables (i ≥ l), and ∂g_i/∂u_i on the rows
+  /// Per step i: ∂g_i/∂x_{i+1} (the model's fixed ∇²W pattern, full, column by column), the lag blocks
+  /// ∂g_i/∂x_{i+1−l} = (c_l/h²) M (diagonal; with viscous damping, where b_l ≠ 0, + (b_l/h) D in the ∇²W
+  /// pattern) for the lags that are variables (i ≥ l), and ∂g_i/∂u_i on the rows
   /// that the anchors reach (the rows of ∂(∇ₓW)/∂a's pattern) × all n_c columns.
   const std::vector<SparseEntry>& jacobian_pattern() const { return jacobian_; }
   /// The lower triangle (row ≥ col) of the Hessian of the Lagrangian's pattern: the objective terms'
