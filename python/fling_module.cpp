@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "fling/api/evaluate_controls.hpp"
+#include "fling/api/identify_scene.hpp"
 #include "fling/api/plan_checks.hpp"
 #include "fling/api/result_folder.hpp"
 #include "fling/api/simulate_scene.hpp"
@@ -277,6 +278,32 @@ PYBIND11_MODULE(_fling, m) {
           return d;
         },
         py::arg("scene"), py::arg("controls"), py::arg("gradient"));
+
+  m.def("_identify",
+        [](const std::string& scene, const std::vector<std::string>& params, const std::string& markers,
+           const std::vector<std::pair<std::string, std::string>>& data,
+           const std::vector<std::pair<std::string, std::string>>& validate,
+           const std::vector<std::pair<std::string, double>>& initial,
+           const std::vector<std::tuple<std::string, double, double>>& bounds, double time_step, int max_iterations,
+           const std::string& out) {
+          IdentifySettings s;
+          s.params = params;
+          s.markers_csv = markers;
+          for (const auto& [csv, sc] : data) s.data.push_back({csv, sc});
+          for (const auto& [csv, sc] : validate) s.validate.push_back({csv, sc});
+          s.initial = initial;
+          for (const auto& [name, lo, hi] : bounds) s.bounds.push_back({name, lo, hi});
+          s.time_step = time_step;
+          s.lm.max_iterations = max_iterations;
+          std::string summary;
+          {
+            py::gil_scoped_release release;
+            const IdentifyResult r = identify_scene(scene, s);
+            if (!out.empty()) write_identification_folder(out, r);
+            summary = identification_summary_json(r);
+          }
+          return summary;
+        });
 
   m.def("_refined_check",
         [](const ScenePlan& plan, int factor) {

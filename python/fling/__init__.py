@@ -30,7 +30,7 @@ from ._fling import InputError, IterationLog, Scene, has_ipopt  # noqa: E402
 from . import _fling  # noqa: E402
 
 __all__ = ["InputError", "IterationLog", "Scene", "Plan", "Simulation", "Evaluation", "load_scene", "simulate",
-           "evaluate", "solve", "refined_check", "has_ipopt"]
+           "evaluate", "solve", "identify", "refined_check", "has_ipopt"]
 
 
 def load_scene(source: str | os.PathLike | Mapping[str, Any], *, folder: str | os.PathLike | None = None,
@@ -169,6 +169,32 @@ def solve(scene: Scene, solver: str = "newton", *, hessian: str | None = None, m
     native = _fling._solve(scene, solver, hessian, max_iterations, given, csv, refine, list(ipopt_options),
                            ipopt_gradient_scaling, ipopt_proximal, knot_spacing, accuracy, export_rate, callback)
     return Plan(native)
+
+
+def _motion(item: str | os.PathLike | tuple) -> tuple[str, str]:
+    if isinstance(item, tuple):
+        return os.fspath(item[0]), os.fspath(item[1])
+    return os.fspath(item), ""
+
+
+def identify(scene: str | os.PathLike, data: Sequence[str | os.PathLike | tuple], markers: str | os.PathLike,
+             params: Sequence[str], *, validate: Sequence[str | os.PathLike | tuple] = (),
+             init: Mapping[str, float] | None = None, bounds: Mapping[str, tuple[float, float]] | None = None,
+             time_step: float | None = None, max_iterations: int = 50, out: str | os.PathLike | None = None) -> dict:
+    """Fits material parameters to motion-capture data, as ``fling identify`` (docs/identification.md).
+
+    ``data``/``validate``: motion CSVs, each a path or ``(path, scene_path)`` for a motion of another scene;
+    ``params``: density, shear_modulus, bulk_modulus, damping, viscosity, coupling, cable; ``init``: start values
+    (default: the scene's); ``bounds``: ``{name: (lower, upper)}``. Returns what identification.json holds
+    (parameters with standard errors, correlations, per-marker RMS, validation, the iteration log); with ``out``
+    the result folder is written too (identified.json for a scene's "material_override").
+    """
+    bound_list = [(name, float(lo), float(hi)) for name, (lo, hi) in (bounds or {}).items()]
+    summary = _fling._identify(os.fspath(scene), list(params), os.fspath(markers), [_motion(d) for d in data],
+                               [_motion(d) for d in validate], [(k, float(v)) for k, v in (init or {}).items()],
+                               bound_list, float(time_step or 0.0), int(max_iterations),
+                               os.fspath(out) if out is not None else "")
+    return json.loads(summary)
 
 
 def refined_check(scene: Scene, plan: Plan, factor: int = 2) -> dict:

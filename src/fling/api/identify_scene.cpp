@@ -54,8 +54,8 @@ Motion load_motion(const MotionSource& source, const SceneSpec& base, const std:
 
 /// Simulates one motion with θ; with `jacobian`, also ∂r/∂θ. False (and out.failure) when the scene cannot be
 /// built at θ (its equilibrium fails) or a step does not converge.
-bool simulate_motion(const Motion& m, const std::vector<MaterialParameter>& params, const VecX& theta, double h_override,
-                     const std::vector<Marker>& markers, bool jacobian, Evaluation& out) {
+bool simulate_motion_at(const Motion& m, const std::vector<MaterialParameter>& params, const VecX& theta, double h_override,
+                        const std::vector<Marker>& markers, bool jacobian, Evaluation& out) {
   SceneSpec spec = m.spec;
   for (size_t j = 0; j < params.size(); ++j) set_material_parameter(spec, params[j], theta[static_cast<Eigen::Index>(j)]);
   if (h_override > 0) spec.time_step = h_override;
@@ -111,6 +111,23 @@ bool simulate_motion(const Motion& m, const std::vector<MaterialParameter>& para
     }
   }
   return true;
+}
+
+/// simulate_motion_at, with any error at a trial θ (a non-finite value, a scene that cannot be built) a failed
+/// evaluation: it runs inside a parallel loop, where nothing may escape.
+bool simulate_motion(const Motion& m, const std::vector<MaterialParameter>& params, const VecX& theta, double h_override,
+                     const std::vector<Marker>& markers, bool jacobian, Evaluation& out) {
+  out.failure.clear();
+  if (!theta.allFinite() || (theta.array() <= 0).any()) {
+    out.failure = "a parameter is not a positive finite number";
+    return false;
+  }
+  try {
+    return simulate_motion_at(m, params, theta, h_override, markers, jacobian, out);
+  } catch (const std::exception& e) {
+    out.failure = e.what();
+    return false;
+  }
 }
 
 MotionFit make_fit(const Motion& m, const Evaluation& e, bool ok) {
