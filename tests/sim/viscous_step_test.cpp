@@ -106,8 +106,12 @@ TEST_P(ViscousStep, TheMinimizationSolvesTheDampedResidualAndDissipates) {
       model.residual(ptr, bar.anchors(), g);
       EXPECT_LT(g.norm(), 1e-6 * model.force_scale()) << "step " << i;
     }
-    const VecX v = (t.states.back() - t.states[t.states.size() - 2]) / h;
-    return 0.5 * v.cwiseAbs2().dot(model.mass_diagonal());
+    double kinetic = 0;  // summed over the steps: the motion's energy before it settles
+    for (size_t k = 1; k < t.states.size(); ++k) {
+      const VecX v = (t.states[k] - t.states[k - 1]) / h;
+      kinetic += 0.5 * v.cwiseAbs2().dot(model.mass_diagonal());
+    }
+    return kinetic;
   };
   EXPECT_LT(kinetic_after(200.0), 0.5 * kinetic_after(0.0));
 }

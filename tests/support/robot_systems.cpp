@@ -86,7 +86,7 @@ CarriedSystem yumi_tcp_pendulum(double cable_transition) {
   const Vec3 down = Vec3(0.1, -0.05, -1.0).normalized();
   VecX x0 = tcp + (length + mass * kGravity.norm() / stiffness) * down;
   auto points = std::make_shared<const RobotPoints>(arm.model, std::vector<RobotPoint>{{arm.tcp, Vec3::Zero()}});
-  return {"yumi_tcp_pendulum", std::move(system), points, arm.u0, x0};
+  return {"yumi_tcp_pendulum", std::move(system), points, arm.u0, x0, TetMesh{}};
 }
 
 CarriedSystem yumi_hanging_rod() {
