@@ -15,6 +15,8 @@
 #include "fling/api/plan_checks.hpp"
 #include "fling/api/result_folder.hpp"
 #include "fling/api/simulate_scene.hpp"
+#include "fling/api/correct_plan.hpp"
+#include "fling/api/execution_json.hpp"
 #include "fling/api/solve_scene.hpp"
 #include "fling/api/summary.hpp"
 #include "fling/core/error.hpp"
@@ -296,5 +298,28 @@ PYBIND11_MODULE(_fling, m) {
           return d;
         },
         py::arg("plan"), py::arg("factor"));
+  // Issue 20: a plan on a plant (execute) and trial-to-trial correction; both return summary.json's text.
+  m.def("_execute",
+        [](ScenePtr scene, std::optional<MatX> controls, const std::string& csv, const std::string& plant,
+           const std::string& out) {
+          py::gil_scoped_release release;
+          const CommandedTrajectory command = controls ? commanded_from_controls(*scene, *controls) : commanded_from_csv(*scene, csv);
+          const PlanExecution e = execute_plan(*scene, command, read_plant(plant));
+          return out.empty() ? execution_summary_json(*scene, e) : write_execution_folder(out, *scene, e);
+        },
+        py::arg("scene"), py::arg("controls"), py::arg("csv"), py::arg("plant"), py::arg("out"));
+  m.def("_correct",
+        [](ScenePtr scene, std::optional<MatX> controls, const std::string& csv, const std::string& plant, int trials,
+           double tolerance, const std::string& out) {
+          py::gil_scoped_release release;
+          const MatX U0 = controls ? *controls : controls_at_steps(*scene, commanded_from_csv(*scene, csv));
+          CorrectSettings settings;
+          settings.trials = trials;
+          settings.tolerance = tolerance;
+          const PlanCorrection c = correct_plan(*scene, U0, read_plant(plant), settings);
+          return out.empty() ? correction_summary_json(*scene, c) : write_correction_folder(out, *scene, c);
+        },
+        py::arg("scene"), py::arg("controls"), py::arg("csv"), py::arg("plant"), py::arg("trials"), py::arg("tolerance"),
+        py::arg("out"));
   m.def("has_ipopt", &has_ipopt, "True when this fling was built with the Ipopt solver.");
 }

@@ -10,6 +10,10 @@ void add_simulate(CLI::App& app);
 void add_solve(CLI::App& app);
 /// `fling evaluate SCENE --controls FILE [--gradient]`: the objective, each term, and optionally dO/dU.
 void add_evaluate(CLI::App& app);
+/// `fling execute SCENE --plan DIR --plant PLANT.json`: the plan on a mismatched plant (api/execute_plan.hpp).
+void add_execute(CLI::App& app);
+/// `fling correct SCENE --plan DIR --plant PLANT.json --trials N`: trial-to-trial correction (api/correct_plan.hpp).
+void add_correct(CLI::App& app);
 /// `fling check SCENE`: validates and builds a scene, prints what it holds, runs nothing.
 void add_check(CLI::App& app);
 

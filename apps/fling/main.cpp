@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   fling::cli::add_check(app);
   fling::cli::add_solve(app);
   fling::cli::add_evaluate(app);
+  fling::cli::add_execute(app);
+  fling::cli::add_correct(app);
   fling::cli::add_render(app);
   try {
     app.parse(argc, argv);

@@ -30,7 +30,7 @@ from ._fling import InputError, IterationLog, Scene, has_ipopt  # noqa: E402
 from . import _fling  # noqa: E402
 
 __all__ = ["InputError", "IterationLog", "Scene", "Plan", "Simulation", "Evaluation", "load_scene", "simulate",
-           "evaluate", "solve", "refined_check", "has_ipopt"]
+           "evaluate", "solve", "execute", "correct", "refined_check", "has_ipopt"]
 
 
 def load_scene(source: str | os.PathLike | Mapping[str, Any], *, folder: str | os.PathLike | None = None,
@@ -169,6 +169,32 @@ def solve(scene: Scene, solver: str = "newton", *, hessian: str | None = None, m
     native = _fling._solve(scene, solver, hessian, max_iterations, given, csv, refine, list(ipopt_options),
                            ipopt_gradient_scaling, ipopt_proximal, knot_spacing, accuracy, export_rate, callback)
     return Plan(native)
+
+
+def _plan_source(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike):
+    if isinstance(plan, Plan):
+        return _controls(scene, plan.controls), ""
+    if isinstance(plan, (str, os.PathLike)):
+        path = Path(plan)
+        return None, os.fspath(path / "controls.csv" if path.is_dir() else path)
+    return _controls(scene, plan), ""
+
+
+def execute(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: str | os.PathLike, *,
+            out: str | os.PathLike | None = None) -> dict:
+    """Runs a plan (a Plan, steps × joints, a result folder or a joint trajectory CSV) on the plant file's
+    "reality", as ``fling execute``; returns summary.json's content (and writes the folder when ``out`` is given)."""
+    controls, csv = _plan_source(scene, plan)
+    return json.loads(_fling._execute(scene, controls, csv, os.fspath(plant), os.fspath(out) if out else ""))
+
+
+def correct(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: str | os.PathLike, *, trials: int = 3,
+            tolerance: float = 0.0, out: str | os.PathLike | None = None) -> dict:
+    """Trial-to-trial correction of a plan on the plant, as ``fling correct``; returns summary.json's content (every
+    trial's misses), and writes the folder when ``out`` is given."""
+    controls, csv = _plan_source(scene, plan)
+    return json.loads(_fling._correct(scene, controls, csv, os.fspath(plant), trials, tolerance,
+                                      os.fspath(out) if out else ""))
 
 
 def refined_check(scene: Scene, plan: Plan, factor: int = 2) -> dict:

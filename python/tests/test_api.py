@@ -144,3 +144,21 @@ def test_callback_exception_propagates(scenes):
 
     with pytest.raises(RuntimeError, match="stop here"):
         fling.solve(scene, callback=fail)
+
+
+def test_execute_and_correct_on_a_plant(tmp_path):
+    """Issue 20: a plan on a mismatched plant, then corrected from what is measured."""
+    scene = fling.load_scene(str(SCENES / "pendulum_hit_1.json"))
+    plan = fling.solve(scene, "newton", refine=1)
+    plant = tmp_path / "plant.json"
+    plant.write_text('{"overrides": {"damping": 0.5}, "tracking": {"delay": 0.015}, "noise": {"position": 1e-4}}')
+    e = fling.execute(scene, plan, plant, out=tmp_path / "execute")
+    assert e["status"] == "ok" and (tmp_path / "execute" / "index.html").exists()
+    assert e["measured"][0]["miss"] > 5e-3 > e["model"]["observed"][0]["miss"]
+    c = fling.correct(scene, plan.controls, plant, trials=2)
+    misses = [t["true"][0]["miss"] for t in c["trials"]]
+    assert misses[-1] < misses[0]
+    with pytest.raises(fling.InputError):
+        bad = tmp_path / "bad.json"
+        bad.write_text('{"tracking": {"lag": -1}}')
+        fling.execute(scene, plan, bad)

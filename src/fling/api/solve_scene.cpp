@@ -116,6 +116,7 @@ bool ExportReport::within_limits() const {
 
 ScenePlan solve_scene(const Scene& given, const SolveSettings& settings, const IterationCallback& on_iteration,
                       const AccuracyLevelCallback& on_level) {
+  if (given.spec.robust) return solve_robust_scene(given, settings, on_iteration);
   ScenePlan plan;
   plan.scene = scene_with_spline(given, settings);
   Problem problem = build_problem(*plan.scene, scene_objective(*plan.scene));

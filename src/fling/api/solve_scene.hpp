@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fling/api/plan_checks.hpp"
+#include "fling/api/robust_solve.hpp"
 #include "fling/api/solve_settings.hpp"
 #include "fling/opt/solve_result.hpp"
 #include "fling/opt/spline/spline_export.hpp"
@@ -69,6 +70,7 @@ struct ScenePlan {
   std::optional<ReplayCheck> replay;    ///< Newton, iLQR, DDP (Ipopt's trajectory already is the replay)
   std::optional<RefinedCheck> refined;  ///< when settings.refine > 1
   std::optional<IpoptReport> ipopt;
+  std::optional<RobustReport> robust;  ///< a scene with a "robust" section: every variant's task (robust_solve.hpp)
 };
 
 using IterationCallback = std::function<void(const IterationLog&)>;
@@ -78,5 +80,9 @@ using AccuracyLevelCallback = std::function<void(const AccuracyLevel&)>;
 /// any simulation. The plan keeps the scene it was solved on (plan.scene).
 ScenePlan solve_scene(const Scene& scene, const SolveSettings& settings, const IterationCallback& on_iteration = {},
                       const AccuracyLevelCallback& on_level = {});
+
+/// solve_scene for a scene with a "robust" section (robust_solve.cpp): Newton only; InputError for another
+/// solver, spline controls or the accuracy loop.
+ScenePlan solve_robust_scene(const Scene& scene, const SolveSettings& settings, const IterationCallback& on_iteration = {});
 
 }  // namespace fling

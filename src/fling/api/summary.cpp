@@ -108,6 +108,12 @@ std::string solve_summary_json(const ScenePlan& plan, const ResultFiles* files) 
   const std::string solver(to_string(plan.solver));
   json summary;
   if (plan.ipopt) summary["ipopt"] = ipopt_json(*plan.ipopt);
+  if (plan.robust) {
+    json variants = json::array();
+    for (const RobustVariantReport& v : plan.robust->variants)
+      variants.push_back({{"name", v.name}, {"ok", v.ok}, {"task_value", v.task_value}, {"task", metrics_json(v.task)}});
+    summary["robust"] = {{"aggregate", plan.robust->aggregate}, {"sharpness", plan.robust->sharpness}, {"variants", variants}};
+  }
   summary["scene"] = scene.spec.name;
   summary["scene_file"] = scene.spec.file;
   summary["solver"] = solver;

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "fling/scene/json_reader.hpp"
+#include "fling/scene/overrides_reader.hpp"
 #include "fling/scene/scene_readers.hpp"
 #include "fling/scene/scene_spec.hpp"
 
@@ -342,6 +343,7 @@ SceneSpec read_scene_document(const json& doc, const std::string& path, const st
   }
   if (root.has("objective")) s.objective = scene_detail::read_objective(root.object("objective"));
   if (root.has("solver")) s.solver = read_solver(root.object("solver"));
+  if (root.has("robust")) s.robust = scene_detail::read_robust(root.object("robust"));
   const std::string init = root.string("initial_state", "equilibrium");
   if (init != "equilibrium" && init != "rest") throw root.error("initial_state", "expected \"equilibrium\" or \"rest\"");
   s.initial_state = init == "equilibrium" ? InitialState::equilibrium : InitialState::rest;

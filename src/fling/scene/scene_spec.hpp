@@ -11,6 +11,7 @@
 #include "fling/physics/energy_term.hpp"
 #include "fling/physics/plane_contact_energy.hpp"
 #include "fling/scene/objective_spec.hpp"
+#include "fling/scene/robust_spec.hpp"
 #include "fling/sim/bdf.hpp"
 #include "fling/sim/newton_options.hpp"
 
@@ -139,6 +140,7 @@ struct SceneSpec {
   InitialState initial_state = InitialState::equilibrium;
   std::optional<ObjectiveSpec> objective;  ///< the "objective" section (build it with build_objective)
   SolverSpec solver;
+  std::optional<RobustSpec> robust;  ///< the "robust" section: optimize over model variants (docs/robustness.md)
 };
 
 /// Reads and validates a scene file; every error names the file, the JSON pointer and the value.

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: MIT
+#include "fling/api/execute_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+
+#include "fling/api/execution_json.hpp"
+#include "fling/api/result_folder.hpp"
+#include "fling/core/error.hpp"
+#include "fling/core/stopwatch.hpp"
+#include "fling/io/csv.hpp"
+#include "fling/io/output_file.hpp"
+#include "fling/io/vtk_series.hpp"
+#include "fling/scene/refined_scene.hpp"
+#include "fling/scene/scene_overrides.hpp"
+
+namespace fling {
+namespace {
+
+VecX per_joint(const std::vector<double>& values, int nc, const std::string& file, const std::string& field) {
+  if (values.empty()) return VecX::Zero(nc);
+  FLING_CHECK(values.size() == 1 || static_cast<int>(values.size()) == nc, file, field, std::to_string(values.size()) + " values",
+              "give one value for every joint or one per controlled joint (", nc, ")");
+  return values.size() == 1 ? VecX(VecX::Constant(nc, values[0])) : VecX(Eigen::Map<const VecX>(values.data(), nc));
+}
+
+std::vector<double> step_times(double h, int n) {
+  std::vector<double> t(n);
+  for (int i = 0; i < n; ++i) t[i] = (i + 1) * h;
+  return t;
+}
+
+}  // namespace
+
+CommandedTrajectory commanded_from_csv(const Scene& scene, const std::string& path) {
+  FLING_CHECK(scene.has_robot(), scene.spec.file, "/robot", "", "executing a plan needs a robot scene");
+  const JointTrajectory traj = read_joint_trajectory_csv(path);
+  const std::vector<std::string> names = controlled_names(*scene.robot);
+  CommandedTrajectory c;
+  c.times = traj.times;
+  c.positions.resize(traj.num_samples(), static_cast<Eigen::Index>(names.size()));
+  for (size_t j = 0; j < names.size(); ++j) {
+    const auto it = std::find(traj.joint_names.begin(), traj.joint_names.end(), names[j]);
+    FLING_CHECK(it != traj.joint_names.end(), path, "header", "", "no column for the controlled joint ", names[j]);
+    c.positions.col(static_cast<Eigen::Index>(j)) = traj.positions.col(it - traj.joint_names.begin());
+  }
+  if (std::abs(c.times.front()) <= 1e-12)
+    for (Eigen::Index j = 0; j < c.positions.cols(); ++j)
+      FLING_CHECK(std::abs(c.positions(0, j) - scene.initial_controls[j]) <= 1e-9, path, names[j] + " at t = 0",
+                  std::to_string(c.positions(0, j)), "differs from the scene's initial configuration ", scene.initial_controls[j]);
+  return c;
+}
+
+CommandedTrajectory commanded_from_controls(const Scene& scene, const MatX& controls) {
+  return {step_times(scene.spec.time_step, static_cast<int>(controls.rows())), controls};
+}
+
+MatX controls_at_steps(const Scene& scene, const CommandedTrajectory& command) {
+  const Eigen::Index nc = command.positions.cols();
+  return track_joint_trajectory(command.times, command.positions, scene.initial_controls,
+                                {VecX::Zero(nc), VecX::Zero(nc)}, step_times(scene.spec.time_step, scene.spec.steps));
+}
+
+Plant build_plant(const Scene& model_scene, const PlantSpec& spec) {
+  FLING_CHECK(model_scene.has_robot(), model_scene.spec.file, "/robot", "", "a plant runs a robot scene's joint trajectory");
+  Plant p;
+  p.spec = spec;
+  const int nc = model_scene.robot->num_controlled();
+  p.tracking.delay = per_joint(spec.tracking.delay, nc, spec.file, "/tracking/delay");
+  p.tracking.lag = per_joint(spec.tracking.lag, nc, spec.file, "/tracking/lag");
+  SceneSpec s = refined_spec(apply_overrides(model_scene.spec, spec.overrides, spec.file), spec.refine);
+  s.name = model_scene.spec.name + " on " + spec.name;
+  p.scene = std::make_shared<const Scene>(build_scene(s));
+  return p;
+}
+
+PlantRun run_plant(const Plant& plant, const std::vector<TaskObservation>& observations, const Scene& model_scene,
+                   const CommandedTrajectory& command, int trial) {
+  const auto start = Clock::now();
+  const Scene& s = *plant.scene;
+  PlantRun r;
+  const double h = s.spec.time_step;
+  r.executed = track_joint_trajectory(command.times, command.positions, s.initial_controls, plant.tracking,
+                                      step_times(h, s.spec.steps), std::min(1e-3, h / 4));
+  const Trajectory t = rollout(*s.model, s.initial_history, s.step_anchors(&r.executed));
+  r.states = t.states;
+  r.ok = t.ok();
+  if (!r.ok) {
+    r.failure = t.failure_message(h);
+    r.seconds = seconds_since(start);
+    return r;
+  }
+  r.task = task_metrics(s, r.states);
+  std::mt19937_64 rng(plant.spec.noise.seed + static_cast<std::uint64_t>(trial));
+  const MarkerNoise noise{plant.spec.noise.position, &rng};
+  const double H = model_scene.spec.time_step;
+  for (const TaskObservation& o : observations) r.measured.push_back(observe(o, r.states, plant.spec.refine, H, noise));
+  Eigen::Index size = 0;
+  for (const VecX& m : r.measured) size += m.size();
+  r.residual.resize(size);
+  Eigen::Index at = 0;
+  for (size_t i = 0; i < observations.size(); ++i) {
+    r.residual.segment(at, r.measured[i].size()) = std::sqrt(observations[i].weight) * (r.measured[i] - observations[i].reference);
+    at += r.measured[i].size();
+  }
+  r.seconds = seconds_since(start);
+  return r;
+}
+
+ModelPrediction predict(const Scene& scene, const std::vector<TaskObservation>& observations,
+                        const CommandedTrajectory& command) {
+  ModelPrediction m;
+  m.controls = controls_at_steps(scene, command);
+  const Trajectory t = rollout(*scene.model, scene.initial_history, scene.step_anchors(&m.controls));
+  m.states = t.states;
+  m.ok = t.ok();
+  if (!m.ok) {
+    m.failure = t.failure_message(scene.spec.time_step);
+    return m;
+  }
+  m.task = task_metrics(scene, m.states);
+  for (const TaskObservation& o : observations) m.observed.push_back(observe(o, m.states, 1, scene.spec.time_step));
+  m.residual = task_residuals(observations, m.states, 1, scene.spec.time_step);
+  return m;
+}
+
+PlanExecution execute_plan(const Scene& scene, const CommandedTrajectory& command, const PlantSpec& plant, int trial) {
+  FLING_CHECK(scene.spec.objective.has_value(), scene.spec.file, "/objective", "",
+              "executing a plan reports its task: the scene needs an objective");
+  const std::clock_t cpu = std::clock();
+  PlanExecution e;
+  e.observations = task_observations(scene);
+  e.plant = build_plant(scene, plant);
+  e.run = run_plant(e.plant, e.observations, scene, command, trial);
+  e.model = predict(scene, e.observations, command);
+  e.cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
+  return e;
+}
+
+std::string write_execution_folder(const std::string& dir, const Scene& scene, const PlanExecution& e) {
+  begin_result_folder(dir);
+  ResultFiles files = write_result_files(dir, *e.plant.scene, e.run.states, e.run.executed, "execute", {});
+  files.add("prediction", write_vtk_series(dir, "prediction", scene.mesh, e.model.states, scene.spec.time_step));
+  write_states_csv(path_in(dir, "prediction_states.csv"), e.model.states, scene.spec.time_step);
+  files.add("prediction_states", path_in(dir, "prediction_states.csv"));
+  const std::string summary = execution_summary_json(scene, e, &files);
+  write_text_file(path_in(dir, "summary.json"), summary);
+  return summary;
+}
+
+}  // namespace fling

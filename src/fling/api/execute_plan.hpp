@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Running a plan on a plant that is not the model (`fling execute`, Python's fling.execute()): the plant is
+/// the scene with PlantSpec's overrides at h/refine, driven by the plan's joint trajectory through the robot's
+/// joint tracking (delay, lag); what it reports is the task on the plant's motion, what a camera would measure
+/// of it (with the plant's noise), and the model's prediction of the same plan beside it.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fling/robot/joint_tracking.hpp"
+#include "fling/scene/plant_spec.hpp"
+#include "fling/scene/scene.hpp"
+#include "fling/scene/scene_problem.hpp"
+#include "fling/scene/task_observations.hpp"
+
+namespace fling {
+
+/// A joint trajectory as commanded to the robot: samples in the scene's controlled-joint order.
+struct CommandedTrajectory {
+  std::vector<double> times;  ///< ascending, s
+  MatX positions;             ///< #times × n_c
+};
+/// From a joint trajectory CSV (DIR/controls.csv of a plan; a spline plan's is its finer export). InputError
+/// naming the file for a missing or unknown joint, or a first sample (t = 0) that is not the initial
+/// configuration.
+CommandedTrajectory commanded_from_csv(const Scene& scene, const std::string& path);
+/// From per-step controls (row i = u_i at t_{i+1}).
+CommandedTrajectory commanded_from_controls(const Scene& scene, const MatX& controls);
+/// The command sampled at the scene's steps (linear interpolation): #steps × n_c.
+MatX controls_at_steps(const Scene& scene, const CommandedTrajectory& command);
+
+/// The plant, built once: its scene (overrides, h/refine, its own initial equilibrium) and tracking.
+struct Plant {
+  PlantSpec spec;
+  std::shared_ptr<const Scene> scene;
+  JointTracking tracking;  ///< per controlled joint
+};
+/// InputError naming the plant file for overrides that do not fit the scene (a material on a point mass, a
+/// delay list of the wrong length, ...), or a scene without a robot.
+Plant build_plant(const Scene& model_scene, const PlantSpec& spec);
+
+struct PlantRun {
+  MatX executed;  ///< the joints after tracking, at the plant's steps (#steps·refine × n_c)
+  std::vector<VecX> states;  ///< the plant's motion x_0 … (on its finer grid)
+  bool ok = false;
+  std::string failure;
+  std::vector<TaskMetric> task;   ///< on the plant's motion (the truth, no noise)
+  std::vector<VecX> measured;     ///< per observation: what is measured (with the plant's noise)
+  VecX residual;                  ///< √w (measured − reference), stacked
+  double seconds = 0;
+};
+/// One trial: noise from seed + trial.
+PlantRun run_plant(const Plant& plant, const std::vector<TaskObservation>& observations, const Scene& model_scene,
+                   const CommandedTrajectory& command, int trial);
+
+struct ModelPrediction {
+  MatX controls;  ///< the command at the model's steps
+  std::vector<VecX> states;
+  bool ok = false;
+  std::string failure;
+  std::vector<TaskMetric> task;
+  std::vector<VecX> observed;  ///< per observation, noise-free
+  VecX residual;
+};
+ModelPrediction predict(const Scene& model_scene, const std::vector<TaskObservation>& observations,
+                        const CommandedTrajectory& command);
+
+struct PlanExecution {
+  std::vector<TaskObservation> observations;
+  Plant plant;
+  PlantRun run;
+  ModelPrediction model;
+  double cpu_seconds = 0;
+};
+/// The plan on the plant, and the model's prediction. InputError as build_plant's, or a scene without objective.
+PlanExecution execute_plan(const Scene& scene, const CommandedTrajectory& command, const PlantSpec& plant, int trial = 0);
+
+/// The result folder of an execution: the plant's motion as a simulation's folder (mesh.pvd, states.csv,
+/// robot.pvd, controls.csv = the executed joints, index.html), the model's prediction beside it
+/// (prediction.pvd, prediction_states.csv), summary.json last (execution_json.hpp). Returns its text.
+std::string write_execution_folder(const std::string& dir, const Scene& scene, const PlanExecution& execution);
+
+}  // namespace fling

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: MIT
+#include "fling/api/execution_json.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace fling {
+namespace {
+
+using nlohmann::json;
+
+json metrics_json(const std::vector<TaskMetric>& metrics) {
+  json out = json::array();
+  for (const TaskMetric& m : metrics) {
+    json j = {{"name", m.name}, {"kind", m.kind}, {"step", m.step}, {"time", m.time}};
+    if (m.kind == "target") j["distance"] = m.distance;
+    if (m.kind == "placement") j["mean_distance"] = m.distance, j["max_distance"] = m.max_distance;
+    if (m.kind == "velocity") j["speed"] = m.speed, j["speed_along"] = m.speed_along;
+    out.push_back(j);
+  }
+  return out;
+}
+
+json vec_json(const VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+json plant_json(const Plant& p) {
+  const SceneOverrides& o = p.spec.overrides;
+  json overrides = json::object();
+  const auto param = [&](const char* key, const std::optional<ParameterOverride>& v) {
+    if (!v) return;
+    overrides[key] = v->value ? json(*v->value) : json{{"scale", v->scale}};
+  };
+  param("density", o.density);
+  param("shear_modulus", o.shear_modulus);
+  param("bulk_modulus", o.bulk_modulus);
+  if (o.stiffness_scale) overrides["stiffness"] = {{"scale", *o.stiffness_scale}};
+  param("damping", o.damping);
+  param("coupling_weight", o.coupling_weight);
+  param("cable_stiffness", o.cable_stiffness);
+  if (o.gravity) overrides["gravity"] = vec_json(*o.gravity);
+  return {{"name", p.spec.name},
+          {"file", p.spec.file},
+          {"overrides", overrides},
+          {"tracking", {{"delay", vec_json(p.tracking.delay)}, {"lag", vec_json(p.tracking.lag)}}},
+          {"noise", {{"position", p.spec.noise.position}, {"seed", p.spec.noise.seed}}},
+          {"refine", p.spec.refine},
+          {"time_step", p.scene->spec.time_step},
+          {"steps", p.scene->spec.steps}};
+}
+
+json observations_json(const std::vector<TaskObservation>& obs, const std::vector<VecX>* values,
+                       const std::vector<double>* miss) {
+  json out = json::array();
+  for (size_t i = 0; i < obs.size(); ++i) {
+    json j = {{"name", obs[i].name}, {"kind", obs[i].kind}, {"step", obs[i].step}, {"reference", vec_json(obs[i].reference)}};
+    if (values && i < values->size()) j["value"] = vec_json((*values)[i]), j["miss"] = observation_miss(obs[i], (*values)[i]);
+    if (miss && i < miss->size()) j["miss"] = (*miss)[i];
+    out.push_back(j);
+  }
+  return out;
+}
+
+void add_files(json& summary, const ResultFiles* files) {
+  if (!files) return;
+  for (const auto& [role, path] : files->paths) summary["files"][role] = path;
+  if (files->viewer_frame_stride > 1) summary["viewer_frame_stride"] = files->viewer_frame_stride;
+}
+
+}  // namespace
+
+std::string execution_summary_json(const Scene& scene, const PlanExecution& e, const ResultFiles* files) {
+  json s = {{"command", "execute"}, {"scene", scene.spec.name}, {"plant", plant_json(e.plant)}};
+  s["status"] = e.run.ok ? (e.model.ok ? "ok" : "model_failed") : "plant_failed";
+  if (!e.run.ok) s["failure"] = e.run.failure;
+  if (!e.model.ok) s["model_failure"] = e.model.failure;
+  s["task"] = metrics_json(e.run.task);
+  s["measured"] = observations_json(e.observations, &e.run.measured, nullptr);
+  s["model"] = {{"task", metrics_json(e.model.task)}, {"observed", observations_json(e.observations, &e.model.observed, nullptr)}};
+  s["plant_seconds"] = e.run.seconds;
+  s["cpu_seconds"] = e.cpu_seconds;
+  add_files(s, files);
+  return s.dump(2) + "\n";
+}
+
+std::string correction_summary_json(const Scene& scene, const PlanCorrection& c, const ResultFiles* files) {
+  json s = {{"command", "correct"}, {"scene", scene.spec.name}, {"plant", plant_json(c.plant)}};
+  json trials = json::array();
+  for (const CorrectionTrial& t : c.trials) {
+    json j = {{"trial", t.trial}, {"accepted", t.accepted}, {"lambda", t.lambda}, {"ok", t.run.ok}};
+    if (!t.run.ok) j["failure"] = t.run.failure;
+    j["measured_objective"] = t.measured_objective;
+    j["max_position_miss"] = t.max_position_miss;
+    j["measured"] = observations_json(c.observations, &t.run.measured, nullptr);
+    j["true"] = observations_json(c.observations, nullptr, &t.true_miss);
+    j["predicted"] = observations_json(c.observations, nullptr, &t.predicted_miss);
+    if (t.trial > 0) j["expected"] = observations_json(c.observations, nullptr, &t.expected_miss);
+    j["task"] = metrics_json(t.run.task);
+    trials.push_back(j);
+  }
+  s["trials"] = trials;
+  s["best_trial"] = c.best_trial;
+  s["status"] = "ok";
+  s["cpu_seconds"] = c.cpu_seconds;
+  add_files(s, files);
+  return s.dump(2) + "\n";
+}
+
+}  // namespace fling

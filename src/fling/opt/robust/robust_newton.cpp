@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/robust/robust_newton.hpp"
+
+#include <Eigen/Cholesky>
+#include <chrono>
+#include <cmath>
+
+#include "fling/core/interrupt.hpp"
+#include "fling/opt/line_search.hpp"
+
+namespace fling {
+namespace {
+
+MatX reshaped(const VecX& d, int n, int nc) {
+  MatX D(n, nc);
+  for (int i = 0; i < n; ++i) D.row(i) = d.segment(static_cast<Eigen::Index>(i) * nc, nc).transpose();
+  return D;
+}
+
+void keep(SolveResult& r, const RobustEvaluation& e, const MatX& U) {
+  r.controls = U;
+  r.trajectory = e.trajectories[0];
+  r.objective = e.objective;
+  r.term_values.assign(e.task_values.data(), e.task_values.data() + e.task_values.size());
+  r.term_values.push_back(e.controls_value);
+}
+
+}  // namespace
+
+SolveResult solve_robust_newton(const RobustProblem& problem, const MatX& U0, const NewtonSolverOptions& options,
+                                const std::function<void(const IterationLog&)>& on_iteration) {
+  options.validate();
+  const auto start = std::chrono::steady_clock::now();
+  const auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const int n = problem.num_steps(), nc = problem.num_controls();
+  SolveResult r;
+  MatX U = U0;
+  RobustEvaluation e = robust_evaluate(problem, U, true);
+  if (!e.ok) {
+    r.status = SolveStatus::initial_rollout_failed;
+    r.controls = U;
+    return r;
+  }
+  keep(r, e, U);
+  RobustDerivatives d = robust_derivatives(problem, e, U, true);
+  IterationLog first;
+  first.objective = e.objective;
+  first.gradient_norm = d.gradient.norm();
+  first.seconds = since();
+  r.log.push_back(first);
+  if (on_iteration) on_iteration(first);
+  double lambda_rel = 0;  // λ relative to s = mean |diag H|
+  r.status = SolveStatus::max_iterations;
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    if (stop_requested()) {
+      r.status = SolveStatus::interrupted;
+      break;
+    }
+    if (d.gradient.norm() <= options.gradient_tolerance) {
+      r.status = SolveStatus::converged_gradient;
+      break;
+    }
+    const double s = std::max(d.hessian.diagonal().cwiseAbs().mean(), 1e-300);
+    bool accepted = false;
+    double alpha = 1;
+    int rollouts = 0;
+    RobustEvaluation candidate;
+    MatX Uc;
+    for (;;) {  // λ attempts
+      MatX A = d.hessian;
+      A.diagonal().array() += lambda_rel * s;
+      Eigen::LLT<MatX> llt(A);
+      if (llt.info() != Eigen::Success) {
+        lambda_rel = std::max(options.lambda_min, lambda_rel * options.lambda_factor);
+        if (lambda_rel > options.lambda_max) break;
+        continue;
+      }
+      const VecX step = -llt.solve(d.gradient);
+      const double slope = d.gradient.dot(step);
+      const bool last = lambda_rel * options.lambda_factor * options.lambda_factor > options.lambda_max;
+      const int halvings = line_search_halvings(last, options.max_line_search);
+      alpha = 1;
+      for (int k = 0; k <= halvings; ++k, alpha *= 0.5) {
+        Uc = U + alpha * reshaped(step, n, nc);
+        candidate = robust_evaluate(problem, Uc, true);
+        ++rollouts;
+        if (candidate.ok && candidate.objective <= e.objective + options.armijo * alpha * slope) {
+          accepted = true;
+          break;
+        }
+      }
+      if (accepted || at_round_off(-slope, e.objective)) break;
+      lambda_rel = std::max(options.lambda_min, lambda_rel * options.lambda_factor * options.lambda_factor);
+      if (lambda_rel > options.lambda_max) break;
+    }
+    if (!accepted) {
+      r.status = at_round_off(0, e.objective) ? SolveStatus::converged_objective : SolveStatus::line_search_failed;
+      break;
+    }
+    const double previous = e.objective;
+    U = Uc;
+    e = std::move(candidate);
+    keep(r, e, U);
+    d = robust_derivatives(problem, e, U, true);
+    IterationLog log;
+    log.iteration = it;
+    log.objective = e.objective;
+    log.gradient_norm = d.gradient.norm();
+    log.lambda = lambda_rel * s;
+    log.alpha = alpha;
+    log.rollouts = rollouts * static_cast<int>(problem.variants.size());
+    log.seconds = since();
+    r.log.push_back(log);
+    if (on_iteration) on_iteration(log);
+    if (alpha == 1.0) lambda_rel = lambda_rel / options.lambda_factor < options.lambda_min ? 0 : lambda_rel / options.lambda_factor;
+    else if (alpha == 0.5) lambda_rel = std::max(options.lambda_min, lambda_rel * std::sqrt(options.lambda_factor));
+    else lambda_rel = std::max(options.lambda_min, lambda_rel * options.lambda_factor);
+    if (alpha == 1.0 && previous - e.objective <= options.relative_decrease * std::abs(previous)) {
+      r.status = SolveStatus::converged_objective;
+      break;
+    }
+  }
+  return r;
+}
+
+}  // namespace fling
