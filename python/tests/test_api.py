@@ -146,9 +146,9 @@ def test_callback_exception_propagates(scenes):
         fling.solve(scene, callback=fail)
 
 
-def test_execute_and_correct_on_a_plant(tmp_path):
+def test_execute_and_correct_on_a_plant(scenes, tmp_path):
     """Issue 20: a plan on a mismatched plant, then corrected from what is measured."""
-    scene = fling.load_scene(str(SCENES / "pendulum_hit_1.json"))
+    scene = fling.load_scene(scenes / "pendulum_hit_1.json")
     plan = fling.solve(scene, "newton", refine=1)
     plant = tmp_path / "plant.json"
     plant.write_text('{"overrides": {"damping": 0.5}, "tracking": {"delay": 0.015}, "noise": {"position": 1e-4}}')

@@ -135,7 +135,7 @@ TEST(CorrectPlan, PendulumOnAMismatchedPlantReachesOneMillimetre) {
       "overrides": {"density": {"scale": 1.2}, "damping": 0.5, "cable_stiffness": {"scale": 0.5}},
       "tracking": {"delay": 0.015, "lag": 0.01}, "noise": {"position": 1e-4, "seed": 3}})", "mismatched.json");
   CorrectSettings settings;
-  settings.trials = 4;
+  settings.trials = 3;
   const PlanCorrection c = correct_plan(scene, U, plant, settings);
   ASSERT_GE(c.trials.size(), 2u);
   std::printf("[correct pendulum]");

@@ -19,7 +19,12 @@ MatX reshaped(const VecX& d, int n, int nc) {
 
 void keep(SolveResult& r, const RobustEvaluation& e, const MatX& U) {
   r.controls = U;
-  r.trajectory = e.trajectories[0];
+  const Trajectory& t = e.trajectories[0];  // without its step data (factors are not copyable)
+  r.trajectory = Trajectory{};
+  r.trajectory.initial_history = t.initial_history;
+  r.trajectory.states = t.states;
+  r.trajectory.steps = t.steps;
+  r.trajectory.failed_step = t.failed_step;
   r.objective = e.objective;
   r.term_values.assign(e.task_values.data(), e.task_values.data() + e.task_values.size());
   r.term_values.push_back(e.controls_value);
