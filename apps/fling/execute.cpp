@@ -18,6 +18,7 @@ struct ExecuteArgs {
   int refine = 0;  ///< 0: the plant file's
   int trials = 3;
   double tolerance = 0;
+  double lambda = CorrectSettings{}.lambda;
   bool quiet = false;
 };
 
@@ -57,6 +58,7 @@ void run_correct(const ExecuteArgs& args) {
   CorrectSettings settings;
   settings.trials = args.trials;
   settings.tolerance = args.tolerance;
+  settings.lambda = args.lambda;
   const PlanCorrection c = correct_plan(scene, U0, plant_of(args), settings, [&](const CorrectionTrial& t) {
     if (args.quiet) return;
     std::fprintf(stderr, "  trial %d%s: max position miss %.3e m, Φ %.4e%s\n", t.trial, t.trial == 0 ? " (open loop)" : "",
@@ -93,6 +95,8 @@ void add_correct(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("correct", "Correct a plan trial by trial on a plant from what is measured");
   add_common(cmd, *args);
   cmd->add_option("--trials", args->trials, "correction trials after the open-loop one")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--lambda", args->lambda, "initial Levenberg–Marquardt λ, relative to the mean |diagonal| of the Gauss–Newton Hessian")
+      ->capture_default_str();
   cmd->add_option("--tolerance", args->tolerance, "stop once every position miss is at most this, m (0: run all trials)");
   cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
   cmd->callback([args] { run_correct(*args); });

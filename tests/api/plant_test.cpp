@@ -99,7 +99,9 @@ TEST(JointTracking, DelayShiftsAndLagFollowsExactly) {
     EXPECT_NEAR(plain(i, 0), std::min(t / 0.1, 1.0), 1e-12);
     EXPECT_NEAR(delayed(i, 0), std::clamp((t - 0.015) / 0.1, 0.0, 1.0), 1e-12);
     // T q' = r − q with r = t/0.1 up to 0.1 s: q = 10 (t − T (1 − e^{−t/T})).
-    if (t <= 0.1) EXPECT_NEAR(lagged(i, 0), 10 * (t - T * (1 - std::exp(-t / T))), 1e-10) << t;
+    if (t <= 0.1) {
+      EXPECT_NEAR(lagged(i, 0), 10 * (t - T * (1 - std::exp(-t / T))), 1e-10) << t;
+    }
   }
 }
 
