@@ -32,7 +32,7 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 # The whole test suite built with AddressSanitizer + UndefinedBehaviorSanitizer (g++, -O1, asserts on) in its
-# own build folder; benchmarks and the browser viewer off. CI runs it after `make test` (.ci/run).
+# own build folder; benchmarks, the browser viewer and the Python module off.
 SANITIZE_BUILD ?= build-sanitize
 SANITIZE_FLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
 # install_consumer links an unsanitized project against the sanitized libraries: not meaningful here.
