@@ -11,6 +11,7 @@
 #include "fling/opt/terms/joint_velocity_term.hpp"
 #include "fling/opt/terms/node_target_term.hpp"
 #include "fling/opt/terms/node_velocity_term.hpp"
+#include "fling/sim/bdf.hpp"
 #include "support/objective_cases.hpp"
 
 namespace fling::testing {
@@ -60,6 +61,26 @@ TEST(ObjectiveTerms, MaximizedVelocityIsNegativeWhenMovingAlongTheDirection) {
   down.gradient(t.ref(), g);
   EXPECT_GT(g[6 + 3 + 2], 0.0);  // ∂/∂z of node 1 in x_2 (second stencil block)
   EXPECT_NEAR(NodeVelocityTerm::towards({1}, 2, Vec3(0, 0, -0.01 / t.time_step), 1.0).value(t.ref()), 0.0, 1e-24);
+}
+
+TEST(ObjectiveTerms, SchemeVelocityIsExactOnAQuadraticMotionWhereTheBackwardDifferenceIsFirstOrder) {
+  // x(t) = x_0 + v0 t + a t²/2 sampled at t_k = k h: BDF2's velocity (3x_k − 4x_{k−1} + x_{k−2})/(2h) is v(t_k)
+  // exactly, the backward difference is v(t_k) − a h/2 (the accuracy loop's velocity metric, #19).
+  TrajectoryStore t = random_trajectory(4, 2, 3, 5);
+  const Vec3 v0(0.3, -1.0, 2.0), a(4.0, 1.0, -9.81);
+  const double h = t.time_step;
+  for (int k = 0; k <= 4; ++k) {
+    const double tk = k * h;
+    t.states[k].segment<3>(3) = Vec3(0.1, 0.2, 0.3) + v0 * tk + 0.5 * a * tk * tk;
+  }
+  const Vec3 exact = v0 + a * (4 * h);
+  const Vec3 bdf2 = NodeVelocityTerm::towards({1}, 4, Vec3::Zero(), 1.0, BdfScheme::bdf2().b).velocity(t.ref());
+  const Vec3 backward = NodeVelocityTerm::towards({1}, 4, Vec3::Zero(), 1.0).velocity(t.ref());
+  EXPECT_LT((bdf2 - exact).norm(), 1e-9 * exact.norm());
+  EXPECT_NEAR((backward - exact).norm(), 0.5 * h * a.norm(), 1e-9);
+  // The stencil reads x_{k−2} too (all three listed when k − 2 ≥ 1).
+  EXPECT_EQ(NodeVelocityTerm::towards({1}, 4, Vec3::Zero(), 1.0, BdfScheme::bdf2().b).stencil().states,
+            (std::vector<int>{2, 3, 4}));
 }
 
 TEST(ObjectiveTerms, JointRegularizersVanishAtRest) {

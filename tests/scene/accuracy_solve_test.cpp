@@ -4,12 +4,15 @@
 // errors naming the field; the command line's --accuracy, --export-rate and --knot-spacing are checked.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "fling/core/error.hpp"
 #include "fling/opt/newton_solver.hpp"
+#include "fling/opt/spline/knot_objective.hpp"
+#include "fling/opt/spline/spline_samples.hpp"
 #include "fling/scene/accuracy_solve.hpp"
 #include "support/cli_run.hpp"
 
@@ -52,6 +55,55 @@ TEST(AccuracySolve, PendulumHalvesTheStepUntilTheMetricsAgreeAndStopsThere) {
   std::printf("[accuracy] h %.4g: %d its, change %.3f mm; h %.4g: %d its, change %.3f mm; extrapolated %.3f mm\n",
               a.levels[0].time_step, a.levels[0].iterations, 1e3 * a.levels[0].change.position, a.levels[1].time_step,
               a.levels[1].iterations, 1e3 * a.levels[1].change.position, 1e3 * a.extrapolated[0].distance);
+}
+
+TEST(AccuracySolve, VelocityMetricsAreTheSchemesVelocityWithSplinesAndTheBackwardDifferenceOtherwise) {
+  // whip_1's rod swung by a smooth joint motion (knots every 25 ms, 40 steps). Per-step scenes report (and
+  // optimize) the backward difference exactly as before; spline scenes and the accuracy loop the scheme's
+  // BDF2 velocity (3x̄_n − 4x̄_{n−1} + x̄_{n−2})/(2h) (docs/derivatives.md, "Velocities").
+  SceneSpec spec = read_scene(kScenes + "whip_1.json");
+  SceneSpec per_step = spec;
+  spec.solver.spline = SplineSpec{0.025, "/solver/controls/spline/knot_spacing"};
+  const Scene spline_scene = build_scene(spec), step_scene = build_scene(per_step);
+  const Problem p = build_problem(spline_scene, scene_objective(spline_scene));
+  MatX K = p.spline->held_knots();
+  for (Eigen::Index j = 0; j < K.rows(); ++j)
+    K.row(j).array() += 0.2 * std::sin(3.0 * static_cast<double>(j) / static_cast<double>(K.rows()));
+  const MatX U = sample(problem_step_samples(p), *p.spline, K);
+  const Trajectory t = rollout(*spline_scene.model, spline_scene.initial_history, spline_scene.step_anchors(&U));
+  ASSERT_TRUE(t.ok());
+  const auto velocity_metric = [](const std::vector<TaskMetric>& m) {
+    for (const TaskMetric& x : m)
+      if (x.kind == "velocity") return x;
+    ADD_FAILURE() << "no velocity metric";
+    return TaskMetric{};
+  };
+  const std::vector<int> tip = select_nodes(spline_scene.mesh, spec.objective->velocities[0].nodes,
+                                            spline_scene.node_sets, "");
+  const auto mean = [&](int k) {
+    Vec3 m = Vec3::Zero();
+    for (int i : tip) m += t.states[k].segment<3>(3 * i);
+    return Vec3(m / static_cast<double>(tip.size()));
+  };
+  const int n = spec.steps;
+  const double h = spec.time_step;
+  const Vec3 backward = (mean(n) - mean(n - 1)) / h;
+  const Vec3 bdf2 = (1.5 * mean(n) - 2.0 * mean(n - 1) + 0.5 * mean(n - 2)) / h;
+  const TaskMetric per_step_metric = velocity_metric(task_metrics(step_scene, t.states));
+  EXPECT_EQ(per_step_metric.speed, backward.norm());  // bit for bit: per-step scenes as before
+  EXPECT_NEAR(velocity_metric(task_metrics(step_scene, t.states, VelocityEstimate::scheme)).speed, bdf2.norm(), 1e-12);
+  EXPECT_NEAR(velocity_metric(task_metrics(spline_scene, t.states)).speed, bdf2.norm(), 1e-12);
+  EXPECT_GT(std::abs(bdf2.norm() - backward.norm()), 1e-3);  // they differ: the test tells them apart
+  // The spline scene's objective term reads the same velocity.
+  const double w = spec.objective->velocities[0].weight;
+  const Vec3 target = *spec.objective->velocities[0].target;
+  const std::vector<std::string>& names = p.term_names;
+  const Trajectory& traj = t;
+  std::vector<double> values;
+  objective_value(p, trajectory_ref(p, traj, U), &values);
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == spec.objective->velocities[0].name)
+      EXPECT_NEAR(values[i], 0.5 * w * (bdf2 - target).squaredNorm(), 1e-12 * (1 + values[i]));
 }
 
 TEST(AccuracySolve, MetricChangeSeparatesPositionsAndVelocities) {

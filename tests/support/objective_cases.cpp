@@ -9,6 +9,7 @@
 #include "fling/opt/terms/joint_velocity_term.hpp"
 #include "fling/opt/terms/node_target_term.hpp"
 #include "fling/opt/terms/node_velocity_term.hpp"
+#include "fling/sim/bdf.hpp"
 
 namespace fling::testing {
 namespace {
@@ -97,6 +98,17 @@ std::vector<ObjectiveCase> all_objective_cases() {
                      std::make_shared<NodeVelocityTerm>(NodeVelocityTerm::towards(some_nodes, k, Vec3(1, -2, 0.5), 2.0)), t3});
     cases.push_back({"node_velocity_maximize_k" + s,
                      std::make_shared<NodeVelocityTerm>(NodeVelocityTerm::maximize(some_nodes, k, Vec3(0, 1, -2), 1.5)), t7});
+  }
+  // The scheme's own velocity (BDF2, docs/derivatives.md "Velocities"): x_{k−2} fixed at k = 1, 2.
+  const std::vector<double> bdf2_velocity = BdfScheme::bdf2().b;
+  for (int k : {1, 2, 3, n}) {
+    const std::string s = std::to_string(k);
+    cases.push_back({"node_velocity_bdf2_towards_k" + s,
+                     std::make_shared<NodeVelocityTerm>(
+                         NodeVelocityTerm::towards(some_nodes, k, Vec3(1, -2, 0.5), 2.0, bdf2_velocity)), t3});
+    cases.push_back({"node_velocity_bdf2_maximize_k" + s,
+                     std::make_shared<NodeVelocityTerm>(
+                         NodeVelocityTerm::maximize(some_nodes, k, Vec3(0, 1, -2), 1.5, bdf2_velocity)), t7});
   }
   cases.push_back({"node_velocity_towards_one_node",
                    std::make_shared<NodeVelocityTerm>(NodeVelocityTerm::towards(one_node, 4, Vec3::Zero(), 1.0)), t7});

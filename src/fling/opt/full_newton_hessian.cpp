@@ -7,6 +7,24 @@
 
 namespace fling {
 
+StepTensorTerms::StepTensorTerms(const Problem& p, const Trajectory& t, const MatX& controls)
+    : problem(p),
+      traj(t),
+      U(controls),
+      points_data(*p.points),
+      data(*p.model, *p.points),
+      T(p.model->pattern().hessian_structure()) {}
+
+void StepTensorTerms::evaluate(int i, const VecX& lambda) {
+  const StepModel& model = *problem.model;
+  const VecX& x = traj.states[i + 1];
+  robot_points_forward(*problem.points, U.row(i).transpose(), points_data);
+  robot_points_jacobian(*problem.points, points_data);
+  control_jacobian(model, x, points_data, data);
+  control_second_derivatives(model, *problem.points, x, lambda, points_data, data);
+  assemble_hessian_directional(model.system(), model.pattern(), x, points_data.a, lambda, T, scratch);
+}
+
 MatX adjoint_tensor_terms(const Problem& problem, const Trajectory& traj, const MatX& U, const MatX& S,
                           const std::vector<VecX>& lambdas) {
   const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
@@ -18,20 +36,13 @@ MatX adjoint_tensor_terms(const Problem& problem, const Trajectory& traj, const 
               "expected an n·#x × n·n_c matrix");
   FLING_CHECK(static_cast<int>(lambdas.size()) == n, "", "lambdas", std::to_string(lambdas.size()), "expected ", n,
               " adjoint vectors");
-  const StepModel& model = *problem.model;
   MatX H = MatX::Zero(N, N);
-  RobotPointsData points_data(*problem.points);
-  ControlDerivativesData data(model, *problem.points);
-  SpMat T = model.pattern().hessian_structure();
-  AssemblyScratch scratch;
+  StepTensorTerms step(problem, traj, U);
+  const SpMat& T = step.T;
+  const ControlDerivativesData& data = step.data;
   MatX TS, SD;
   for (int i = 0; i < n; ++i) {
-    const VecX& x = traj.states[i + 1];
-    robot_points_forward(*problem.points, U.row(i).transpose(), points_data);
-    robot_points_jacobian(*problem.points, points_data);
-    control_jacobian(model, x, points_data, data);
-    control_second_derivatives(model, *problem.points, x, lambdas[i], points_data, data);
-    assemble_hessian_directional(model.system(), model.pattern(), x, points_data.a, lambdas[i], T, scratch);
+    step.evaluate(i, lambdas[i]);
     // x_{i+1} depends on u_0 … u_i only: S_i's first (i+1)·n_c columns.
     const Eigen::Index cols = static_cast<Eigen::Index>(i + 1) * nc;
     const Eigen::Ref<const MatX> Si = S.block(static_cast<Eigen::Index>(i) * nx, 0, nx, cols);

@@ -16,7 +16,27 @@
 
 #include "fling/opt/objective_derivatives.hpp"
 
+#include "fling/physics/assembly.hpp"
+#include "fling/robot/robot_points.hpp"
+#include "fling/sim/control_derivatives.hpp"
+
 namespace fling {
+
+/// The second derivatives of λ_iᵀ g_i at one step i: T_i (the Hessian's pattern), D_i^{xu} and D_i^{uu}
+/// (data.d2g_xu, data.d2g_uu), with the scratch reused over the steps. Requires a complete rollout of U.
+struct StepTensorTerms {
+  StepTensorTerms(const Problem& problem, const Trajectory& traj, const MatX& U);
+  /// T, data.d2g_xu and data.d2g_uu of step i for the adjoint λ_i.
+  void evaluate(int i, const VecX& lambda);
+
+  const Problem& problem;
+  const Trajectory& traj;
+  const MatX& U;
+  RobotPointsData points_data;
+  ControlDerivativesData data;
+  SpMat T;
+  AssemblyScratch scratch;
+};
 
 /// Σ_i [S_iᵀ T_i S_i + S_iᵀ D_i^{xu} E_i + E_iᵀ (D_i^{xu})ᵀ S_i + E_iᵀ D_i^{uu} E_i]: the tensor terms of Eq. 10,
 /// n·n_c square, symmetric. Requires a complete rollout of U (traj.states x_0 … x_n).

@@ -24,17 +24,22 @@ std::vector<int> hessian_state_rows(const ObjectiveDerivatives& d) {
   return rows;
 }
 
-MatX gauss_newton_hessian(const MatX& S_rows, const std::vector<int>& rows, const ObjectiveDerivatives& d) {
-  // Restrict ∂²O/∂X² and ∂²O/∂X∂U to the rows (and columns) that S_rows holds.
+void restricted_objective_hessian(const std::vector<int>& rows, const ObjectiveDerivatives& d, MatX& Oxx, MatX& Oxu) {
   const Eigen::Index m = static_cast<Eigen::Index>(rows.size());
   std::vector<int> position(static_cast<size_t>(d.d2O_dX2.rows()), -1);
   for (Eigen::Index i = 0; i < m; ++i) position[rows[i]] = static_cast<int>(i);
-  MatX Oxx = MatX::Zero(m, m);
+  Oxx = MatX::Zero(m, m);
   for (int c = 0; c < d.d2O_dX2.outerSize(); ++c)
     for (SpMat::InnerIterator it(d.d2O_dX2, c); it; ++it) Oxx(position[it.row()], position[it.col()]) += it.value();
-  MatX Oxu = MatX::Zero(m, d.d2O_dXdU.cols());
+  Oxu = MatX::Zero(m, d.d2O_dXdU.cols());
   for (int c = 0; c < d.d2O_dXdU.outerSize(); ++c)
     for (SpMat::InnerIterator it(d.d2O_dXdU, c); it; ++it) Oxu(position[it.row()], c) += it.value();
+}
+
+MatX gauss_newton_hessian(const MatX& S_rows, const std::vector<int>& rows, const ObjectiveDerivatives& d) {
+  // Restrict ∂²O/∂X² and ∂²O/∂X∂U to the rows (and columns) that S_rows holds.
+  MatX Oxx, Oxu;
+  restricted_objective_hessian(rows, d, Oxx, Oxu);
   const MatX OS = Oxx * S_rows;
   MatX H = S_rows.transpose() * OS;
   const MatX XUtS = Oxu.transpose() * S_rows;

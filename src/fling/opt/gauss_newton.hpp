@@ -18,4 +18,7 @@ std::vector<int> hessian_state_rows(const ObjectiveDerivatives& d);
 /// the same matrix as gauss_newton_hessian, without forming S.
 MatX gauss_newton_hessian(const MatX& S_rows, const std::vector<int>& rows, const ObjectiveDerivatives& d);
 
+/// ∂²O/∂X² restricted to `rows` (|rows| square) and ∂²O/∂X∂U to those rows (|rows| × n·n_c), dense.
+void restricted_objective_hessian(const std::vector<int>& rows, const ObjectiveDerivatives& d, MatX& Oxx, MatX& Oxu);
+
 }  // namespace fling

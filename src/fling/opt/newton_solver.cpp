@@ -15,6 +15,7 @@
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/objective_derivatives.hpp"
 #include "fling/opt/spline/decision_map.hpp"
+#include "fling/opt/spline/knot_hessian.hpp"
 
 namespace fling {
 
@@ -45,7 +46,25 @@ MatX newton_hessian(const Problem& problem, const DecisionMap& map, const VecX& 
   if (!tensor) {
     // Gauss–Newton needs only the rows of S the objective's curvature touches (a few targets' nodes).
     const std::vector<int> rows = hessian_state_rows(d);
-    return map.hessian(v, gauss_newton_hessian(sensitivity_rows(problem, result.trajectory, lin, rows), rows, d));
+    const MatX S_rows = sensitivity_rows(problem, result.trajectory, lin, rows);
+    if (!map.is_spline()) return gauss_newton_hessian(S_rows, rows, d);
+    // In the knots: S_rows (B⊗I) first, nothing of size (n·n_c)² (cost linear in n).
+    MatX H = knot_gauss_newton_hessian(map.samples(), S_rows, rows, d);
+    map.add_spline_terms_hessian(v, H);
+    return H;
+  }
+  if (map.is_spline()) {
+    // dX/dK by one forward pass in the knots' columns, the tensor terms accumulated step by step.
+    KnotHessians k = knot_newton_hessians(problem, result.trajectory, result.controls, lin, d, lambdas, map.samples());
+    map.add_spline_terms_hessian(v, k.gauss_newton);
+    map.add_spline_terms_hessian(v, k.full);
+    exact = hessian == NewtonHessian::full;
+    if (!exact) {
+      MatX shifted = k.full;
+      shifted.diagonal().array() += lambda;
+      exact = Eigen::LLT<MatX>(shifted).info() == Eigen::Success;
+    }
+    return exact ? std::move(k.full) : std::move(k.gauss_newton);
   }
   // The tensor terms need every block of S.
   const MatX S = sensitivity_matrix(problem, result.trajectory, lin);

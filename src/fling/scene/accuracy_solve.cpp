@@ -73,7 +73,6 @@ std::vector<TaskMetric> extrapolated_metrics(const Scene& coarse, const std::vec
   const double hc = coarse.spec.time_step, hf = fine.spec.time_step;
   const int order = coarse.spec.scheme.history_size() - 1;  // BDF1: 1, BDF2: 2
   const double r = 1.0 / (std::pow(hc / hf, order) - 1.0);
-  const double rv = 1.0 / (hc / hf - 1.0);
   const auto kc = [&](const StepSpec& w) { return resolve_step(w, hc, coarse.spec.steps, coarse.spec.file); };
   const auto kf = [&](const StepSpec& w) { return resolve_step(w, hf, fine.spec.steps, fine.spec.file); };
   const auto position = [&](const Vec3& pc, const Vec3& pf) -> Vec3 { return pf + r * (pf - pc); };
@@ -87,9 +86,10 @@ std::vector<TaskMetric> extrapolated_metrics(const Scene& coarse, const std::vec
   for (const VelocitySpec& v : o.velocities) {
     const std::vector<int> nodes = nodes_of(coarse, v.nodes, v.where);
     const int k = kc(v.when), j = kf(v.when);
-    const Vec3 vc = (mean_of(xc[k], nodes) - mean_of(xc[k - 1], nodes)) / hc;
-    const Vec3 vf = (mean_of(xf[j], nodes) - mean_of(xf[j - 1], nodes)) / hf;
-    const Vec3 vinf = vf + rv * (vf - vc);
+    // The scheme's own velocity, of the scheme's order (as the positions): the same extrapolation.
+    const Vec3 vc = mean_velocity(xc, nodes, k, coarse.spec.scheme.b, hc);
+    const Vec3 vf = mean_velocity(xf, nodes, j, fine.spec.scheme.b, hf);
+    const Vec3 vinf = vf + r * (vf - vc);
     TaskMetric m{v.name, "velocity", k, k * hc};
     m.speed = vinf.norm();
     if (v.maximize_along) m.speed_along = v.maximize_along->normalized().dot(vinf);
@@ -128,7 +128,7 @@ AccuracyResult solve_to_accuracy(const Scene& scene0, const MatX& initial, const
     l.status = r.status;
     l.iterations = r.iterations();
     l.objective = r.objective;
-    if (r.trajectory.ok()) l.at_h = task_metrics(scene, r.trajectory.states);
+    if (r.trajectory.ok()) l.at_h = task_metrics(scene, r.trajectory.states, VelocityEstimate::scheme);
     // The same plan at h/2: the spline sampled at the finer steps (exact), or per-step controls interpolated.
     Scene half = build_scene(refined_spec(scene.spec, 2));
     const MatX half_controls =
@@ -137,7 +137,7 @@ AccuracyResult solve_to_accuracy(const Scene& scene0, const MatX& initial, const
     Trajectory t = rollout(*half.model, half.initial_history, half.step_anchors(&half_controls));
     l.half_ok = t.ok() && r.trajectory.ok();
     if (l.half_ok) {
-      l.at_half = task_metrics(half, t.states);
+      l.at_half = task_metrics(half, t.states, VelocityEstimate::scheme);
       l.change = metric_change(l.at_h, l.at_half);
       l.agreed = l.change.within(options);
     }

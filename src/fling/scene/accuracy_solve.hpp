@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 /// Accuracy-controlled solves (`fling solve --accuracy TOL`): converge at h, roll the plan out at h/2; while a
-/// task metric changes by more than TOL, halve h and solve again from the same decision variables (with spline
+/// task metric changes by more than TOL, halve h and solve again from the same decision variables. Velocity
+/// metrics are the scheme's own velocity (second order for BDF2) at both h and h/2, whatever the objective's
+/// velocity terms use: a backward difference changes by ≈ (h/4)·acceleration between h and h/2, which at the
+/// whip's hit stalled at 0.02–0.04 m/s however small h got (docs/experiments.md). (With spline
 /// controls the knots do not change with h, so the warm start is exact). The solver of each level is the
 /// caller's (a callback), so this loop does not depend on which one runs.
 #include <functional>
@@ -36,8 +39,8 @@ MetricChange metric_change(const std::vector<TaskMetric>& a, const std::vector<T
 
 /// A continuous-time estimate of each metric by Richardson extrapolation of the same plan rolled out at h
 /// (`coarse`, states x_0…x_n) and h/2 (`fine`, x_0…x_{2n}): positions p_∞ = p_{h/2} + (p_{h/2} − p_h)/(2^q − 1)
-/// with q the scheme's order (BDF1: 1, BDF2: 2), velocities (backward differences, first order) v_∞ =
-/// 2v_{h/2} − v_h; then the metrics of p_∞ and v_∞.
+/// with q the scheme's order (BDF1: 1, BDF2: 2), velocities the same with the scheme's own velocity
+/// (BdfScheme::b, of order q; task_metrics' VelocityEstimate::scheme); then the metrics of p_∞ and v_∞.
 std::vector<TaskMetric> extrapolated_metrics(const Scene& coarse, const std::vector<VecX>& coarse_states,
                                              const Scene& fine, const std::vector<VecX>& fine_states);
 

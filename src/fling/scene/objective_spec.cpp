@@ -73,6 +73,10 @@ int resolve_step(const StepSpec& when, double time_step, int num_steps, const st
   return k;
 }
 
+std::vector<double> velocity_stencil(const Scene& scene) {
+  return scene.spec.solver.spline ? scene.spec.scheme.b : NodeVelocityTerm::backward_difference();
+}
+
 Objective build_objective(const ObjectiveSpec& spec, const Scene& scene) {
   const std::string& file = scene.spec.file;
   const double h = scene.spec.time_step;
@@ -93,17 +97,20 @@ Objective build_objective(const ObjectiveSpec& spec, const Scene& scene) {
     for (size_t j = 0; j < nodes.size(); ++j) targets.row(static_cast<int>(j)) = p.positions[j].transpose();
     objective.add(p.name, std::make_shared<NodeTargetTerm>(NodeTargetTerm::per_node(nodes, k, targets, p.weight)));
   }
+  // Velocity targets: the backward difference with per-step controls (as it always was), the scheme's own
+  // second-order velocity with spline controls (docs/derivatives.md, "Velocities").
+  const std::vector<double> velocity_b = velocity_stencil(scene);
   for (const VelocitySpec& v : spec.velocities) {
     const std::vector<int> nodes = nodes_of(scene, v.nodes, v.where);
     const int k = resolve_step(v.when, h, n, file);
     FLING_CHECK(v.target.has_value() != v.maximize_along.has_value(), file, v.where, "",
                 "give exactly one of \"target\" and \"maximize_along\"");
     if (v.target) {
-      objective.add(v.name, std::make_shared<NodeVelocityTerm>(NodeVelocityTerm::towards(nodes, k, *v.target, v.weight)));
+      objective.add(v.name, std::make_shared<NodeVelocityTerm>(NodeVelocityTerm::towards(nodes, k, *v.target, v.weight, velocity_b)));
     } else {
       FLING_CHECK(v.maximize_along->norm() > 1e-12, file, v.where + "/maximize_along", "", "must be a non-zero vector");
       objective.add(v.name,
-                    std::make_shared<NodeVelocityTerm>(NodeVelocityTerm::maximize(nodes, k, *v.maximize_along, v.weight)));
+                    std::make_shared<NodeVelocityTerm>(NodeVelocityTerm::maximize(nodes, k, *v.maximize_along, v.weight, velocity_b)));
     }
   }
   // With spline controls the joint terms live on the spline (build_spline_terms).

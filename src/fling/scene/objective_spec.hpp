@@ -83,6 +83,11 @@ struct ObjectiveSpec {
   std::string where = "/objective";
 };
 
+/// The stencil b of the velocity targets' v = Σ_l b_l x_{k−l} / h: the backward difference (1, −1) with
+/// per-step controls (today's objective, unchanged), the scheme's own velocity BdfScheme::b (BDF2: second
+/// order) with spline controls (docs/derivatives.md, "Velocities").
+std::vector<double> velocity_stencil(const Scene& scene);
+
 /// Builds the objective on `scene` (its mesh, node sets, robot, time step h and step count n). Terms are
 /// named as in the spec; joint terms are named "joint_acceleration", "joint_velocity", "joint_limits", one
 /// per control step k = 0…n−1.

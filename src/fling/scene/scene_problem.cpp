@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fling/scene/scene_problem.hpp"
 
+#include <algorithm>
+
 #include "fling/core/error.hpp"
 #include "fling/scene/scene_spline.hpp"
 
@@ -53,13 +55,21 @@ Problem build_problem(const Scene& scene, const Objective& objective) {
   return p;
 }
 
-std::vector<TaskMetric> task_metrics(const Scene& scene, const std::vector<VecX>& states) {
+Vec3 mean_velocity(const std::vector<VecX>& states, const std::vector<int>& nodes, int k, const std::vector<double>& b,
+                   double h) {
+  Vec3 v = b[0] * mean_of(states[k], nodes);
+  for (size_t l = 1; l < b.size(); ++l) v += b[l] * mean_of(states[std::max(k - static_cast<int>(l), 0)], nodes);
+  return v / h;
+}
+
+std::vector<TaskMetric> task_metrics(const Scene& scene, const std::vector<VecX>& states, VelocityEstimate estimate) {
   std::vector<TaskMetric> out;
   if (!scene.spec.objective) return out;
   const ObjectiveSpec& o = *scene.spec.objective;
   const double h = scene.spec.time_step;
   const int n = static_cast<int>(states.size()) - 1;
   auto step_of = [&](const StepSpec& when) { return resolve_step(when, h, scene.spec.steps, scene.spec.file); };
+  const std::vector<double> b = estimate == VelocityEstimate::scheme ? scene.spec.scheme.b : velocity_stencil(scene);
   for (const TargetSpec& t : o.targets) {
     const int k = step_of(t.when);
     if (k > n) continue;
@@ -71,7 +81,7 @@ std::vector<TaskMetric> task_metrics(const Scene& scene, const std::vector<VecX>
     const int k = step_of(v.when);
     if (k > n) continue;
     const std::vector<int> nodes = nodes_of(scene, v.nodes, v.where);
-    const Vec3 velocity = (mean_of(states[k], nodes) - mean_of(states[k - 1], nodes)) / h;
+    const Vec3 velocity = mean_velocity(states, nodes, k, b, h);
     TaskMetric m{v.name, "velocity", k, k * h};
     m.speed = velocity.norm();
     if (v.maximize_along) m.speed_along = v.maximize_along->normalized().dot(velocity);

@@ -31,7 +31,19 @@ struct TaskMetric {
   double speed_along = 0;   ///< velocity with a direction: d·v (m/s)
 };
 
+/// How task_metrics differentiates a velocity: as the scene's objective does (velocity_stencil: the
+/// backward difference with per-step controls, the scheme's velocity with a spline), or always with the
+/// scheme's own velocity BdfScheme::b (the accuracy loop: its change between h and h/2 is of the scheme's
+/// order, where the backward difference's is first order, ∝ h·acceleration).
+enum class VelocityEstimate { objective, scheme };
+
 /// Metrics of the rollout `states` (x_0 … x_n) for every target, velocity and placement of the objective.
-std::vector<TaskMetric> task_metrics(const Scene& scene, const std::vector<VecX>& states);
+std::vector<TaskMetric> task_metrics(const Scene& scene, const std::vector<VecX>& states,
+                                     VelocityEstimate velocity = VelocityEstimate::objective);
+
+/// The velocity of the mean of `nodes` at step k of `states`, v = Σ_l b_l mean(x_{k−l}) / h (below x_0 the
+/// object is at rest: x_{k−l} = x_0 for k − l < 0).
+Vec3 mean_velocity(const std::vector<VecX>& states, const std::vector<int>& nodes, int k, const std::vector<double>& b,
+                   double h);
 
 }  // namespace fling

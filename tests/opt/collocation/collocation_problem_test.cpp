@@ -6,8 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "fling/core/finite_diff.hpp"
 #include "fling/opt/objective_derivatives.hpp"
+#include "fling/opt/spline/knot_objective.hpp"
+#include "fling/opt/spline/spline_joint_limit_term.hpp"
+#include "fling/opt/spline/spline_regularizer_term.hpp"
 #include "support/pendulum_problem.hpp"
 #include "support/random.hpp"
 #include "support/robot_systems.hpp"
@@ -174,6 +179,73 @@ TEST(Collocation, PendulumJacobianAndExactHessianMatchFiniteDifferences) {
                                      dense(cp.num_variables(), cp.num_variables(), cp.hessian_pattern(), values, true),
                                      {.step = 1e-6});
   EXPECT_TRUE(rh.passes(1e-6)) << rh.summary();
+}
+
+// Spline controls substituted (U = B K + F, z = (X, K)): the constraint Jacobian ∂g/∂(X, K), the objective's
+// gradient (with the spline terms), its Hessian and the exact Lagrangian Hessian in the knots, each against
+// central differences; knots every 2 steps and every 2.5 (a partial last interval); the pendulum's cable
+// (d2g_xu ≠ 0) and the whip's rod.
+TEST(Collocation, SplineKnotsJacobianGradientAndHessiansMatchFiniteDifferences) {
+  for (const bool pendulum : {true, false}) {
+    for (const double spacing : {0.05, 0.0625}) {
+      Problem p = pendulum ? pendulum_problem(8, Vec3(0.05, -0.03, 0.02), 1e-2) : whip_problem(BdfScheme::bdf2(), 6);
+      p.spline = std::make_shared<const ControlSpline>(spacing, p.num_steps * p.time_step(), p.initial_controls);
+      p.spline_terms = {std::make_shared<SplineRegularizerTerm>(*p.spline, 2, 1e-3)};
+      ControlLimits limits{(p.initial_controls.array() - 0.02).matrix(), (p.initial_controls.array() + 0.02).matrix(),
+                           VecX::Constant(p.num_controls(), 0.3)};
+      p.spline_terms.push_back(std::make_shared<SplineJointLimitTerm>(*p.spline, limits, 0.0, 50.0, true, 0.01));
+      const CollocationProblem cp(p, CollocationHessian::exact);
+      ASSERT_EQ(cp.num_control_rows(), p.spline->num_knots());
+      MatX K = p.spline->held_knots();
+      for (Eigen::Index j = 0; j < K.rows(); ++j)
+        K.row(j) += uniform_vector(p.num_controls(), -0.05, 0.05).transpose() * static_cast<double>(j + 1) / K.rows();
+      Trajectory traj = simulate(p, sample(problem_step_samples(p), *p.spline, K), false);
+      ASSERT_TRUE(traj.ok());
+      for (size_t k = 1; k < traj.states.size(); ++k) traj.states[k] += uniform_vector(p.num_dofs(), -1e-3, 1e-3);
+      const VecX z = collocation_variables(cp, traj.states, K);
+      const std::string what = std::string(pendulum ? "pendulum" : "whip") + " spacing " + std::to_string(spacing);
+
+      auto jacobian = [&](const VecX& w) {
+        CollocationData d(cp);
+        decode_variables(cp, w, d);
+        VecX jac(cp.jacobian_pattern().size());
+        jacobian_values(cp, d, jac);
+        return dense(cp.num_constraints(), cp.num_variables(), cp.jacobian_pattern(), jac, false);
+      };
+      auto gradient = [&](const VecX& w) {
+        CollocationData d(cp);
+        decode_variables(cp, w, d);
+        VecX grad(cp.num_variables());
+        objective_gradient(cp, d, grad);
+        return grad;
+      };
+      auto objective = [&](const VecX& w) {
+        CollocationData d(cp);
+        decode_variables(cp, w, d);
+        return collocation_objective(cp, d);
+      };
+      const FdReport rj = check_jacobian([&](const VecX& w) { return constraints_at(cp, w); }, z, jacobian(z), {.step = 1e-6});
+      EXPECT_TRUE(rj.passes(1e-6)) << what << ": " << rj.summary();
+      EXPECT_GT(jacobian(z).rightCols(cp.num_variables() - cp.control_offset(0)).norm(), 0.0);
+      const FdReport rg = check_gradient(objective, z, gradient(z), {.step = 1e-6});
+      EXPECT_TRUE(rg.passes(1e-6)) << what << ": " << rg.summary();
+
+      CollocationData data(cp);
+      decode_variables(cp, z, data);
+      VecX values(cp.hessian_pattern().size());
+      ASSERT_TRUE(gauss_newton_hessian_values(cp, data, 1.0, values)) << what;
+      const FdReport ro = check_jacobian(gradient, z, dense(cp.num_variables(), cp.num_variables(), cp.hessian_pattern(), values, true),
+                                         {.step = 1e-6});
+      EXPECT_TRUE(ro.passes(1e-6)) << what << ": " << ro.summary();
+      const VecX lambda = uniform_vector(cp.num_constraints(), -1, 1);
+      ASSERT_TRUE(lagrangian_hessian_values(cp, data, 1.0, lambda, values)) << what;
+      auto lagrangian_gradient = [&](const VecX& w) { return VecX(gradient(w) + jacobian(w).transpose() * lambda); };
+      const FdReport rh = check_jacobian(lagrangian_gradient, z,
+                                         dense(cp.num_variables(), cp.num_variables(), cp.hessian_pattern(), values, true),
+                                         {.step = 1e-6});
+      EXPECT_TRUE(rh.passes(1e-6)) << what << ": " << rh.summary();
+    }
+  }
 }
 
 }  // namespace

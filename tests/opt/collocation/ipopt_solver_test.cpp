@@ -7,11 +7,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "fling/core/error.hpp"
 #include "fling/opt/ddp_solver.hpp"
 #include "fling/opt/newton_solver.hpp"
 #include "fling/core/interrupt.hpp"
+#include "fling/opt/spline/spline_regularizer_term.hpp"
 #include "support/pendulum_problem.hpp"
 #include "support/whip_problem.hpp"
 
@@ -56,6 +58,33 @@ TEST(Ipopt, ReachesNewtonsAndDdpsOptimumOnASmallWhip) {
   // The single-shooting iterates meet the dynamics throughout; Ipopt's start is the rollout too.
   for (const IterationLog& l : a.log) EXPECT_LT(l.constraint_violation, 1e-8);
   EXPECT_LT(c.solve.log.front().constraint_violation, 1e-8);
+}
+
+// Spline controls (U = B K + F substituted into the NLP): on coarse knots (every 2 steps) Ipopt reaches
+// Newton's optimum in the knots, exact and Gauss–Newton Hessians of the Lagrangian alike.
+TEST(Ipopt, ReachesNewtonsOptimumOnCoarseKnots) {
+  Problem p = whip_problem(BdfScheme::bdf2(), 8);
+  p.spline = std::make_shared<const ControlSpline>(0.05, p.num_steps * p.time_step(), p.initial_controls);
+  p.spline_terms = {std::make_shared<SplineRegularizerTerm>(*p.spline, 2, 1e-4)};
+  const MatX K0 = p.spline->held_knots();
+  NewtonSolverOptions newton;
+  newton.hessian = NewtonHessian::hybrid;
+  newton.relative_decrease = 1e-13;
+  const SolveResult a = solve_newton(p, K0, newton);
+  ASSERT_TRUE(is_converged(a.status)) << to_string(a.status);
+  print("newton (knots)", a);
+  for (const CollocationHessian h : {CollocationHessian::gauss_newton, CollocationHessian::exact}) {
+    IpoptSolverOptions o;
+    o.hessian = h;
+    const IpoptResult c = solve_ipopt(p, K0, o);
+    print(h == CollocationHessian::exact ? "ipopt (knots, exact)" : "ipopt (knots, g-n)", c.solve);
+    ASSERT_EQ(c.ipopt_status, "SUCCESS");
+    ASSERT_EQ(c.solve.knots.rows(), K0.rows());
+    EXPECT_NEAR(c.solve.objective, a.objective, 1e-6 * a.objective);
+    EXPECT_NEAR(c.collocation_objective, c.solve.objective, 1e-6 * c.solve.objective);
+    EXPECT_LT((c.solve.knots - a.knots).cwiseAbs().maxCoeff(), 1e-3);
+    EXPECT_LT(c.rollout_state_distance, 1e-8);
+  }
 }
 
 // The proximal term changes the steps, not the problem: the same optimum as without it.

@@ -7,6 +7,7 @@
 
 #include "fling/core/error.hpp"
 #include "fling/opt/objective_derivatives.hpp"
+#include "fling/opt/spline/knot_objective.hpp"
 
 namespace fling {
 namespace {
@@ -26,6 +27,16 @@ CollocationProblem::CollocationProblem(const Problem& problem, CollocationHessia
               "initial_history", std::to_string(problem.initial_history.size()), "too short for the scheme");
   const int n = num_steps(), nx = num_dofs(), nc = num_controls();
   const int lags = problem.model->scheme().history_size();
+  step_controls_.resize(static_cast<size_t>(n));
+  if (problem.spline) {
+    map_ = problem_step_samples(problem);
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> B = map_->B;
+    for (int i = 0; i < n; ++i)
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(B, i); it; ++it)
+        step_controls_[i].emplace_back(static_cast<int>(it.col()), it.value());
+  } else {
+    for (int i = 0; i < n; ++i) step_controls_[i].emplace_back(i, 1.0);
+  }
 
   const SpMat& anchor = problem.model->pattern().anchor_jacobian_structure();
   std::vector<char> reached(nx, 0);
@@ -48,8 +59,9 @@ CollocationProblem::CollocationProblem(const Problem& problem, CollocationHessia
         for (int r = 0; r < nx; ++r) jacobian_.push_back({row0 + r, state_offset(i + 1 - l) + r});
       }
     }
-    for (int r : anchor_rows_)
-      for (int c = 0; c < nc; ++c) jacobian_.push_back({row0 + r, control_offset(i) + c});
+    for (const auto& [j, w] : step_controls_[i])
+      for (int r : anchor_rows_)
+        for (int c = 0; c < nc; ++c) jacobian_.push_back({row0 + r, control_offset(j) + c});
   }
 
   // The Hessian's pattern from the terms' triplets at any point (they emit their whole stencil, zeros
@@ -57,22 +69,32 @@ CollocationProblem::CollocationProblem(const Problem& problem, CollocationHessia
   CollocationData data(*this);
   for (int k = 1; k <= n; ++k) data.states[k] = problem.initial_history[0];
   for (int i = 0; i < n; ++i) data.controls.row(i) = problem.initial_controls.transpose();
+  if (map_) data.knots = problem.spline->held_knots();
   const ObjectiveDerivatives d = objective_derivatives(problem, collocation_trajectory(*this, data), true);
   Triplets lower;
   for (int c = 0; c < d.d2O_dX2.outerSize(); ++c)
     for (SpMat::InnerIterator it(d.d2O_dX2, c); it; ++it)
       if (it.row() >= c) lower.emplace_back(static_cast<int>(it.row()), c, 1.0);
   for (int c = 0; c < d.d2O_dXdU.outerSize(); ++c)
-    for (SpMat::InnerIterator it(d.d2O_dXdU, c); it; ++it) lower.emplace_back(n * nx + c, static_cast<int>(it.row()), 1.0);
+    for (SpMat::InnerIterator it(d.d2O_dXdU, c); it; ++it)
+      for (const auto& [j, w] : step_controls_[c / nc])
+        lower.emplace_back(control_offset(j) + c % nc, static_cast<int>(it.row()), 1.0);
+  const auto control_block = [&](int a, int b) {  // a dense n_c block between control rows a and b
+    for (int r = 0; r < nc; ++r)
+      for (int c = 0; c < nc; ++c)
+        if (control_offset(a) + r >= control_offset(b) + c) lower.emplace_back(control_offset(a) + r, control_offset(b) + c, 1.0);
+  };
   for (const auto& term : problem.terms) {
     const Stencil s = term->stencil();
     for (int a : s.controls)
       for (int b : s.controls)
-        for (int r = 0; r < nc; ++r)
-          for (int c = 0; c < nc; ++c)
-            if (control_offset(a) + r >= control_offset(b) + c)
-              lower.emplace_back(control_offset(a) + r, control_offset(b) + c, 1.0);
+        for (const auto& ja : step_controls_[a])
+          for (const auto& jb : step_controls_[b]) control_block(ja.first, jb.first);
   }
+  // The spline terms couple the knots of one support (4 control points): a band of dense n_c blocks.
+  if (map_ && !problem.spline_terms.empty())
+    for (int a = 0; a < num_control_rows(); ++a)
+      for (int b = std::max(0, a - 3); b <= a; ++b) control_block(a, b);
   // The whole diagonal, so that a regularization of any variable has a slot.
   for (int j = 0; j < num_variables(); ++j) lower.emplace_back(j, j, 1.0);
   if (hessian == CollocationHessian::exact) {
@@ -80,9 +102,14 @@ CollocationProblem::CollocationProblem(const Problem& problem, CollocationHessia
       for (int c = 0; c < A.outerSize(); ++c)
         for (SpMat::InnerIterator it(A, c); it; ++it)
           if (it.row() >= c) lower.emplace_back(state_offset(i + 1) + static_cast<int>(it.row()), state_offset(i + 1) + c, 1.0);
-      for (int c = 0; c < nc; ++c) {
-        for (int r : anchor_rows_) lower.emplace_back(control_offset(i) + c, state_offset(i + 1) + r, 1.0);
-        for (int r = c; r < nc; ++r) lower.emplace_back(control_offset(i) + r, control_offset(i) + c, 1.0);
+      for (const auto& [j, w] : step_controls_[i]) {
+        for (int c = 0; c < nc; ++c)
+          for (int r : anchor_rows_) lower.emplace_back(control_offset(j) + c, state_offset(i + 1) + r, 1.0);
+        for (const auto& jb : step_controls_[i])
+          for (int c = 0; c < nc; ++c)
+            for (int r = 0; r < nc; ++r)
+              if (control_offset(j) + r >= control_offset(jb.first) + c)
+                lower.emplace_back(control_offset(j) + r, control_offset(jb.first) + c, 1.0);
       }
     }
   }
@@ -108,6 +135,7 @@ int CollocationProblem::hessian_slot(int row, int col) const {
 CollocationData::CollocationData(const CollocationProblem& cp)
     : states(cp.num_steps() + 1, cp.problem().initial_history[0]),
       controls(MatX::Zero(cp.num_steps(), cp.num_controls())),
+      knots(MatX::Zero(cp.spline_map() ? cp.num_control_rows() : 0, cp.num_controls())),
       anchors(cp.num_steps()),
       dg_dx(cp.problem().model->pattern().hessian_structure()),
       curvature(cp.problem().model->pattern().hessian_structure()),
@@ -118,18 +146,23 @@ CollocationData::CollocationData(const CollocationProblem& cp)
 VecX collocation_variables(const CollocationProblem& cp, const std::vector<VecX>& states, const MatX& U) {
   FLING_CHECK(static_cast<int>(states.size()) == cp.num_steps() + 1, "", "states", std::to_string(states.size()),
               "expected x_0 … x_n");
-  FLING_CHECK(U.rows() == cp.num_steps() && U.cols() == cp.num_controls(), "", "controls",
-              std::to_string(U.rows()) + "x" + std::to_string(U.cols()), "expected n × n_c");
+  FLING_CHECK(U.rows() == cp.num_control_rows() && U.cols() == cp.num_controls(), "", cp.spline_map() ? "knots" : "controls",
+              std::to_string(U.rows()) + "x" + std::to_string(U.cols()), cp.spline_map() ? "expected m × n_c" : "expected n × n_c");
   VecX z(cp.num_variables());
   for (int k = 1; k <= cp.num_steps(); ++k) z.segment(cp.state_offset(k), cp.num_dofs()) = states[k];
-  for (int i = 0; i < cp.num_steps(); ++i) z.segment(cp.control_offset(i), cp.num_controls()) = U.row(i).transpose();
+  for (int i = 0; i < cp.num_control_rows(); ++i) z.segment(cp.control_offset(i), cp.num_controls()) = U.row(i).transpose();
   return z;
 }
 
 void decode_variables(const CollocationProblem& cp, const Eigen::Ref<const VecX>& z, CollocationData& data) {
   for (int k = 1; k <= cp.num_steps(); ++k) data.states[k] = z.segment(cp.state_offset(k), cp.num_dofs());
+  if (const SplineSamples* map = cp.spline_map()) {
+    for (int j = 0; j < cp.num_control_rows(); ++j)
+      data.knots.row(j) = z.segment(cp.control_offset(j), cp.num_controls()).transpose();
+    data.controls = sample(*map, *cp.problem().spline, data.knots);
+  }
   for (int i = 0; i < cp.num_steps(); ++i) {
-    data.controls.row(i) = z.segment(cp.control_offset(i), cp.num_controls()).transpose();
+    if (!cp.spline_map()) data.controls.row(i) = z.segment(cp.control_offset(i), cp.num_controls()).transpose();
     robot_points_forward(*cp.problem().points, data.controls.row(i).transpose(), data.points);
     data.anchors[i] = data.points.a;
   }
@@ -144,6 +177,11 @@ TrajectoryRef collocation_trajectory(const CollocationProblem& cp, const Colloca
   t.initial_controls = &p.initial_controls;
   t.time_step = p.time_step();
   return t;
+}
+
+double collocation_objective(const CollocationProblem& cp, const CollocationData& data) {
+  const double per_step = objective_value(cp.problem(), collocation_trajectory(cp, data));
+  return cp.spline_map() ? per_step + spline_terms_value(cp.problem(), data.knots) : per_step;
 }
 
 bool constraint_values(const CollocationProblem& cp, CollocationData& data, Eigen::Ref<VecX> g) {
@@ -183,8 +221,9 @@ void jacobian_values(const CollocationProblem& cp, CollocationData& data, Eigen:
     robot_points_forward(*p.points, data.controls.row(i).transpose(), data.points);
     robot_points_jacobian(*p.points, data.points);
     control_jacobian(model, data.states[i + 1], data.points, data.control);
-    for (int r : cp.anchor_rows())
-      for (int c = 0; c < nc; ++c) values[v++] = data.control.dg_du(r, c);
+    for (const auto& [j, w] : cp.step_controls(i))  // ∂g_i/∂u_i (B_i ⊗ I) with a spline
+      for (int r : cp.anchor_rows())
+        for (int c = 0; c < nc; ++c) values[v++] = cp.spline_map() ? w * data.control.dg_du(r, c) : data.control.dg_du(r, c);
   }
   assert(v == values.size());
 }
@@ -193,7 +232,10 @@ void objective_gradient(const CollocationProblem& cp, const CollocationData& dat
   const ObjectiveDerivatives d = objective_derivatives(cp.problem(), collocation_trajectory(cp, data), false);
   const Eigen::Index nX = d.dO_dX.size();
   gradient.head(nX) = d.dO_dX;
-  gradient.tail(d.dO_dU.size()) = d.dO_dU;
+  if (const SplineSamples* map = cp.spline_map())
+    gradient.tail(cp.num_variables() - nX) = knot_gradient(cp.problem(), *map, data.knots, d.dO_dU);
+  else
+    gradient.tail(d.dO_dU.size()) = d.dO_dU;
 }
 
 bool gauss_newton_hessian_values(const CollocationProblem& cp, const CollocationData& data, double objective_factor,
@@ -213,12 +255,35 @@ bool gauss_newton_hessian_values(const CollocationProblem& cp, const Collocation
   for (int c = 0; c < d.d2O_dX2.outerSize(); ++c)
     for (SpMat::InnerIterator it(d.d2O_dX2, c); it; ++it)
       if (it.row() >= c) add(static_cast<int>(it.row()), c, it.value());
+  const SplineSamples* map = cp.spline_map();
+  const int nc = cp.num_controls();
   for (int c = 0; c < d.d2O_dXdU.outerSize(); ++c)
-    for (SpMat::InnerIterator it(d.d2O_dXdU, c); it; ++it) add(nX + c, static_cast<int>(it.row()), it.value());
+    for (SpMat::InnerIterator it(d.d2O_dXdU, c); it; ++it) {
+      if (!map) {
+        add(nX + c, static_cast<int>(it.row()), it.value());
+        continue;
+      }
+      for (const auto& [j, w] : cp.step_controls(c / nc)) add(cp.control_offset(j) + c % nc, static_cast<int>(it.row()), w * it.value());
+    }
+  // U–U: the per-step block, or in the knots (B⊗I)ᵀ ∂²O/∂U² (B⊗I) + the spline terms' Hessian.
+  MatX knot_block;
+  if (map) {
+    const SpMat J = flattened_jacobian(*map);
+    const MatX UUJ = d.d2O_dU2 * J;
+    knot_block = J.transpose() * UUJ;
+    add_spline_terms_hessian(cp.problem(), data.knots, knot_block);
+  }
+  const MatX& UU = map ? knot_block : d.d2O_dU2;
   const std::vector<SparseEntry>& pattern = cp.hessian_pattern();
   for (size_t s = 0; s < pattern.size(); ++s)
     if (pattern[s].row >= nX && pattern[s].col >= nX)
-      values[static_cast<Eigen::Index>(s)] += objective_factor * d.d2O_dU2(pattern[s].row - nX, pattern[s].col - nX);
+      values[static_cast<Eigen::Index>(s)] += objective_factor * UU(pattern[s].row - nX, pattern[s].col - nX);
+  // A spline term's entry outside the band of the pattern would be lost: check (the band holds any term
+  // that reads one support at a time).
+  if (map)
+    for (Eigen::Index c = 0; c < UU.cols(); ++c)
+      for (Eigen::Index r = c; r < UU.rows(); ++r)
+        if (UU(r, c) != 0.0 && cp.hessian_slot(nX + static_cast<int>(r), nX + static_cast<int>(c)) < 0) inside = false;
   return inside;
 }
 
@@ -251,10 +316,26 @@ bool lagrangian_hessian_values(const CollocationProblem& cp, CollocationData& da
     robot_points_jacobian(*p.points, data.points);
     control_jacobian(model, x, data.points, data.control);
     control_second_derivatives(model, *p.points, x, lambda_i, data.points, data.control);
-    for (int c = 0; c < nc; ++c) {
-      for (int r = 0; r < nx; ++r)
-        if (data.control.d2g_xu(r, c) != 0.0) add(uo + c, xo + r, data.control.d2g_xu(r, c));
-      for (int r = c; r < nc; ++r) add(uo + r, uo + c, data.control.d2g_uu(r, c));
+    if (!cp.spline_map()) {
+      for (int c = 0; c < nc; ++c) {
+        for (int r = 0; r < nx; ++r)
+          if (data.control.d2g_xu(r, c) != 0.0) add(uo + c, xo + r, data.control.d2g_xu(r, c));
+        for (int r = c; r < nc; ++r) add(uo + r, uo + c, data.control.d2g_uu(r, c));
+      }
+      continue;
+    }
+    // In the knots: u_i = Σ_j w_j K_j, so (B_i⊗I)ᵀ D^{xu}ᵀ and (B_i⊗I)ᵀ D^{uu} (B_i⊗I), lower triangle.
+    for (const auto& [ja, wa] : cp.step_controls(i)) {
+      const int ka = cp.control_offset(ja);
+      for (int c = 0; c < nc; ++c)
+        for (int r = 0; r < nx; ++r)
+          if (data.control.d2g_xu(r, c) != 0.0) add(ka + c, xo + r, wa * data.control.d2g_xu(r, c));
+      for (const auto& [jb, wb] : cp.step_controls(i)) {
+        const int kb = cp.control_offset(jb);
+        for (int c = 0; c < nc; ++c)
+          for (int r = 0; r < nc; ++r)
+            if (ka + r >= kb + c) add(ka + r, kb + c, wa * wb * data.control.d2g_uu(r, c));
+      }
     }
   }
   return inside;

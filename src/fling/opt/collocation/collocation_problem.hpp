@@ -9,9 +9,18 @@
 ///
 /// Variables z = (X, U): x_k at (k−1)·#x (k = 1…n), u_i at n·#x + i·n_c (i = 0…n−1) — the stacking of
 /// ObjectiveDerivatives. Constraint rows: g_i at i·#x.
+///
+/// With spline controls (Problem::spline) U = B K + F is substituted (docs/derivatives.md, "Control
+/// splines"): z = (X, K), knot j at n·#x + j·n_c (j = 0…m−1), so ∂g_i/∂K = ∂g_i/∂u_i (B_i ⊗ I) (each step
+/// touches the ≤ 4 knots of row i of B), the objective adds the spline terms, and the Hessian of the
+/// Lagrangian in K is the congruence by B⊗I of the per-step blocks. The NLP then has m·n_c control
+/// variables however small h is, and no extra constraints.
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "fling/opt/problem.hpp"
+#include "fling/opt/spline/spline_samples.hpp"
 #include "fling/sim/control_derivatives.hpp"
 
 namespace fling {
@@ -32,12 +41,18 @@ class CollocationProblem {
   int num_steps() const { return problem_.num_steps; }
   int num_dofs() const { return problem_.num_dofs(); }
   int num_controls() const { return problem_.num_controls(); }
-  int num_variables() const { return num_steps() * (num_dofs() + num_controls()); }
+  /// Rows of the control block of z: n (per-step controls) or m (knots).
+  int num_control_rows() const { return map_ ? static_cast<int>(map_->B.cols()) : num_steps(); }
+  int num_variables() const { return num_steps() * num_dofs() + num_control_rows() * num_controls(); }
   int num_constraints() const { return num_steps() * num_dofs(); }
   /// Offset of x_k in z (k = 1…n).
   int state_offset(int k) const { return (k - 1) * num_dofs(); }
-  /// Offset of u_i in z (i = 0…n−1).
-  int control_offset(int i) const { return num_steps() * num_dofs() + i * num_controls(); }
+  /// Offset of control row j in z: u_j (j = 0…n−1), or knot j (j = 0…m−1) with a spline.
+  int control_offset(int j) const { return num_steps() * num_dofs() + j * num_controls(); }
+  /// The control rows that u_i is made of, with their weights: {(i, 1)}, or row i of B with a spline.
+  const std::vector<std::pair<int, double>>& step_controls(int i) const { return step_controls_[static_cast<size_t>(i)]; }
+  /// The map U = B K + F (spline controls), else null.
+  const SplineSamples* spline_map() const { return map_ ? &*map_ : nullptr; }
 
   /// The constraint Jacobian's pattern, one (row, col) per value, in the order jacobian_values writes.
   /// Per step i: ∂g_i/∂x_{i+1} (the model's fixed ∇²W pattern, full, column by column), the lag blocks
@@ -59,6 +74,8 @@ class CollocationProblem {
  private:
   const Problem& problem_;
   CollocationHessian hessian_kind_;
+  std::optional<SplineSamples> map_;
+  std::vector<std::vector<std::pair<int, double>>> step_controls_;
   std::vector<SparseEntry> jacobian_, hessian_;
   std::vector<int> anchor_rows_;
   SpMat hessian_slots_;  ///< slot + 1 at each lower-triangle pattern entry
@@ -69,7 +86,8 @@ struct CollocationData {
   explicit CollocationData(const CollocationProblem& cp);
 
   std::vector<VecX> states;  ///< x_0 … x_n decoded from z (x_0 fixed)
-  MatX controls;             ///< n × n_c decoded from z
+  MatX controls;             ///< n × n_c decoded from z (B K + F with a spline)
+  MatX knots;                ///< m × n_c decoded from z (spline controls only)
   std::vector<VecX> anchors;  ///< a(u_i) per step
   SpMat dg_dx;               ///< ∂g_i/∂x_{i+1}, the model's pattern
   SpMat curvature;           ///< T_i = ∂²(λ_iᵀg_i)/∂x_{i+1}², the same pattern
@@ -79,8 +97,11 @@ struct CollocationData {
   AssemblyScratch scratch;
 };
 
-/// z from states x_0 … x_n (x_0 ignored) and controls U (n × n_c).
+/// z from states x_0 … x_n (x_0 ignored) and the control rows: U (n × n_c), or the knots K (m × n_c) with a spline.
 VecX collocation_variables(const CollocationProblem& cp, const std::vector<VecX>& states, const MatX& U);
+
+/// O at the decoded iterate: the per-step terms, plus the spline terms of the knots. Requires decode_variables.
+double collocation_objective(const CollocationProblem& cp, const CollocationData& data);
 /// Writes data.states, data.controls and data.anchors from z: what every evaluation below starts with.
 void decode_variables(const CollocationProblem& cp, const Eigen::Ref<const VecX>& z, CollocationData& data);
 

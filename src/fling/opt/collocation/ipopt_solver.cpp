@@ -20,6 +20,7 @@
 #include "fling/opt/collocation/collocation_problem.hpp"
 #include "fling/opt/collocation/ipopt_options.hpp"
 #include "fling/opt/solve_start.hpp"
+#include "fling/opt/spline/decision_map.hpp"
 
 namespace fling {
 namespace {
@@ -117,7 +118,7 @@ class CollocationNlp : public Ipopt::TNLP {
 
   bool eval_f(Index n, const Number* x, bool new_x, Number& obj_value) override {
     decode(n, x, new_x);
-    obj_value = objective_value(cp_.problem(), collocation_trajectory(cp_, data_));
+    obj_value = collocation_objective(cp_, data_);
     return std::isfinite(obj_value);
   }
 
@@ -203,7 +204,7 @@ class CollocationNlp : public Ipopt::TNLP {
         l.constraint_violation_norm = v.norm;
       }
       if (mode == Ipopt::RestorationPhaseMode)
-        l.objective = objective_value(cp_.problem(), collocation_trajectory(cp_, data_));
+        l.objective = collocation_objective(cp_, data_);
     } else if (mode == Ipopt::RegularMode) {
       l.constraint_violation = inf_pr;
     }
@@ -302,9 +303,6 @@ double next_proximal_weight(const IpoptProximal& p, double rho, double alpha, do
 
 IpoptResult solve_ipopt(const Problem& problem, const MatX& U0, const IpoptSolverOptions& options,
                         const std::function<void(const IterationLog&)>& on_iteration) {
-  FLING_CHECK(!problem.spline, "", "/solver/controls/spline", "",
-              "Ipopt on spline controls is not implemented yet (docs/derivatives.md: substitute U = B K + F); use "
-              "--solver newton");
   FLING_CHECK(options.max_iterations >= 0, "", "solver/max_iterations", std::to_string(options.max_iterations),
               "must be >= 0");
   const IpoptProximal& px = options.proximal;
@@ -329,6 +327,7 @@ IpoptResult solve_ipopt(const Problem& problem, const MatX& U0, const IpoptSolve
     return out;
   }
   const CollocationProblem cp(problem, options.hessian);
+  // U0: the per-step controls, or the knots (U = B K + F substituted, collocation_problem.hpp).
   Ipopt::SmartPtr<CollocationNlp> nlp =
       new CollocationNlp(cp, collocation_variables(cp, r.trajectory.states, U0), options.scale_by_force,
                          options.proximal, start, on_iteration);
@@ -346,18 +345,21 @@ IpoptResult solve_ipopt(const Problem& problem, const MatX& U0, const IpoptSolve
   CollocationData data(cp);
   decode_variables(cp, nlp->final_z, data);
   out.collocation_states = data.states;
-  out.collocation_objective = objective_value(problem, collocation_trajectory(cp, data));
+  out.collocation_objective = collocation_objective(cp, data);
   VecX g(cp.num_constraints());
   out.final_violation = constraint_values(cp, data, g) ? constraint_violation(g).max : std::numeric_limits<double>::infinity();
 
   // The controls are what a robot executes: re-simulate them by single shooting.
   r.controls = data.controls;
+  if (problem.spline) r.knots = data.knots;
   r.trajectory = simulate(problem, r.controls, false);
   out.rollout_state_distance = r.trajectory.ok() ? max_node_distance(r.trajectory.states, out.collocation_states)
                                                  : std::numeric_limits<double>::infinity();
-  if (r.trajectory.ok())
+  if (r.trajectory.ok()) {
     r.objective = objective_value(problem, trajectory_ref(problem, r.trajectory, r.controls), &r.term_values);
-  else
+    const DecisionMap map(problem);
+    if (map.is_spline()) r.objective += map.spline_terms(map.flatten(r.knots), &r.term_values);
+  } else
     r.objective = out.collocation_objective, r.term_values.clear();
   return out;
 }

@@ -31,8 +31,12 @@ VecX DecisionMap::gradient(const VecX& v, const VecX& dO_dU) const {
 MatX DecisionMap::hessian(const VecX& v, const MatX& H_U) const {
   if (!is_spline()) return H_U;
   MatX H = pull_hessian(*samples_, H_U);
-  add_spline_terms_hessian(problem_, unflatten(v), H);
+  fling::add_spline_terms_hessian(problem_, unflatten(v), H);
   return H;
+}
+
+void DecisionMap::add_spline_terms_hessian(const VecX& v, MatX& H) const {
+  if (is_spline()) fling::add_spline_terms_hessian(problem_, unflatten(v), H);
 }
 
 double DecisionMap::spline_terms(const VecX& v, std::vector<double>* per_term) const {

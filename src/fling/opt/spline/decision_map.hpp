@@ -28,7 +28,12 @@ class DecisionMap {
   /// dO/dv from dO/dU (flattened) at v: dO/dU itself, or Bᵀ dO/dU + the spline terms' gradient.
   VecX gradient(const VecX& v, const VecX& dO_dU) const;
   /// The Hessian in v from one in U: H_U itself, or (B⊗I)ᵀ H_U (B⊗I) + the spline terms' Hessian.
+  /// (Forms H_U, (n·n_c)²: Newton pulls the sensitivities back first, knot_hessian.hpp.)
   MatX hessian(const VecX& v, const MatX& H_U) const;
+  /// Adds the spline terms' Hessian at v to a Hessian in the knots (nothing without a spline).
+  void add_spline_terms_hessian(const VecX& v, MatX& H) const;
+  /// The step map U = B K + F (requires is_spline()).
+  const SplineSamples& samples() const { return *samples_; }
   /// Σ of the spline terms at v (0 without a spline); each one's value appended to `per_term` if given.
   double spline_terms(const VecX& v, std::vector<double>* per_term = nullptr) const;
 

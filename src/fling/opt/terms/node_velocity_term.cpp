@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "fling/opt/terms/node_velocity_term.hpp"
 
+#include <algorithm>
 #include <cassert>
 
 #include "fling/opt/terms/stencil_layout.hpp"
@@ -20,29 +21,35 @@ Vec3 mean_of(const VecX& x, const std::vector<int>& nodes) {
 
 }  // namespace
 
-NodeVelocityTerm::NodeVelocityTerm(std::vector<int> nodes, int step, const Vec3& vector, bool maximize, double weight)
-    : nodes_(std::move(nodes)), step_(step), vector_(vector), maximize_(maximize), weight_(weight) {
-  assert(!nodes_.empty() && step_ >= 1);
+NodeVelocityTerm::NodeVelocityTerm(std::vector<int> nodes, int step, const Vec3& vector, bool maximize, double weight,
+                                   std::vector<double> stencil)
+    : nodes_(std::move(nodes)), step_(step), vector_(vector), maximize_(maximize), weight_(weight), b_(std::move(stencil)) {
+  assert(!nodes_.empty() && step_ >= 1 && b_.size() >= 2);
 }
 
-NodeVelocityTerm NodeVelocityTerm::towards(std::vector<int> nodes, int step, const Vec3& target, double weight) {
-  return NodeVelocityTerm(std::move(nodes), step, target, false, weight);
+NodeVelocityTerm NodeVelocityTerm::towards(std::vector<int> nodes, int step, const Vec3& target, double weight,
+                                           std::vector<double> stencil) {
+  return NodeVelocityTerm(std::move(nodes), step, target, false, weight, std::move(stencil));
 }
 
-NodeVelocityTerm NodeVelocityTerm::maximize(std::vector<int> nodes, int step, const Vec3& direction, double weight) {
+NodeVelocityTerm NodeVelocityTerm::maximize(std::vector<int> nodes, int step, const Vec3& direction, double weight,
+                                            std::vector<double> stencil) {
   assert(direction.norm() > 0);
-  return NodeVelocityTerm(std::move(nodes), step, direction.normalized(), true, weight);
+  return NodeVelocityTerm(std::move(nodes), step, direction.normalized(), true, weight, std::move(stencil));
 }
 
 Stencil NodeVelocityTerm::stencil() const {
   Stencil s;
-  if (step_ - 1 >= 1) s.states.push_back(step_ - 1);
-  s.states.push_back(step_);
+  for (int l = static_cast<int>(b_.size()) - 1; l >= 0; --l)
+    if (step_ - l >= 1) s.states.push_back(step_ - l);
   return s;
 }
 
 Vec3 NodeVelocityTerm::velocity(const TrajectoryRef& t) const {
-  return (mean_of(t.x(step_), nodes_) - mean_of(t.x(step_ - 1), nodes_)) / t.time_step;
+  // Below x_{−1} the object is at rest (x_{−2} = x_{−1}).
+  Vec3 v = b_[0] * mean_of(t.x(step_), nodes_);
+  for (size_t l = 1; l < b_.size(); ++l) v += b_[l] * mean_of(t.x(std::max(step_ - static_cast<int>(l), -1)), nodes_);
+  return v / t.time_step;
 }
 
 double NodeVelocityTerm::value(const TrajectoryRef& t) const {
@@ -59,13 +66,12 @@ Vec3 NodeVelocityTerm::value_gradient(const TrajectoryRef& t) const {
 void NodeVelocityTerm::gradient(const TrajectoryRef& t, VecX& g) const {
   const StencilLayout layout(stencil(), t);
   g = VecX::Zero(layout.size());
-  // ∂v/∂(x_k)_j = I/(m h), ∂v/∂(x_{k−1})_j = −I/(m h).
+  // ∂v/∂(x_{k−l})_j = b_l I/(m h).
   const Vec3 gj = value_gradient(t) / (static_cast<double>(nodes_.size()) * t.time_step);
-  const int now = layout.state_offset(step_);
-  const int before = layout.state_offset(step_ - 1);
-  for (int j : nodes_) {
-    g.segment<3>(now + 3 * j) += gj;
-    if (before >= 0) g.segment<3>(before + 3 * j) -= gj;
+  for (size_t l = 0; l < b_.size(); ++l) {
+    const int offset = layout.state_offset(step_ - static_cast<int>(l));
+    if (offset < 0) continue;  // fixed
+    for (int j : nodes_) g.segment<3>(offset + 3 * j) += b_[l] * gj;
   }
 }
 
@@ -74,15 +80,20 @@ void NodeVelocityTerm::hessian(const TrajectoryRef& t, Triplets& H) const {
   const StencilLayout layout(stencil(), t);
   const double m = static_cast<double>(nodes_.size());
   const double s = weight_ / (m * m * t.time_step * t.time_step);
-  const int now = layout.state_offset(step_);
-  const int before = layout.state_offset(step_ - 1);
+  const int p = static_cast<int>(b_.size());
+  std::vector<int> offset(static_cast<size_t>(p));
+  for (int l = 0; l < p; ++l) offset[l] = layout.state_offset(step_ - l);
+  // s b_l b_m I per node pair: the diagonal lag blocks first, then each off-diagonal pair (l, m), (m, l).
   for (int i : nodes_) {
     for (int j : nodes_) {
-      add_scaled_identity(H, now + 3 * i, now + 3 * j, 3, s);
-      if (before < 0) continue;  // x_{k−1} = x_0 is fixed
-      add_scaled_identity(H, before + 3 * i, before + 3 * j, 3, s);
-      add_scaled_identity(H, now + 3 * i, before + 3 * j, 3, -s);
-      add_scaled_identity(H, before + 3 * i, now + 3 * j, 3, -s);
+      for (int l = 0; l < p; ++l)
+        if (offset[l] >= 0) add_scaled_identity(H, offset[l] + 3 * i, offset[l] + 3 * j, 3, s * (b_[l] * b_[l]));
+      for (int l = 0; l < p; ++l)
+        for (int q = l + 1; q < p; ++q) {
+          if (offset[l] < 0 || offset[q] < 0) continue;  // a fixed state
+          add_scaled_identity(H, offset[l] + 3 * i, offset[q] + 3 * j, 3, s * (b_[l] * b_[q]));
+          add_scaled_identity(H, offset[q] + 3 * i, offset[l] + 3 * j, 3, s * (b_[q] * b_[l]));
+        }
     }
   }
 }

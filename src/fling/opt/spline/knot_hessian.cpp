@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/spline/knot_hessian.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+#include "fling/core/error.hpp"
+#include "fling/opt/full_newton_hessian.hpp"
+#include "fling/opt/gauss_newton.hpp"
+
+namespace fling {
+namespace {
+
+using RowSpMat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+/// H_GN,K from S_rows already in the knots' columns (S_K at `rows`, |rows| × m·n_c).
+MatX gauss_newton_from_knot_rows(const SplineSamples& map, const MatX& SK_rows, const std::vector<int>& rows,
+                                 const ObjectiveDerivatives& d) {
+  const SpMat J = flattened_jacobian(map);  // B⊗I, n·n_c × m·n_c
+  MatX Oxx, Oxu;
+  restricted_objective_hessian(rows, d, Oxx, Oxu);
+  const MatX OS = Oxx * SK_rows;
+  MatX H = SK_rows.transpose() * OS;
+  const MatX OxuJ = Oxu * J;
+  const MatX XUtS = OxuJ.transpose() * SK_rows;
+  H += XUtS + XUtS.transpose();
+  const MatX UUJ = d.d2O_dU2 * J;  // dense × sparse: 4 nonzeros per row of J
+  H += J.transpose() * UUJ;
+  return 0.5 * (H + H.transpose());
+}
+
+}  // namespace
+
+MatX knot_gauss_newton_hessian(const SplineSamples& map, const MatX& S_rows, const std::vector<int>& rows,
+                               const ObjectiveDerivatives& d) {
+  const MatX SK_rows = S_rows * flattened_jacobian(map);  // dense × sparse, linear in n
+  return gauss_newton_from_knot_rows(map, SK_rows, rows, d);
+}
+
+KnotHessians knot_newton_hessians(const Problem& problem, Trajectory& traj, const MatX& U,
+                                  const TrajectoryLinearization& lin, const ObjectiveDerivatives& d,
+                                  const std::vector<VecX>& lambdas, const SplineSamples& map) {
+  const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
+  const int k = problem.model->scheme().history_size();
+  FLING_CHECK(traj.ok() && traj.num_steps() == n && static_cast<int>(lambdas.size()) == n &&
+                  map.B.rows() == n && map.num_controls == nc,
+              "", "trajectory", "", "the knot Hessians need a complete rollout, its adjoint and the step map");
+  const RowSpMat B = map.B;  // row i: the knots that move u_i
+  const Eigen::Index NK = static_cast<Eigen::Index>(B.cols()) * nc;
+  // width[i]: S_K,i is zero beyond the columns of the last knot any of u_0 … u_i reads.
+  std::vector<Eigen::Index> width(static_cast<size_t>(n));
+  Eigen::Index last = 0;
+  for (int i = 0; i < n; ++i) {
+    for (RowSpMat::InnerIterator it(B, i); it; ++it) last = std::max<Eigen::Index>(last, (it.col() + 1) * nc);
+    width[i] = last;
+  }
+  const std::vector<int> rows = hessian_state_rows(d);
+  MatX SK_rows = MatX::Zero(static_cast<Eigen::Index>(rows.size()), NK);
+  MatX H = MatX::Zero(NK, NK);
+  const StepModel& model = *problem.model;
+  StepTensorTerms step(problem, traj, U);
+  std::vector<MatX> ring(static_cast<size_t>(k + 1));  // S_K,i for the last k + 1 steps
+  MatX rhs, TS, SD, lag_out;
+  size_t next_row = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Index w = width[i];
+    rhs.setZero(nx, w);
+    for (RowSpMat::InnerIterator it(B, i); it; ++it) rhs.middleCols(it.col() * nc, nc) -= it.value() * lin.dg_du[i];
+    for (int l = 1; l <= k && i - l >= 0; ++l) {
+      const MatX& before = ring[static_cast<size_t>((i - l) % (k + 1))];
+      lag_out.setZero(nx, before.cols());
+      model.add_lag_block_times(l, before, -1.0, lag_out);  // B_l: (c_l/h²) M (+ (b_l/h) D with viscosity)
+      rhs.leftCols(before.cols()) += lag_out;
+    }
+    MatX& Si = ring[static_cast<size_t>(i % (k + 1))];
+    traj.data[i].factor->solve(rhs, Si);
+    // The rows the objective's curvature reads (ascending, so those of x_{i+1} come next).
+    for (; next_row < rows.size() && rows[next_row] / nx == i; ++next_row)
+      SK_rows.row(static_cast<Eigen::Index>(next_row)).head(w) = Si.row(rows[next_row] % nx);
+    // The tensor terms of step i.
+    step.evaluate(i, lambdas[i]);
+    TS.noalias() = step.T * Si;
+    H.topLeftCorner(w, w).noalias() += Si.transpose() * TS;
+    SD.noalias() = Si.transpose() * step.data.d2g_xu;  // w × n_c
+    for (RowSpMat::InnerIterator a(B, i); a; ++a) {
+      const Eigen::Index qa = a.col() * nc;
+      H.block(0, qa, w, nc) += a.value() * SD;
+      H.block(qa, 0, nc, w) += a.value() * SD.transpose();
+      for (RowSpMat::InnerIterator b(B, i); b; ++b)
+        H.block(qa, b.col() * nc, nc, nc) += (a.value() * b.value()) * step.data.d2g_uu;
+    }
+  }
+  assert(next_row == rows.size());
+  KnotHessians out;
+  out.gauss_newton = gauss_newton_from_knot_rows(map, SK_rows, rows, d);
+  out.full = out.gauss_newton + 0.5 * (H + H.transpose());
+  return out;
+}
+
+}  // namespace fling
