@@ -14,6 +14,7 @@
 #include "fling/opt/spline/knot_objective.hpp"
 #include "fling/opt/spline/spline_samples.hpp"
 #include "fling/scene/accuracy_solve.hpp"
+#include "fling/scene/refined_scene.hpp"
 #include "support/cli_run.hpp"
 
 namespace fling {
@@ -104,6 +105,47 @@ TEST(AccuracySolve, VelocityMetricsAreTheSchemesVelocityWithSplinesAndTheBackwar
   for (size_t i = 0; i < names.size(); ++i)
     if (names[i] == spec.objective->velocities[0].name)
       EXPECT_NEAR(values[i], 0.5 * w * (bdf2 - target).squaredNorm(), 1e-12 * (1 + values[i]));
+}
+
+TEST(AccuracySolve, ExtrapolationReadsTheFineRolloutAtTheSameTimeForStepNumberedTargets) {
+  // pendulum_hit_2 names its first hit by step number ("step": 30 at h = 25 ms): the fine rollout's step is
+  // 60. Richardson then lies within |Δ|/3 of the fine metric for every target (it once read step 30 of the
+  // fine rollout, t = 0.375 s, and extrapolated the first hit to 228 mm).
+  SceneSpec spec = read_scene(kScenes + "pendulum_hit_2.json");
+  spec.solver.spline = SplineSpec{0.025, "/solver/controls/spline/knot_spacing"};
+  const Scene coarse = build_scene(spec);
+  const Scene fine = build_scene(refined_spec(spec, 2));
+  const Problem p = build_problem(coarse, scene_objective(coarse));
+  MatX K = p.spline->held_knots();
+  for (Eigen::Index j = 0; j < K.rows(); ++j)
+    K.row(j).array() += 0.2 * std::sin(3.0 * static_cast<double>(j) / static_cast<double>(K.rows()));
+  const auto states_at = [&](const Scene& s) {
+    const MatX U = sample(step_samples(*p.spline, s.spec.time_step, s.spec.steps), *p.spline, K);
+    Trajectory t = rollout(*s.model, s.initial_history, s.step_anchors(&U));
+    EXPECT_TRUE(t.ok());
+    return t.states;
+  };
+  const std::vector<VecX> xc = states_at(coarse), xf = states_at(fine);
+  const std::vector<TaskMetric> mc = task_metrics(coarse, xc), mf = task_metrics(fine, xf);
+  const std::vector<TaskMetric> e = extrapolated_metrics(coarse, xc, fine, xf);
+  ASSERT_EQ(e.size(), mc.size());
+  ASSERT_GE(e.size(), 2u);
+  for (size_t i = 0; i < e.size(); ++i) {
+    ASSERT_EQ(e[i].kind, "target");
+    const TargetSpec& t = spec.objective->targets[i];
+    const std::vector<int> nodes = select_nodes(coarse.mesh, t.nodes, coarse.node_sets, "");
+    const auto mean = [&](const VecX& x) {
+      Vec3 m = Vec3::Zero();
+      for (int j : nodes) m += x.segment<3>(3 * j);
+      return Vec3(m / static_cast<double>(nodes.size()));
+    };
+    const int k = mc[i].step;
+    EXPECT_EQ(mf[i].step, 2 * k) << e[i].name;
+    const Vec3 pc = mean(xc[k]), pf = mean(xf[2 * k]);
+    // BDF2: p∞ = p_f + (p_f − p_c)/3.
+    EXPECT_NEAR(e[i].distance, (pf + (pf - pc) / 3.0 - t.position).norm(), 1e-12) << e[i].name;
+    EXPECT_NEAR(e[i].time, mc[i].time, 1e-12);
+  }
 }
 
 TEST(AccuracySolve, MetricChangeSeparatesPositionsAndVelocities) {

@@ -74,18 +74,21 @@ std::vector<TaskMetric> extrapolated_metrics(const Scene& coarse, const std::vec
   const int order = coarse.spec.scheme.history_size() - 1;  // BDF1: 1, BDF2: 2
   const double r = 1.0 / (std::pow(hc / hf, order) - 1.0);
   const auto kc = [&](const StepSpec& w) { return resolve_step(w, hc, coarse.spec.steps, coarse.spec.file); };
-  const auto kf = [&](const StepSpec& w) { return resolve_step(w, hf, fine.spec.steps, fine.spec.file); };
+  // The fine rollout's step at the same time t_k = k·h_c. (Resolving the coarse objective's StepSpec at h_f
+  // gave the wrong time for a "step": N target — refined_spec scales those in the fine objective only — and
+  // pendulum_hit_2's first hit extrapolated to 228 mm.)
+  const auto kf = [&](int k) { return static_cast<int>(std::lround(k * hc / hf)); };
   const auto position = [&](const Vec3& pc, const Vec3& pf) -> Vec3 { return pf + r * (pf - pc); };
   for (const TargetSpec& t : o.targets) {
     const std::vector<int> nodes = nodes_of(coarse, t.nodes, t.where);
     const int k = kc(t.when);
     TaskMetric m{t.name, "target", k, k * hc};
-    m.distance = (position(mean_of(xc[k], nodes), mean_of(xf[kf(t.when)], nodes)) - t.position).norm();
+    m.distance = (position(mean_of(xc[k], nodes), mean_of(xf[kf(k)], nodes)) - t.position).norm();
     out.push_back(m);
   }
   for (const VelocitySpec& v : o.velocities) {
     const std::vector<int> nodes = nodes_of(coarse, v.nodes, v.where);
-    const int k = kc(v.when), j = kf(v.when);
+    const int k = kc(v.when), j = kf(k);
     // The scheme's own velocity, of the scheme's order (as the positions): the same extrapolation.
     const Vec3 vc = mean_velocity(xc, nodes, k, coarse.spec.scheme.b, hc);
     const Vec3 vf = mean_velocity(xf, nodes, j, fine.spec.scheme.b, hf);
@@ -97,7 +100,7 @@ std::vector<TaskMetric> extrapolated_metrics(const Scene& coarse, const std::vec
   }
   for (const PlacementSpec& p : o.placements) {
     const std::vector<int> nodes = nodes_of(coarse, p.nodes, p.where);
-    const int k = kc(p.when), j = kf(p.when);
+    const int k = kc(p.when), j = kf(k);
     TaskMetric m{p.name, "placement", k, k * hc};
     for (size_t i = 0; i < nodes.size() && i < p.positions.size(); ++i) {
       const Vec3 pc = xc[k].segment<3>(3 * nodes[i]), pf = xf[j].segment<3>(3 * nodes[i]);
