@@ -14,15 +14,19 @@
 #include "fling/opt/spline/knot_objective.hpp"
 #include "fling/sim/bdf.hpp"
 #include "support/random.hpp"
+#include "support/robot_systems.hpp"
 #include "support/whip_problem.hpp"
 
 namespace fling::testing {
 namespace {
 
 TEST(KnotHessian, PulledBackSensitivitiesGiveThePerStepHessiansInTheKnots) {
+  for (const bool viscous : {false, true})
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
     const int steps = 10;  // h = 25 ms
-    Problem p = whip_problem(scheme, steps);
+    // With viscous damping the lag blocks are (c_l/h²)M + (b_l/h)D, sparse instead of diagonal.
+    Problem p = viscous ? with_viscosity(whip_problem(scheme, steps), yumi_hanging_rod().mesh, 20.0)
+                        : whip_problem(scheme, steps);
     for (const double spacing : {0.025, 0.06}) {  // knots at every step; every 2.4 steps, a partial last interval
       p.spline = std::make_shared<const ControlSpline>(spacing, steps * p.time_step(), p.initial_controls);
       const SplineSamples map = problem_step_samples(p);
@@ -46,9 +50,9 @@ TEST(KnotHessian, PulledBackSensitivitiesGiveThePerStepHessiansInTheKnots) {
       const KnotHessians k = knot_newton_hessians(p, traj, U, lin, d, lambdas, map);
       ASSERT_EQ(gn.rows(), K.size());
       const double tol = 1e-10;
-      EXPECT_LE((gn - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << " spacing " << spacing;
-      EXPECT_LE((k.gauss_newton - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << " spacing " << spacing;
-      EXPECT_LE((k.full - full_ref).norm(), tol * full_ref.norm()) << scheme.name << " spacing " << spacing;
+      EXPECT_LE((gn - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
+      EXPECT_LE((k.gauss_newton - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
+      EXPECT_LE((k.full - full_ref).norm(), tol * full_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
       EXPECT_GT((full_ref - gn_ref).norm(), 1e-6 * gn_ref.norm());  // the tensor terms are there
     }
   }
