@@ -3,22 +3,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fling/api/metrics_json.hpp"
+
 namespace fling {
 namespace {
 
 using nlohmann::json;
 
-json metrics_json(const std::vector<TaskMetric>& metrics) {
-  json out = json::array();
-  for (const TaskMetric& m : metrics) {
-    json j = {{"name", m.name}, {"kind", m.kind}, {"step", m.step}, {"time", m.time}};
-    if (m.kind == "target") j["distance"] = m.distance;
-    if (m.kind == "placement") j["mean_distance"] = m.distance, j["max_distance"] = m.max_distance;
-    if (m.kind == "velocity") j["speed"] = m.speed, j["speed_along"] = m.speed_along;
-    out.push_back(j);
-  }
-  return out;
-}
+using api_detail::metrics_json;
 
 json vec_json(const VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
