@@ -9,14 +9,6 @@
 namespace fling {
 namespace {
 
-std::vector<int> nodes_of(const Scene& scene, const NodeSelector& sel, const std::string& where) {
-  try {
-    return select_nodes(scene.mesh, sel, scene.node_sets, where);
-  } catch (const InputError& e) {
-    throw e.located(scene.spec.file);
-  }
-}
-
 // The objective's task terms with their steps: markers and hit moments on the timeline.
 std::vector<ViewerTarget> task_targets(const Scene& scene) {
   std::vector<ViewerTarget> out;
@@ -26,13 +18,13 @@ std::vector<ViewerTarget> task_targets(const Scene& scene) {
     return resolve_step(when, scene.spec.time_step, scene.spec.steps, scene.spec.file);
   };
   for (const TargetSpec& t : o.targets)
-    out.push_back({t.name, "target", step_of(t.when), nodes_of(scene, t.nodes, t.where), {t.position}, Vec3::Zero()});
+    out.push_back({t.name, "target", step_of(t.when), scene_nodes(scene, t.nodes, t.where), {t.position}, Vec3::Zero()});
   for (const VelocitySpec& v : o.velocities) {
     const Vec3 direction = v.target ? *v.target : v.maximize_along->normalized();
-    out.push_back({v.name, "velocity", step_of(v.when), nodes_of(scene, v.nodes, v.where), {}, direction});
+    out.push_back({v.name, "velocity", step_of(v.when), scene_nodes(scene, v.nodes, v.where), {}, direction});
   }
   for (const PlacementSpec& p : o.placements)
-    out.push_back({p.name, "placement", step_of(p.when), nodes_of(scene, p.nodes, p.where), p.positions, Vec3::Zero()});
+    out.push_back({p.name, "placement", step_of(p.when), scene_nodes(scene, p.nodes, p.where), p.positions, Vec3::Zero()});
   return out;
 }
 

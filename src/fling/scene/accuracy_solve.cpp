@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "fling/core/error.hpp"
+#include "fling/core/stopwatch.hpp"
 #include "fling/opt/spline/spline_samples.hpp"
 #include "fling/scene/refined_scene.hpp"
 
@@ -43,27 +44,6 @@ MetricChange metric_change(const std::vector<TaskMetric>& a, const std::vector<T
   return c;
 }
 
-namespace {
-
-Vec3 mean_of(const VecX& x, const std::vector<int>& nodes) {
-  Vec3 m = Vec3::Zero();
-  for (int i : nodes) m += x.segment<3>(3 * i);
-  return m / static_cast<double>(nodes.size());
-}
-
-std::vector<int> nodes_of(const Scene& scene, const NodeSelector& sel, const std::string& where) {
-  try {
-    return select_nodes(scene.mesh, sel, scene.node_sets, where);
-  } catch (const InputError& e) {
-    throw e.located(scene.spec.file);
-  }
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-}  // namespace
 
 std::vector<TaskMetric> extrapolated_metrics(const Scene& coarse, const std::vector<VecX>& xc, const Scene& fine,
                                              const std::vector<VecX>& xf) {
@@ -80,14 +60,14 @@ std::vector<TaskMetric> extrapolated_metrics(const Scene& coarse, const std::vec
   const auto kf = [&](int k) { return static_cast<int>(std::lround(k * hc / hf)); };
   const auto position = [&](const Vec3& pc, const Vec3& pf) -> Vec3 { return pf + r * (pf - pc); };
   for (const TargetSpec& t : o.targets) {
-    const std::vector<int> nodes = nodes_of(coarse, t.nodes, t.where);
+    const std::vector<int> nodes = scene_nodes(coarse, t.nodes, t.where);
     const int k = kc(t.when);
     TaskMetric m{t.name, "target", k, k * hc};
-    m.distance = (position(mean_of(xc[k], nodes), mean_of(xf[kf(k)], nodes)) - t.position).norm();
+    m.distance = (position(mean_position(xc[k], nodes), mean_position(xf[kf(k)], nodes)) - t.position).norm();
     out.push_back(m);
   }
   for (const VelocitySpec& v : o.velocities) {
-    const std::vector<int> nodes = nodes_of(coarse, v.nodes, v.where);
+    const std::vector<int> nodes = scene_nodes(coarse, v.nodes, v.where);
     const int k = kc(v.when), j = kf(k);
     // The scheme's own velocity, of the scheme's order (as the positions): the same extrapolation.
     const Vec3 vc = mean_velocity(xc, nodes, k, coarse.spec.scheme.b, hc);
@@ -99,7 +79,7 @@ std::vector<TaskMetric> extrapolated_metrics(const Scene& coarse, const std::vec
     out.push_back(m);
   }
   for (const PlacementSpec& p : o.placements) {
-    const std::vector<int> nodes = nodes_of(coarse, p.nodes, p.where);
+    const std::vector<int> nodes = scene_nodes(coarse, p.nodes, p.where);
     const int k = kc(p.when), j = kf(k);
     TaskMetric m{p.name, "placement", k, k * hc};
     for (size_t i = 0; i < nodes.size() && i < p.positions.size(); ++i) {
@@ -120,7 +100,7 @@ AccuracyResult solve_to_accuracy(const Scene& scene0, const MatX& initial, const
   Scene scene = scene0;
   MatX start = initial;
   for (int level = 0; level < options.max_levels; ++level) {
-    const auto wall = std::chrono::steady_clock::now();
+    const auto wall = Clock::now();
     const std::clock_t cpu = std::clock();
     const Objective objective = scene_objective(scene);
     const Problem problem = build_problem(scene, objective);

@@ -145,6 +145,20 @@ std::vector<VecX> Scene::step_anchors(const MatX* controls) const {
   return out;
 }
 
+std::vector<int> scene_nodes(const Scene& scene, const NodeSelector& selector, const std::string& where) {
+  try {
+    return select_nodes(scene.mesh, selector, scene.node_sets, where);
+  } catch (const InputError& e) {
+    throw e.located(scene.spec.file);
+  }
+}
+
+Vec3 mean_position(const VecX& x, const std::vector<int>& nodes) {
+  Vec3 m = Vec3::Zero();
+  for (int i : nodes) m += x.segment<3>(3 * i);
+  return m / static_cast<double>(nodes.size());
+}
+
 MatX scene_controls(const Scene& scene, const std::string& csv_override, bool& held) {
   const int n = scene.spec.steps, nc = scene.robot->num_controlled();
   const std::string csv = csv_override.empty() ? scene.spec.controls_csv : csv_override;

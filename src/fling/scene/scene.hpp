@@ -51,6 +51,13 @@ struct Scene {
 /// held when there is none (`held` reports it). Errors name the CSV file.
 MatX scene_controls(const Scene& scene, const std::string& csv_override, bool& held);
 
+/// The nodes a selection (docs/scenes.md, "Node selections") names in the scene's mesh; InputError naming the
+/// scene file and `where` otherwise.
+std::vector<int> scene_nodes(const Scene& scene, const NodeSelector& selector, const std::string& where);
+
+/// The mean position of `nodes` in the stacked positions x (3·#nodes).
+Vec3 mean_position(const VecX& x, const std::vector<int>& nodes);
+
 /// Builds the scene. Throws InputError (naming spec.file and the field) for inconsistent input — unknown
 /// handle or node set, empty selection, a bad mesh — and when the initial static equilibrium fails.
 Scene build_scene(const SceneSpec& spec);

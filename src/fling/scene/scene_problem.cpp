@@ -7,23 +7,6 @@
 #include "fling/scene/scene_spline.hpp"
 
 namespace fling {
-namespace {
-
-Vec3 mean_of(const VecX& x, const std::vector<int>& nodes) {
-  Vec3 m = Vec3::Zero();
-  for (int i : nodes) m += x.segment<3>(3 * i);
-  return m / static_cast<double>(nodes.size());
-}
-
-std::vector<int> nodes_of(const Scene& scene, const NodeSelector& sel, const std::string& where) {
-  try {
-    return select_nodes(scene.mesh, sel, scene.node_sets, where);
-  } catch (const InputError& e) {
-    throw e.located(scene.spec.file);
-  }
-}
-
-}  // namespace
 
 Objective scene_objective(const Scene& scene) {
   FLING_CHECK(scene.spec.objective.has_value(), scene.spec.file, "/objective", "",
@@ -57,8 +40,8 @@ Problem build_problem(const Scene& scene, const Objective& objective) {
 
 Vec3 mean_velocity(const std::vector<VecX>& states, const std::vector<int>& nodes, int k, const std::vector<double>& b,
                    double h) {
-  Vec3 v = b[0] * mean_of(states[k], nodes);
-  for (size_t l = 1; l < b.size(); ++l) v += b[l] * mean_of(states[std::max(k - static_cast<int>(l), 0)], nodes);
+  Vec3 v = b[0] * mean_position(states[k], nodes);
+  for (size_t l = 1; l < b.size(); ++l) v += b[l] * mean_position(states[std::max(k - static_cast<int>(l), 0)], nodes);
   return v / h;
 }
 
@@ -74,13 +57,13 @@ std::vector<TaskMetric> task_metrics(const Scene& scene, const std::vector<VecX>
     const int k = step_of(t.when);
     if (k > n) continue;
     TaskMetric m{t.name, "target", k, k * h};
-    m.distance = (mean_of(states[k], nodes_of(scene, t.nodes, t.where)) - t.position).norm();
+    m.distance = (mean_position(states[k], scene_nodes(scene, t.nodes, t.where)) - t.position).norm();
     out.push_back(m);
   }
   for (const VelocitySpec& v : o.velocities) {
     const int k = step_of(v.when);
     if (k > n) continue;
-    const std::vector<int> nodes = nodes_of(scene, v.nodes, v.where);
+    const std::vector<int> nodes = scene_nodes(scene, v.nodes, v.where);
     const Vec3 velocity = mean_velocity(states, nodes, k, b, h);
     TaskMetric m{v.name, "velocity", k, k * h};
     m.speed = velocity.norm();
@@ -90,7 +73,7 @@ std::vector<TaskMetric> task_metrics(const Scene& scene, const std::vector<VecX>
   for (const PlacementSpec& p : o.placements) {
     const int k = step_of(p.when);
     if (k > n) continue;
-    const std::vector<int> nodes = nodes_of(scene, p.nodes, p.where);
+    const std::vector<int> nodes = scene_nodes(scene, p.nodes, p.where);
     TaskMetric m{p.name, "placement", k, k * h};
     for (size_t j = 0; j < nodes.size() && j < p.positions.size(); ++j) {
       const double d = (states[k].segment<3>(3 * nodes[j]) - p.positions[j]).norm();

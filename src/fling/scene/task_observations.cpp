@@ -9,14 +9,6 @@
 namespace fling {
 namespace {
 
-std::vector<int> nodes_of(const Scene& scene, const NodeSelector& sel, const std::string& where) {
-  try {
-    return select_nodes(scene.mesh, sel, scene.node_sets, where);
-  } catch (const InputError& e) {
-    throw e.located(scene.spec.file);
-  }
-}
-
 Vec3 noisy(const VecX& x, int node, const MarkerNoise& noise) {
   Vec3 p = x.segment<3>(3 * node);
   if (noise.rng && noise.sigma > 0) {
@@ -26,7 +18,7 @@ Vec3 noisy(const VecX& x, int node, const MarkerNoise& noise) {
   return p;
 }
 
-Vec3 mean_of(const VecX& x, const std::vector<int>& nodes, const MarkerNoise& noise) {
+Vec3 mean_position(const VecX& x, const std::vector<int>& nodes, const MarkerNoise& noise) {
   Vec3 m = Vec3::Zero();
   for (int i : nodes) m += noisy(x, i, noise);
   return m / static_cast<double>(nodes.size());
@@ -42,11 +34,11 @@ std::vector<TaskObservation> task_observations(const Scene& scene) {
     return resolve_step(when, scene.spec.time_step, scene.spec.steps, scene.spec.file);
   };
   for (const TargetSpec& t : o.targets)
-    out.push_back({t.name, "target", step_of(t.when), t.weight, nodes_of(scene, t.nodes, t.where), t.position});
+    out.push_back({t.name, "target", step_of(t.when), t.weight, scene_nodes(scene, t.nodes, t.where), t.position});
   for (const VelocitySpec& v : o.velocities)
-    if (v.target) out.push_back({v.name, "velocity", step_of(v.when), v.weight, nodes_of(scene, v.nodes, v.where), *v.target});
+    if (v.target) out.push_back({v.name, "velocity", step_of(v.when), v.weight, scene_nodes(scene, v.nodes, v.where), *v.target});
   for (const PlacementSpec& p : o.placements) {
-    TaskObservation ob{p.name, "placement", step_of(p.when), p.weight, nodes_of(scene, p.nodes, p.where), VecX()};
+    TaskObservation ob{p.name, "placement", step_of(p.when), p.weight, scene_nodes(scene, p.nodes, p.where), VecX()};
     FLING_CHECK(ob.nodes.size() == p.positions.size(), scene.spec.file, p.where + "/positions",
                 std::to_string(p.positions.size()), "expected one position per node (", ob.nodes.size(), ")");
     ob.reference.resize(3 * static_cast<Eigen::Index>(p.positions.size()));
@@ -60,10 +52,10 @@ VecX observe(const TaskObservation& o, const std::vector<VecX>& states, int stri
              const MarkerNoise& noise) {
   const size_t k = static_cast<size_t>(o.step) * stride;
   FLING_CHECK(k < states.size(), "", o.name, std::to_string(o.step), "the motion ends before the observation's step");
-  if (o.kind == "target") return mean_of(states[k], o.nodes, noise);
+  if (o.kind == "target") return mean_position(states[k], o.nodes, noise);
   if (o.kind == "velocity") {
     const size_t before = k - static_cast<size_t>(stride);
-    return (mean_of(states[k], o.nodes, noise) - mean_of(states[before], o.nodes, noise)) / time_step;
+    return (mean_position(states[k], o.nodes, noise) - mean_position(states[before], o.nodes, noise)) / time_step;
   }
   VecX x(3 * static_cast<Eigen::Index>(o.nodes.size()));
   for (size_t j = 0; j < o.nodes.size(); ++j) x.segment<3>(3 * static_cast<Eigen::Index>(j)) = noisy(states[k], o.nodes[j], noise);
