@@ -16,6 +16,8 @@ void add_identify(CLI::App& app);
 void add_execute(CLI::App& app);
 /// `fling correct SCENE --plan DIR --plant PLANT.json --trials N`: trial-to-trial correction (api/correct_plan.hpp).
 void add_correct(CLI::App& app);
+/// `fling control SCENE --plan DIR --plant PLANT.json --controller mpc`: closed loop (api/closed_loop.hpp).
+void add_control(CLI::App& app);
 /// `fling check SCENE`: validates and builds a scene, prints what it holds, runs nothing.
 void add_check(CLI::App& app);
 

@@ -72,6 +72,7 @@ Plant build_plant(const Scene& model_scene, const PlantSpec& spec) {
   SceneSpec s = refined_spec(apply_overrides(model_scene.spec, spec.overrides, spec.file), spec.refine);
   s.name = model_scene.spec.name + " on " + spec.name;
   p.scene = std::make_shared<const Scene>(build_scene(s));
+  p.impulses = resolve_disturbances(*p.scene, spec);
   return p;
 }
 
@@ -83,11 +84,14 @@ PlantRun run_plant(const Plant& plant, const std::vector<TaskObservation>& obser
   const double h = s.spec.time_step;
   r.executed = track_joint_trajectory(command.times, command.positions, s.initial_controls, plant.tracking,
                                       step_times(h, s.spec.steps), std::min(1e-3, h / 4));
-  const Trajectory t = rollout(*s.model, s.initial_history, s.step_anchors(&r.executed));
-  r.states = t.states;
-  r.ok = t.ok();
+  PlantSimulation sim(s, plant.impulses);
+  const std::vector<VecX> anchors = s.step_anchors(&r.executed);
+  for (const VecX& a : anchors)
+    if (!sim.step(a)) break;
+  r.states = sim.states();
+  r.ok = sim.failure().empty();
   if (!r.ok) {
-    r.failure = t.failure_message(h);
+    r.failure = sim.failure();
     r.seconds = seconds_since(start);
     return r;
   }

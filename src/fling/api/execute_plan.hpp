@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fling/api/plant_simulation.hpp"
 #include "fling/robot/joint_tracking.hpp"
 #include "fling/scene/plant_spec.hpp"
 #include "fling/scene/scene.hpp"
@@ -35,9 +36,10 @@ struct Plant {
   PlantSpec spec;
   std::shared_ptr<const Scene> scene;
   JointTracking tracking;  ///< per controlled joint
+  std::vector<ResolvedImpulse> impulses;  ///< its disturbances on its grid
 };
 /// InputError naming the plant file for overrides that do not fit the scene (a material on a point mass, a
-/// delay list of the wrong length, ...), or a scene without a robot.
+/// delay list of the wrong length, a push off the grid, ...), or a scene without a robot.
 Plant build_plant(const Scene& model_scene, const PlantSpec& spec);
 
 struct PlantRun {

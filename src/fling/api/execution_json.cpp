@@ -57,7 +57,49 @@ void add_files(json& summary, const ResultFiles* files) {
   if (files->viewer_frame_stride > 1) summary["viewer_frame_stride"] = files->viewer_frame_stride;
 }
 
+json disturbances_json(const Plant& p) {
+  json out = json::array();
+  for (size_t i = 0; i < p.spec.disturbances.size() && i < p.impulses.size(); ++i) {
+    const Vec3& J = p.spec.disturbances[i].impulse;
+    const Vec3& dv = p.impulses[i].velocity_change;
+    out.push_back({{"time", p.spec.disturbances[i].time},
+                   {"impulse", {J.x(), J.y(), J.z()}},
+                   {"nodes", p.impulses[i].nodes.size()},
+                   {"velocity_change", {dv.x(), dv.y(), dv.z()}}});
+  }
+  return out;
+}
+
 }  // namespace
+
+std::string closed_loop_summary_json(const Scene& scene, const ClosedLoopRun& run, const ResultFiles* files) {
+  json s = {{"command", "control"}, {"scene", scene.spec.name}, {"plant", plant_json(run.plant)}};
+  s["plant"]["disturbances"] = disturbances_json(run.plant);
+  const ControllerSettings& c = run.settings;
+  s["controller"] = {{"kind", std::string(to_string(c.kind))}, {"tick", run.tick_period}};
+  if (c.kind == ControllerKind::mpc)
+    s["controller"]["iterations"] = c.iterations, s["controller"]["time_budget"] = c.time_budget;
+  if (c.kind == ControllerKind::feedback) s["controller"]["gains"] = c.second_order ? "ddp" : "ilqr";
+  s["controller"]["latency"] = c.latency ? json(*c.latency) : json(c.cpu_clock ? "cpu" : "wall");
+  s["status"] = run.ok ? "ok" : "plant_failed";
+  if (!run.ok) s["failure"] = run.failure;
+  s["task"] = metrics_json(run.task);
+  json ticks = json::array();
+  for (const TickRecord& t : run.ticks) {
+    json j = {{"step", t.step},          {"time", t.time},       {"compute_seconds", t.compute_seconds},
+              {"cpu_seconds", t.cpu_seconds}, {"latency", t.latency}, {"applied_at", t.applied_at}};
+    if (c.kind == ControllerKind::mpc)
+      j["iterations"] = t.iterations, j["status"] = t.status, j["objective"] = t.objective,
+      j["predicted"] = metrics_json(t.predicted);
+    ticks.push_back(j);
+  }
+  s["ticks"] = ticks;
+  s["real_time_factor"] = {{"max", run.max_real_time_factor()}, {"mean", run.mean_real_time_factor()}};
+  s["seconds"] = run.seconds;
+  s["cpu_seconds"] = run.cpu_seconds;
+  add_files(s, files);
+  return s.dump(2) + "\n";
+}
 
 std::string execution_summary_json(const Scene& scene, const PlanExecution& e, const ResultFiles* files) {
   json s = {{"command", "execute"}, {"scene", scene.spec.name}, {"plant", plant_json(e.plant)}};

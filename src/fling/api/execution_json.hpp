@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-/// summary.json of `fling execute` and `fling correct` (Python's Execution.summary(), Correction.summary()).
+/// summary.json of `fling execute`, `fling correct` and `fling control` (Python's Execution.summary(),
+/// Correction.summary(), ClosedLoop.summary()).
 #include <string>
 
+#include "fling/api/closed_loop.hpp"
 #include "fling/api/correct_plan.hpp"
 #include "fling/api/execute_plan.hpp"
 #include "fling/api/result_folder.hpp"
@@ -15,5 +17,8 @@ std::string execution_summary_json(const Scene& scene, const PlanExecution& exec
 /// Every trial: its misses (measured, true, predicted by the model, expected by the corrector), Φ, λ, accepted;
 /// the best trial; timing; "files" when given.
 std::string correction_summary_json(const Scene& scene, const PlanCorrection& correction, const ResultFiles* files = nullptr);
+/// The controller and its budget, the task on the plant's motion, every update (its time, compute and CPU
+/// time, when it took over, iterations, the task it predicted), the real-time factors; "files" when given.
+std::string closed_loop_summary_json(const Scene& scene, const ClosedLoopRun& run, const ResultFiles* files = nullptr);
 
 }  // namespace fling

@@ -19,6 +19,8 @@ namespace fling {
 
 void IlqrOptions::validate(const std::string& where) const {
   FLING_CHECK(max_iterations >= 0, "", where + "/max_iterations", std::to_string(max_iterations), "must be >= 0");
+  FLING_CHECK(time_limit >= 0 && std::isfinite(time_limit), "", where + "/time_limit", std::to_string(time_limit),
+              "must be a finite number of seconds >= 0 (0: none)");
   FLING_CHECK(max_line_search >= 1, "", where + "/max_line_search", std::to_string(max_line_search), "must be >= 1");
   FLING_CHECK(armijo > 0 && armijo < 1, "", where + "/armijo", std::to_string(armijo), "must lie in (0, 1)");
   FLING_CHECK(lambda >= 0, "", where + "/lambda", std::to_string(lambda), "must be >= 0");
@@ -41,7 +43,8 @@ void update_damping(Damping& damping, double alpha, double rho, double factor) {
 }
 
 /// z_i of a trajectory (Eq. 28): x_i … x_{i−p+1}, u_{i−1} … u_{i−q} (earlier than 0: the fixed start).
-VecX stage_state(const StageLayout& L, const Trajectory& traj, const MatX& U, const VecX& u_initial, int i) {
+VecX stage_state(const StageLayout& L, const Trajectory& traj, const MatX& U, const VecX& u_initial,
+                 const VecX& u_before, int i) {
   VecX z(L.size());
   for (int l = 0; l < L.state_blocks; ++l) {
     const int k = i - l;
@@ -50,7 +53,8 @@ VecX stage_state(const StageLayout& L, const Trajectory& traj, const MatX& U, co
   }
   for (int m = 0; m < L.control_blocks; ++m) {
     const int j = i - 1 - m;
-    z.segment(L.control_offset(m), L.num_controls) = j >= 0 ? VecX(U.row(j).transpose()) : u_initial;
+    z.segment(L.control_offset(m), L.num_controls) =
+        j >= 0 ? VecX(U.row(j).transpose()) : (j == -2 && u_before.size() > 0 ? u_before : u_initial);
   }
   return z;
 }
@@ -180,7 +184,8 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
   VecX previous_anchors;  // the last step's: where a branch choice's half steps start (as in rollout())
   std::vector<const VecX*> history(hist);
   for (int i = 0; i < n; ++i) {
-    const VecX dz = stage_state(L, new_traj, new_U, p.initial_controls, i) - stage_state(L, traj, U, p.initial_controls, i);
+    const VecX dz = stage_state(L, new_traj, new_U, p.initial_controls, p.control_before_start, i) -
+                    stage_state(L, traj, U, p.initial_controls, p.control_before_start, i);
     new_U.row(i) = (U.row(i).transpose() + alpha * bp.k[i] + bp.K[i] * dz).transpose();
     if (i > 0) previous_anchors = points.a;
     robot_points_forward(*p.points, new_U.row(i).transpose(), points);
@@ -268,6 +273,10 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
       result.status = SolveStatus::interrupted;
       return result;
     }
+    if (out_of_time(options.time_limit, result.log, seconds_since(start))) {
+      result.status = SolveStatus::time_limit;
+      return result;
+    }
 
     // Backward pass and line search; when no step is accepted, retry from the same iterate (same
     // linearization) with a larger λ — more conservative steps — and without the tensor terms.
@@ -349,6 +358,44 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
       damping.grow(options.lambda_factor);
     }
   }
+}
+
+FeedbackLaw feedback_gains(const Problem& problem, const MatX& U, const IlqrOptions& options) {
+  options.validate();
+  FLING_CHECK(!problem.spline, "", "/solver/controls/spline", "", "feedback gains need per-step controls, not a spline");
+  const StageLayout layout = make_stage_layout(problem);
+  const SerialEigenProducts serial_products;
+  SolveResult nominal;
+  IterationLog log;
+  FLING_CHECK(start_solve(problem, U, nominal, log), "", "controls", nominal.trajectory.failure_message(problem.time_step()),
+              "the plan's rollout failed: no trajectory to feed back around");
+  const TrajectoryLinearization lin = linearize(problem, nominal.trajectory, nominal.controls);
+  const std::vector<StageTransition> transitions = all_stage_transitions(problem, nominal.trajectory, lin);
+  Damping damping{options.lambda, options.lambda_min, options.lambda_max};
+  SweepWorkspace workspace;
+  BackwardPass bp;
+  bool tensor = options.second_order;
+  while (!backward_pass(problem, layout, nominal.trajectory, nominal.controls, transitions, damping.lambda, tensor,
+                        workspace, bp)) {
+    if (tensor) {
+      tensor = false;
+      continue;
+    }
+    tensor = options.second_order;
+    FLING_CHECK(damping.grow(options.lambda_factor), "", "lambda", std::to_string(damping.lambda),
+                "no λ up to lambda_max makes Q_uu + λI positive definite: no feedback law");
+  }
+  FeedbackLaw law;
+  law.gains = bp.K;
+  law.controls = nominal.controls;
+  law.lambda = damping.lambda;
+  law.second_order = tensor;
+  law.state_blocks = layout.state_blocks;
+  law.control_blocks = layout.control_blocks;
+  for (int i = 0; i < problem.num_steps; ++i)
+    law.nominal.push_back(
+        stage_state(layout, nominal.trajectory, nominal.controls, problem.initial_controls, problem.control_before_start, i));
+  return law;
 }
 
 }  // namespace fling

@@ -35,6 +35,8 @@ struct IlqrOptions {
   double lambda_factor = 10.0;
   double lambda_min = 1e-9;
   double lambda_max = 1e10;
+  /// s; > 0: stop (SolveStatus::time_limit) before an iteration that would pass it (out_of_time); 0: none.
+  double time_limit = 0;
   void validate(const std::string& where = "solver") const;
 };
 
@@ -43,5 +45,22 @@ struct IlqrOptions {
 SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions& options = {},
                        const std::function<void(const IterationLog&)>& on_iteration = {},
                        const SolveHooks& hooks = {});
+
+/// A time-varying linear feedback law around a trajectory (the DDP/iLQR backward pass's): at step i, with z_i
+/// the augmented state of Eq. 28 (x_i … x_{i−p+1}, u_{i−1} … u_{i−q}) as measured,
+///   u_i = ū_i + K_i (z_i − z̄_i).
+struct FeedbackLaw {
+  MatX controls;               ///< ū (n × n_c)
+  std::vector<VecX> nominal;   ///< z̄_i
+  std::vector<MatX> gains;     ///< K_i (n_c × #z)
+  int state_blocks = 0, control_blocks = 0;  ///< p, q of z
+  double lambda = 0;           ///< the λ the backward pass needed (Q_uu + λI)
+  bool second_order = false;   ///< with DDP's tensor terms
+};
+
+/// The backward pass of iLQR (DDP with options.second_order) at U, without a step: the law that keeps the
+/// plant near U's trajectory. λ starts at options.lambda and grows until Q_uu + λI is positive definite in
+/// every stage. InputError when U's rollout fails or no λ works, or for spline controls.
+FeedbackLaw feedback_gains(const Problem& problem, const MatX& U, const IlqrOptions& options = {});
 
 }  // namespace fling

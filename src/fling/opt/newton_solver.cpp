@@ -21,6 +21,8 @@ namespace fling {
 
 void NewtonSolverOptions::validate(const std::string& where) const {
   FLING_CHECK(max_iterations >= 0, "", where + "/max_iterations", std::to_string(max_iterations), "must be >= 0");
+  FLING_CHECK(time_limit >= 0 && std::isfinite(time_limit), "", where + "/time_limit", std::to_string(time_limit),
+              "must be a finite number of seconds >= 0 (0: none)");
   FLING_CHECK(relative_decrease >= 0, "", where + "/relative_decrease", std::to_string(relative_decrease),
               "must be >= 0");
   FLING_CHECK(gradient_tolerance >= 0, "", where + "/gradient_tolerance", std::to_string(gradient_tolerance),
@@ -152,6 +154,10 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     }
     if (iteration == options.max_iterations || stop_requested()) {
       result.status = iteration == options.max_iterations ? SolveStatus::max_iterations : SolveStatus::interrupted;
+      return result;
+    }
+    if (out_of_time(options.time_limit, result.log, seconds_since(start))) {
+      result.status = SolveStatus::time_limit;
       return result;
     }
 

@@ -45,6 +45,8 @@ struct NewtonSolverOptions {
   double lambda_min = 1e-8;
   double lambda_max = 1e8;
   double lambda_factor = 10.0;
+  /// s; > 0: stop (SolveStatus::time_limit) before an iteration that would pass it (out_of_time); 0: none.
+  double time_limit = 0;
   /// Throws InputError naming the offending field.
   void validate(const std::string& where = "solver") const;
 };

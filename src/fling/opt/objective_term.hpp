@@ -20,13 +20,18 @@ struct TrajectoryRef {
   const MatX* controls = nullptr;             ///< row k = u_k, k = 0…n−1 (n × n_c)
   const VecX* initial_controls = nullptr;     ///< u_{−1}
   double time_step = 0;                       ///< h, s
+  const VecX* control_before_start = nullptr;  ///< u_{−2}; null or empty: at rest, = u_{−1}
 
   int num_steps() const { return static_cast<int>(controls->rows()); }
   int num_controls() const { return static_cast<int>(controls->cols()); }
   /// x_k for k ≥ −1.
   const VecX& x(int k) const { return k >= 0 ? (*states)[k] : *state_before_start; }
-  /// u_k for any k ≤ n−1 (k < 0: the initial configuration).
-  VecX u(int k) const { return k >= 0 ? VecX(controls->row(k).transpose()) : *initial_controls; }
+  /// u_k for any k ≤ n−1 (k = −2: control_before_start when given; other k < 0: the initial configuration).
+  VecX u(int k) const {
+    if (k >= 0) return controls->row(k).transpose();
+    if (k == -2 && control_before_start && control_before_start->size() > 0) return *control_before_start;
+    return *initial_controls;
+  }
 };
 
 /// The decision-dependent variables a term reads, by step, ascending: states x_k with k ≥ 1 and controls

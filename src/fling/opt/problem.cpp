@@ -25,6 +25,7 @@ TrajectoryRef trajectory_ref(const Problem& problem, const Trajectory& traj, con
   t.state_before_start = traj.initial_history.size() > 1 ? &traj.initial_history[1] : &traj.initial_history[0];
   t.controls = &U;
   t.initial_controls = &problem.initial_controls;
+  t.control_before_start = &problem.control_before_start;
   t.time_step = problem.time_step();
   return t;
 }

@@ -20,6 +20,8 @@ struct Problem {
   std::shared_ptr<const RobotPoints> points;
   History initial_history;  ///< x_0, x_{−1}, …
   VecX initial_controls;    ///< u_{−1}, n_c
+  /// u_{−2} for a start in motion (a re-plan from mid-motion); empty: the robot at rest before the start.
+  VecX control_before_start;
   int num_steps = 0;        ///< n
   std::vector<std::shared_ptr<const ObjectiveTerm>> terms;
   std::vector<std::string> term_names;  ///< optional, parallel to `terms`, for reports

@@ -17,6 +17,7 @@ std::string_view to_string(SolveStatus status) {
     case SolveStatus::infeasible: return "infeasible";
     case SolveStatus::solver_error: return "solver_error";
     case SolveStatus::interrupted: return "interrupted";
+    case SolveStatus::time_limit: return "time_limit";
   }
   return "?";
 }
@@ -35,6 +36,12 @@ void record_dynamics_residual(const Trajectory& traj, IterationLog& log) {
   }
   log.constraint_violation = max;
   log.constraint_violation_norm = std::sqrt(sum2);
+}
+
+bool out_of_time(double time_limit, const std::vector<IterationLog>& log, double seconds_now) {
+  if (time_limit <= 0) return false;
+  const double last = log.size() >= 2 ? log.back().seconds - log[log.size() - 2].seconds : 0.0;
+  return seconds_now + last > time_limit;
 }
 
 }  // namespace fling

@@ -20,6 +20,7 @@ enum class SolveStatus {
   infeasible,            ///< Ipopt: converged to a point of locally minimal constraint violation
   solver_error,          ///< Ipopt: a numerical or internal failure (its own status says which)
   interrupted,           ///< stop_requested() (core/interrupt.hpp), e.g. Ctrl-C: the best iterate so far
+  time_limit,            ///< the options' time_limit left no room for another iteration (a control tick's budget)
 };
 std::string_view to_string(SolveStatus status);
 bool is_converged(SolveStatus status);
@@ -42,6 +43,10 @@ struct IterationLog {
   double rollout_seconds = 0, derivative_seconds = 0, solve_seconds = 0;
   double transition_seconds = 0;
 };
+
+/// A solve's time budget (time_limit > 0, s): no further iteration starts once the time since the solve started
+/// plus the last iteration's duration would pass it (a control tick's compute budget).
+bool out_of_time(double time_limit, const std::vector<IterationLog>& log, double seconds_now);
 
 /// log.constraint_violation(_norm) of a rollout: from each kept step's g, else from the steps' ‖g‖₂ (then
 /// the max is the largest step norm, a bound).

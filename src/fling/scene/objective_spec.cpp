@@ -77,22 +77,29 @@ std::vector<double> velocity_stencil(const Scene& scene) {
   return scene.spec.solver.spline ? scene.spec.scheme.b : NodeVelocityTerm::backward_difference();
 }
 
-Objective build_objective(const ObjectiveSpec& spec, const Scene& scene) {
+Objective build_objective(const ObjectiveSpec& spec, const Scene& scene, int first_step) {
   const std::string& file = scene.spec.file;
   const double h = scene.spec.time_step;
   const int n = scene.spec.steps;
+  FLING_CHECK(first_step >= 0 && first_step < n, file, "/objective", std::to_string(first_step),
+              "the remaining horizon must start at a step in [0, n) (n = ", n, ")");
+  // Terms of the horizon that starts at first_step: step k becomes k − first_step; state terms at or before
+  // it read only fixed states (a constant) and are left out.
+  const int local_n = n - first_step;
   Objective objective;
 
   for (const TargetSpec& t : spec.targets) {
     const std::vector<int> nodes = nodes_of(scene, t.nodes, t.where);
-    const int k = resolve_step(t.when, h, n, file);
+    const int k = resolve_step(t.when, h, n, file) - first_step;
+    if (k < 1) continue;
     objective.add(t.name, std::make_shared<NodeTargetTerm>(NodeTargetTerm::mean(nodes, k, t.position, t.weight)));
   }
   for (const PlacementSpec& p : spec.placements) {
     const std::vector<int> nodes = nodes_of(scene, p.nodes, p.where);
     FLING_CHECK(p.positions.size() == nodes.size(), file, p.where + "/positions", std::to_string(p.positions.size()),
                 "one position per selected node: the selection has ", nodes.size(), " nodes");
-    const int k = resolve_step(p.when, h, n, file);
+    const int k = resolve_step(p.when, h, n, file) - first_step;
+    if (k < 1) continue;
     MatX3 targets(static_cast<int>(nodes.size()), 3);
     for (size_t j = 0; j < nodes.size(); ++j) targets.row(static_cast<int>(j)) = p.positions[j].transpose();
     objective.add(p.name, std::make_shared<NodeTargetTerm>(NodeTargetTerm::per_node(nodes, k, targets, p.weight)));
@@ -102,9 +109,10 @@ Objective build_objective(const ObjectiveSpec& spec, const Scene& scene) {
   const std::vector<double> velocity_b = velocity_stencil(scene);
   for (const VelocitySpec& v : spec.velocities) {
     const std::vector<int> nodes = nodes_of(scene, v.nodes, v.where);
-    const int k = resolve_step(v.when, h, n, file);
+    const int k = resolve_step(v.when, h, n, file) - first_step;
     FLING_CHECK(v.target.has_value() != v.maximize_along.has_value(), file, v.where, "",
                 "give exactly one of \"target\" and \"maximize_along\"");
+    if (k < 1) continue;
     if (v.target) {
       objective.add(v.name, std::make_shared<NodeVelocityTerm>(NodeVelocityTerm::towards(nodes, k, *v.target, v.weight, velocity_b)));
     } else {
@@ -117,12 +125,12 @@ Objective build_objective(const ObjectiveSpec& spec, const Scene& scene) {
   const bool spline = scene.spec.solver.spline.has_value();
   if (spec.joint_acceleration && spec.joint_acceleration->weight > 0) {
     require_robot(scene, spec.joint_acceleration->where);
-    for (int k = 0; k < n && !spline; ++k)
+    for (int k = 0; k < local_n && !spline; ++k)
       objective.add("joint_acceleration", std::make_shared<JointAccelerationTerm>(k, spec.joint_acceleration->weight));
   }
   if (spec.joint_velocity && spec.joint_velocity->weight > 0) {
     require_robot(scene, spec.joint_velocity->where);
-    for (int k = 0; k < n && !spline; ++k)
+    for (int k = 0; k < local_n && !spline; ++k)
       objective.add("joint_velocity", std::make_shared<JointVelocityTerm>(k, spec.joint_velocity->weight));
   }
   if (spec.joint_limits) {
@@ -131,7 +139,7 @@ Objective build_objective(const ObjectiveSpec& spec, const Scene& scene) {
     check_joint_limit_margin(l, scene);
     if (l.weight > 0 && !spline) {
       const ControlLimits limits = controlled_limits(*scene.robot);
-      for (int k = 0; k < n; ++k)
+      for (int k = 0; k < local_n; ++k)
         objective.add("joint_limits", std::make_shared<JointLimitTerm>(limits, l.margin, k, l.weight, l.velocity,
                                                                           l.transition, l.velocity_margin));
     }

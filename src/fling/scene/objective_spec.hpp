@@ -95,7 +95,10 @@ std::vector<double> velocity_stencil(const Scene& scene);
 ///         (within 1e-9 relative), a step outside [1, n], an empty or unknown node selection, a positions
 ///         count different from the node count, a joint term without a robot, a margin of at least half a
 ///         joint's range.
-Objective build_objective(const ObjectiveSpec& spec, const Scene& scene);
+/// With first_step > 0: the objective of the remaining horizon from x_{first_step} (fixed) on, in its own step
+/// numbering (step k of the scene is step k − first_step; terms at earlier steps are left out), for a
+/// Problem whose start carries the controls before it (Problem::control_before_start).
+Objective build_objective(const ObjectiveSpec& spec, const Scene& scene, int first_step = 0);
 
 /// The joint terms of `spec` on the scene's control spline (spline_regularizer_term, spline_joint_limit_term),
 /// named "joint_acceleration", "joint_velocity", "joint_limits"; build_objective leaves them out of the

@@ -4,6 +4,7 @@
 
 #include "fling/scene/overrides_reader.hpp"
 #include "fling/scene/plant_spec.hpp"
+#include "fling/scene/scene_readers.hpp"
 
 namespace fling {
 namespace scene_detail {
@@ -105,6 +106,19 @@ PlantSpec read_plant_document(const json& doc, const std::string& file) {
   }
   p.refine = root.integer("refine", p.refine);
   if (p.refine < 1) throw root.error("refine", "must be at least 1 (the plant's step is h/refine)");
+  if (root.has("disturbances")) {
+    if (!root.raw("disturbances").is_array()) throw root.error("disturbances", "expected a list of impulses");
+    for (const JsonObject& d : root.array_of_objects("disturbances")) {
+      ImpulseSpec s;
+      s.where = d.pointer();
+      s.nodes = read_selector(d, "nodes");
+      s.time = d.positive("time");
+      s.impulse = d.vec3("impulse");
+      if (!s.impulse.allFinite()) throw d.error("impulse", "must be three finite numbers (N·s)");
+      d.finish();
+      p.disturbances.push_back(s);
+    }
+  }
   root.finish();
   return p;
 }

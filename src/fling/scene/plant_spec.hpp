@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "fling/core/types.hpp"
+#include "fling/mesh/node_set.hpp"
 #include "fling/scene/scene_overrides.hpp"
 
 namespace fling {
@@ -24,6 +26,15 @@ struct MeasurementNoiseSpec {
   std::uint64_t seed = 1;  ///< trial k draws from seed + k
 };
 
+/// A push from outside (issue 21's disturbance): an impulse J on the selected nodes at time t, shared in
+/// proportion to their masses, so that each gains the velocity J / Σm at once.
+struct ImpulseSpec {
+  NodeSelector nodes;
+  double time = 0;         ///< s, > 0, on the plant's step grid
+  Vec3 impulse = Vec3::Zero();  ///< N·s
+  std::string where;       ///< JSON pointer, for errors
+};
+
 struct PlantSpec {
   std::string file;  ///< for errors
   std::string name;
@@ -31,6 +42,7 @@ struct PlantSpec {
   TrackingSpec tracking;
   MeasurementNoiseSpec noise;
   int refine = 4;  ///< the plant runs at h/refine (≥ 1)
+  std::vector<ImpulseSpec> disturbances;
 };
 
 /// Reads a plant file; errors name the file, the field and the value (unknown fields included).

@@ -38,6 +38,23 @@ Problem build_problem(const Scene& scene, const Objective& objective) {
   return p;
 }
 
+Problem build_remaining_problem(const Scene& scene, const MidMotionStart& start) {
+  FLING_CHECK(scene.has_robot(), scene.spec.file, "/robot", "", "re-planning needs a robot: its joint angles are the controls");
+  const Objective objective = build_objective(*scene.spec.objective, scene, start.step);
+  Problem p;
+  p.model = scene.model;
+  p.points = scene.robot_points;
+  p.initial_history = start.history;
+  p.initial_controls = start.last_controls;
+  p.control_before_start = start.controls_before;
+  p.num_steps = scene.spec.steps - start.step;
+  for (const auto& entry : objective.terms()) {
+    p.terms.push_back(entry.term);
+    p.term_names.push_back(entry.name);
+  }
+  return p;
+}
+
 Vec3 mean_velocity(const std::vector<VecX>& states, const std::vector<int>& nodes, int k, const std::vector<double>& b,
                    double h) {
   Vec3 v = b[0] * mean_position(states[k], nodes);

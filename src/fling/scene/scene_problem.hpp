@@ -17,6 +17,18 @@ namespace fling {
 /// InputError (naming the scene file) when the scene has no robot or no objective terms, or a bad spline.
 Problem build_problem(const Scene& scene, const Objective& objective);
 
+/// Where a re-plan starts: the model's states x_s, x_{s−1}, … (as many as its scheme reads) and the controls
+/// u_{s−1}, u_{s−2} already sent.
+struct MidMotionStart {
+  int step = 0;  ///< s ∈ [0, n)
+  History history;
+  VecX last_controls, controls_before;
+};
+
+/// The problem of the scene's remaining horizon from `start` (per-step controls; the scene's spline, if any,
+/// is not used): n − s steps, the objective's terms after step s (build_objective's first_step).
+Problem build_remaining_problem(const Scene& scene, const MidMotionStart& start);
+
 /// The objective the scene's "objective" section describes (InputError when it has none).
 Objective scene_objective(const Scene& scene);
 

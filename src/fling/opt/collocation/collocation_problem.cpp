@@ -175,6 +175,7 @@ TrajectoryRef collocation_trajectory(const CollocationProblem& cp, const Colloca
   t.state_before_start = p.initial_history.size() > 1 ? &p.initial_history[1] : &p.initial_history[0];
   t.controls = &data.controls;
   t.initial_controls = &p.initial_controls;
+  t.control_before_start = &p.control_before_start;
   t.time_step = p.time_step();
   return t;
 }
