@@ -306,4 +306,42 @@ TEST(Cli, EveryWritesEveryNthFrameOfTheSeriesAndTheLast) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, ControlRunsMpcOnAPushedPlantAndAccountsForItsLatency) {
+  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_control";
+  std::filesystem::remove_all(dir);
+  const CliRun solve = run("solve " + kScenes + "pendulum_hit_1.json --quiet --out " + (dir / "plan").string());
+  ASSERT_EQ(solve.code, 0) << solve.output;
+  const auto plant = dir / "pushed.json";
+  std::ofstream(plant) << R"({"name": "pushed", "refine": 2,
+    "disturbances": [{"nodes": [0], "time": 0.3333333333333333, "impulse": [0, -0.009, 0]}]})";
+  const std::string common = "control " + kScenes + "pendulum_hit_1.json --plan " + (dir / "plan").string() + " --plant " +
+                             plant.string() + " --quiet";
+  const CliRun open = run(common + " --controller open_loop --out " + (dir / "open").string());
+  ASSERT_EQ(open.code, 0) << open.output;
+  const CliRun mpc = run(common + " --controller mpc --tick 0.022222222222222223 --latency 0.02 --out " + (dir / "mpc").string());
+  ASSERT_EQ(mpc.code, 0) << mpc.output;
+  const nlohmann::json o = nlohmann::json::parse(std::ifstream(dir / "open" / "summary.json"));
+  const nlohmann::json m = nlohmann::json::parse(std::ifstream(dir / "mpc" / "summary.json"));
+  EXPECT_EQ(m["status"], "ok");
+  EXPECT_EQ(m["controller"]["kind"], "mpc");
+  EXPECT_NEAR(m["plant"]["disturbances"][0]["velocity_change"][1].get<double>(), -0.2, 1e-12);
+  EXPECT_LT(m["task"][0]["distance"].get<double>(), 0.3 * o["task"][0]["distance"].get<double>());
+  ASSERT_GT(m["ticks"].size(), 5u);
+  for (const auto& t : m["ticks"]) EXPECT_DOUBLE_EQ(t["applied_at"].get<double>(), t["time"].get<double>() + 0.02);
+  EXPECT_NEAR(m["real_time_factor"]["max"].get<double>(), 0.02 / 0.022222222222222223, 1e-12);
+  // ticks.csv: a header and a row per update; path.csv and predictions.csv beside it.
+  std::ifstream ticks(dir / "mpc" / "ticks.csv");
+  std::string line;
+  size_t rows = 0;
+  while (std::getline(ticks, line)) ++rows;
+  EXPECT_EQ(rows, 1 + m["ticks"].size());
+  EXPECT_TRUE(std::filesystem::exists(dir / "mpc" / "path.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "mpc" / "predictions.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "mpc" / "command.csv"));
+  const CliRun bad = run(common + " --latency soon --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("--latency = soon"), std::string::npos) << bad.output;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace

@@ -337,6 +337,18 @@ std::string write_closed_loop_folder(const std::string& dir, const Scene& scene,
     ticks.close();
     files.add("ticks", ticks.path());
   }
+  const std::vector<int> nodes = tracked_nodes(scene);
+  if (!nodes.empty()) {
+    OutputFile path(path_in(dir, "path.csv"));
+    path.stream() << "time,x,y,z\n";
+    const double hf = run.plant.scene->spec.time_step;
+    for (size_t j = 0; j < run.states.size(); ++j) {
+      const Vec3 p = mean_position(run.states[j], nodes);
+      path.stream() << static_cast<double>(j) * hf << ',' << p.x() << ',' << p.y() << ',' << p.z() << '\n';
+    }
+    path.close();
+    files.add("path", path.path());
+  }
   if (run.settings.kind == ControllerKind::mpc) {
     OutputFile predictions(path_in(dir, "predictions.csv"));
     predictions.stream() << "tick_step,step,time,x,y,z\n";

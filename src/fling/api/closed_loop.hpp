@@ -84,8 +84,9 @@ ClosedLoopRun run_closed_loop(const Scene& scene, const MatX& plan, const PlantS
 Scene closed_loop_scene(const std::string& path);
 
 /// The result folder: the plant's motion as a simulation's (mesh.pvd, states.csv, robot.pvd, controls.csv =
-/// the executed joints, index.html), command.csv (what was sent), ticks.csv (one row per update),
-/// predictions.csv (each update's predicted path), summary.json last. Returns summary.json's text.
+/// the executed joints, index.html), command.csv (what was sent), ticks.csv (one row per update), path.csv
+/// (the plant's path of the first target's, else velocity's, nodes), predictions.csv (MPC: each update's
+/// predicted path of them), summary.json last. Returns summary.json's text.
 std::string write_closed_loop_folder(const std::string& dir, const Scene& scene, const ClosedLoopRun& run);
 
 }  // namespace fling
