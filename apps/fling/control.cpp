@@ -22,6 +22,8 @@ struct ControlArgs {
   std::string gains = "ddp";
   double gains_lambda = ControllerSettings{}.gains_lambda;
   int refine = 0;
+  std::string markers;
+  double observer_energy = ControllerSettings{}.observer_energy;
   bool quiet = false;
 };
 
@@ -52,6 +54,8 @@ void run_control(const ControlArgs& a) {
   FLING_CHECK(a.gains == "ddp" || a.gains == "ilqr", "", "--gains", a.gains, "expected ddp or ilqr");
   s.second_order = a.gains == "ddp";
   s.gains_lambda = a.gains_lambda;
+  if (!a.markers.empty()) s.markers = read_markers_csv(a.markers);
+  s.observer_energy = a.observer_energy;
   const ClosedLoopRun run = run_closed_loop(scene, plan, plant, s, [&](const TickRecord& t) {
     if (a.quiet || s.kind != ControllerKind::mpc) return;
     std::fprintf(stderr, "  tick at t = %.3f s: %d its (%s), %.1f ms (%.1f CPU ms), in force at %.4f s, objective %.4e\n",
@@ -86,6 +90,9 @@ void add_control(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--gains", a->gains, "feedback: ddp or ilqr")->capture_default_str();
   cmd->add_option("--gains-lambda", a->gains_lambda, "feedback: λ added to Q_uu (larger: gentler gains)")->capture_default_str();
+  cmd->add_option("--markers", a->markers, "markers CSV (name,x,y,z or name,node): the controller sees only these, with the plant's noise");
+  cmd->add_option("--observer-energy", a->observer_energy, "with --markers: the prior energy scale e of the state estimate, J (larger trusts the markers more)")
+      ->capture_default_str();
   cmd->add_option("--refine", a->refine, "the plant runs at h/N (default: the plant file's)")->check(CLI::PositiveNumber);
   cmd->add_option("--out,-o", a->out, "output folder")->capture_default_str();
   cmd->add_flag("--quiet,-q", a->quiet, "no progress output");

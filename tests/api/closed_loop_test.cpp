@@ -227,6 +227,33 @@ TEST(ClosedLoop, AnUpdateTakesOverOnlyAfterItsLatency) {
   }
 }
 
+TEST(ClosedLoop, MpcOnMarkersAloneEstimatesTheStateAndStillCorrectsThePush) {
+  // The controller sees the bob only as a marker with 0.1 mm noise; the estimate follows the plant to about
+  // the noise, and MPC on it still corrects most of the push (the velocity from noisy positions costs it:
+  // 0.7–4.7 mm over seeds 1–5, against 0.3 mm on the full state).
+  const Scene& s = pendulum();
+  PlantSpec plant = pushed(2);
+  plant.noise.position = 1e-4;
+  plant.noise.seed = 4;
+  const double open = hit_miss(run_closed_loop(s, pendulum_plan(), plant, controller(ControllerKind::open_loop)));
+  ControllerSettings c = controller(ControllerKind::mpc);
+  c.tick = 2 * s.spec.time_step;
+  c.latency = 0.02;
+  c.markers = {MarkerSpec{"bob", Vec3::Zero(), 0}};
+  const ClosedLoopRun run = run_closed_loop(s, pendulum_plan(), plant, c);
+  ASSERT_TRUE(run.ok) << run.failure;
+  ASSERT_EQ(run.estimate_error.size(), static_cast<size_t>(s.spec.steps - 1));
+  double mean = 0;
+  for (double e : run.estimate_error) mean += e / static_cast<double>(run.estimate_error.size());
+  EXPECT_LT(mean, 5e-4);
+  EXPECT_GT(mean, 1e-6);  // the noise is seen
+  EXPECT_LT(hit_miss(run), 0.3 * open);
+  // Full-state observation with the same noise setting is exact: markers change what the controller knows.
+  ControllerSettings full = c;
+  full.markers.clear();
+  EXPECT_NE(hit_miss(run_closed_loop(s, pendulum_plan(), plant, full)), hit_miss(run));
+}
+
 TEST(ClosedLoop, RemainingHorizonKeepsTheTermsAfterItsStart) {
   const Scene& s = pendulum();
   MidMotionStart from;

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <ctime>
 #include <deque>
+#include <random>
 
 #include "fling/api/execution_json.hpp"
+#include "fling/api/marker_observer.hpp"
 #include "fling/api/result_folder.hpp"
 #include "fling/core/error.hpp"
 #include "fling/core/stopwatch.hpp"
@@ -168,6 +170,8 @@ void ControllerSettings::validate(const Scene& scene) const {
               std::to_string(tick), "must be a multiple of the scene's time step h = ", h, " s");
   FLING_CHECK(gains_lambda > 0 && std::isfinite(gains_lambda), "", "--gains-lambda", std::to_string(gains_lambda),
               "must be a finite number > 0");
+  FLING_CHECK(observer_energy > 0 && std::isfinite(observer_energy), "", "--observer-energy",
+              std::to_string(observer_energy), "must be a finite energy > 0 J");
   FLING_CHECK(iterations >= 1, "", "--iterations", std::to_string(iterations), "must be >= 1");
   FLING_CHECK(time_budget >= 0 && std::isfinite(time_budget), "", "--time-budget", std::to_string(time_budget),
               "must be a time >= 0 s (0: none)");
@@ -211,6 +215,17 @@ ClosedLoopRun run_closed_loop(const Scene& scene, const MatX& plan, const PlantS
     law = feedback_gains(build_problem(scene, scene_objective(scene)), plan, o);
   }
   const std::vector<int> path_nodes = tracked_nodes(scene);
+  std::optional<MarkerObserver> observer;
+  std::mt19937_64 rng(run.plant.spec.noise.seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  if (!settings.markers.empty()) {
+    run.markers = locate_markers(scene.mesh, settings.markers, "--markers");
+    observer.emplace(scene, run.markers, run.plant.spec.noise.position, settings.observer_energy);
+  }
+  // What the controller knows of the object at model step s: the plant's states, or the estimate.
+  const auto observed_history = [&](int s, int size) {
+    return observer ? observer->history(size) : loop.measured_history(s, refine, size);
+  };
 
   // Updates computed at a tick and not yet in force: each takes over the command at its applied_at.
   struct Update {
@@ -222,10 +237,22 @@ ClosedLoopRun run_closed_loop(const Scene& scene, const MatX& plan, const PlantS
   MatX current = plan;  // the plan the controller holds (MPC: its latest)
   bool ok = true;
   for (int s = 0; s < n && ok; ++s) {
+    if (observer && s > 0) {
+      VecX y = marker_positions(run.markers, loop.simulation().state(s * refine));
+      for (Eigen::Index k = 0; k < y.size(); ++k) y[k] += run.plant.spec.noise.position * noise(rng);
+      observer->update(command.step_control(s - 1), y);
+      const VecX error = observer->estimates().back() - loop.simulation().state(s * refine);
+      double worst = 0;
+      for (Eigen::Index k = 0; k < error.size() / 3; ++k) worst = std::max(worst, error.segment<3>(3 * k).norm());
+      run.estimate_node_error.push_back(worst);
+      if (!path_nodes.empty())
+        run.estimate_error.push_back((mean_position(observer->estimates().back(), path_nodes) -
+                                      mean_position(loop.simulation().state(s * refine), path_nodes)).norm());
+    }
     if (law) {
       const auto t0 = Clock::now();
       const double c0 = thread_cpu_seconds();
-      const History measured = loop.measured_history(s, refine, law->state_blocks);
+      const History measured = observed_history(s, law->state_blocks);
       const VecX z = measured_stage_state(*law, measured, command, s);
       const size_t i = static_cast<size_t>(s);
       Update u{{}, (law->controls.row(s).transpose() + law->gains[i] * (z - law->nominal[i])).transpose(), s};
@@ -245,7 +272,7 @@ ClosedLoopRun run_closed_loop(const Scene& scene, const MatX& plan, const PlantS
       t.step = s;
       t.time = s * h;
       // The steps [s, s + m) run while this update computes: predict them under the plan, re-plan after them.
-      const History measured = loop.measured_history(s, refine, hist);
+      const History measured = observed_history(s, hist);
       std::vector<VecX> committed_anchors;
       for (int i = s; i < s + m; ++i) committed_anchors.push_back(scene.anchors_for(current.row(i).transpose()));
       const Trajectory ahead = rollout(*scene.model, measured, committed_anchors);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fling/api/execute_plan.hpp"
+#include "fling/ident/markers.hpp"
 #include "fling/scene/scene.hpp"
 #include "fling/scene/scene_problem.hpp"
 
@@ -37,6 +38,10 @@ struct ControllerSettings {
   bool second_order = true;  ///< feedback: DDP's gains (with its tensor terms) or iLQR's
   /// feedback: λ added to Q_uu in the backward pass (larger: gentler gains, for a plant far from the model)
   double gains_lambda = 1e-6;
+  /// What the controller sees: empty, the plant's full state; else only these markers, with the plant's
+  /// noise, from which a MarkerObserver estimates the model's state at every step.
+  std::vector<MarkerSpec> markers;
+  double observer_energy = 1e-3;  ///< e of MarkerObserver, J
   void validate(const Scene& scene) const;  ///< InputError naming the setting
 };
 
@@ -66,6 +71,11 @@ struct ClosedLoopRun {
   std::vector<TaskMetric> task;  ///< on the plant's motion
   std::vector<TickRecord> ticks;
   double tick_period = 0;        ///< s (MPC: settings.tick; feedback: h)
+  /// With markers: the estimate's error against the plant at every model step (m): of the tracked nodes'
+  /// mean (the first target's, else velocity's: the task's point), and the largest over all nodes; and the
+  /// markers' located embedding.
+  std::vector<double> estimate_error, estimate_node_error;
+  std::vector<Marker> markers;
   double cpu_seconds = 0, seconds = 0;
   /// The largest and the mean latency of an update over the tick period (≤ 1: keeps up with real time).
   double max_real_time_factor() const;

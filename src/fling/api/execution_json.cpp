@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "fling/api/execution_json.hpp"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "fling/api/metrics_json.hpp"
@@ -81,6 +82,20 @@ std::string closed_loop_summary_json(const Scene& scene, const ClosedLoopRun& ru
     s["controller"]["iterations"] = c.iterations, s["controller"]["time_budget"] = c.time_budget;
   if (c.kind == ControllerKind::feedback) s["controller"]["gains"] = c.second_order ? "ddp" : "ilqr";
   s["controller"]["latency"] = c.latency ? json(*c.latency) : json(c.cpu_clock ? "cpu" : "wall");
+  if (c.markers.empty()) {
+    s["controller"]["observes"] = "state";
+  } else {
+    s["controller"]["observes"] = "markers";
+    s["controller"]["markers"] = c.markers.size();
+    s["controller"]["observer_energy"] = c.observer_energy;
+    const auto stats = [](const std::vector<double>& v) {
+      double worst = 0, mean = 0;
+      for (double e : v) worst = std::max(worst, e), mean += e;
+      if (!v.empty()) mean /= static_cast<double>(v.size());
+      return json{{"max", worst}, {"mean", mean}, {"final", v.empty() ? 0.0 : v.back()}};
+    };
+    s["estimate_error"] = {{"tracked_nodes", stats(run.estimate_error)}, {"any_node", stats(run.estimate_node_error)}};
+  }
   s["status"] = run.ok ? "ok" : "plant_failed";
   if (!run.ok) s["failure"] = run.failure;
   s["task"] = metrics_json(run.task);

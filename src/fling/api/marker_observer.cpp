@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+#include "fling/api/marker_observer.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+
+#include "fling/core/error.hpp"
+
+namespace fling {
+
+MarkerObserver::MarkerObserver(const Scene& model_scene, std::vector<Marker> markers, double noise, double prior_energy)
+    : scene_(model_scene),
+      markers_(std::move(markers)),
+      weight_(prior_energy / std::pow(std::max(noise, 1e-6), 2)),
+      window_(model_scene.initial_history),
+      data_(*model_scene.model) {
+  FLING_CHECK(prior_energy > 0, "", "observer prior energy", std::to_string(prior_energy), "must be > 0 J");
+  FLING_CHECK(!markers_.empty(), "", "markers", "", "the marker observer needs at least one marker");
+  const Eigen::Index nx = model_scene.model->system().num_dofs(), nm = static_cast<Eigen::Index>(markers_.size());
+  markers_map_t_ = MatX::Zero(nx, 3 * nm);
+  for (Eigen::Index k = 0; k < nm; ++k)
+    for (int a = 0; a < 4; ++a)
+      for (int d = 0; d < 3; ++d)
+        markers_map_t_(3 * markers_[static_cast<size_t>(k)].nodes[a] + d, 3 * k + d) += markers_[static_cast<size_t>(k)].weights[a];
+  markers_normal_ = (markers_map_t_ * markers_map_t_.transpose()).sparseView();
+  window_.resize(static_cast<size_t>(model_scene.model->scheme().history_size()), window_.back());
+  estimates_.push_back(window_[0]);
+}
+
+bool MarkerObserver::update(const VecX& control_sent, const VecX& measured) {
+  const int s = static_cast<int>(estimates_.size()) - 1;
+  const VecX anchors = scene_.anchors_for(control_sent);
+  std::vector<const VecX*> history(window_.size());
+  for (size_t l = 0; l < window_.size(); ++l) history[l] = &window_[l];
+  solve_step(*scene_.model, history, anchors, data_, false, nullptr, s > 0 ? &previous_anchors_ : nullptr);
+  const bool ok = data_.status == StepStatus::converged;
+  VecX x = data_.x;
+  // The correction: (A + (e/σ²) CᵀC) δ = (e/σ²) Cᵀ (y − C x̂⁻).
+  SpMat A(x.size(), x.size());
+  A = scene_.model->pattern().hessian_structure();
+  AssemblyScratch scratch;
+  scene_.model->step_jacobian(x, anchors, A, scratch);
+  const VecX residual = measured - marker_positions(markers_, x);
+  const VecX rhs = weight_ * (markers_map_t_ * residual);
+  SpMat system = A + weight_ * markers_normal_;
+  Eigen::SimplicialLDLT<SpMat> solver(system);
+  if (solver.info() != Eigen::Success || (solver.vectorD().array() <= 0).any()) {
+    // The exact ∂g/∂x is indefinite here (a buckling rod): its inertia part alone.
+    SpMat inertia(x.size(), x.size());
+    inertia.reserve(Eigen::VectorXi::Constant(x.size(), 1));
+    for (Eigen::Index i = 0; i < x.size(); ++i) inertia.insert(i, i) = scene_.model->lag_mass(0)[i];
+    solver.compute(inertia + weight_ * markers_normal_);
+  }
+  x += solver.solve(rhs);
+  previous_anchors_ = anchors;
+  for (size_t l = window_.size() - 1; l > 0; --l) window_[l] = window_[l - 1];
+  window_[0] = x;
+  estimates_.push_back(x);
+  return ok;
+}
+
+History MarkerObserver::history(int size) const {
+  History h;
+  const int s = static_cast<int>(estimates_.size()) - 1;
+  for (int l = 0; l < size; ++l) h.push_back(estimates_[static_cast<size_t>(std::max(s - l, 0))]);
+  return h;
+}
+
+}  // namespace fling
