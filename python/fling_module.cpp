@@ -348,5 +348,30 @@ PYBIND11_MODULE(_fling, m) {
         },
         py::arg("scene"), py::arg("controls"), py::arg("csv"), py::arg("plant"), py::arg("trials"), py::arg("tolerance"),
         py::arg("out"));
+  // Issue 21: the closed loop; returns summary.json's text.
+  m.def("_control",
+        [](ScenePtr scene, std::optional<MatX> controls, const std::string& csv, const std::string& plant,
+           const std::string& kind, double tick, int iterations, double time_budget, const std::string& latency,
+           const std::string& gains, double gains_lambda, const std::string& markers, double observer_energy,
+           const std::string& out) {
+          py::gil_scoped_release release;
+          const MatX plan = controls ? *controls : controls_at_steps(*scene, commanded_from_csv(*scene, csv));
+          ControllerSettings s;
+          s.kind = parse_controller(kind, "controller");
+          s.tick = tick;
+          s.iterations = iterations;
+          s.time_budget = time_budget;
+          s.set_latency(latency, "latency");
+          FLING_CHECK(gains == "ddp" || gains == "ilqr", "", "gains", gains, "expected ddp or ilqr");
+          s.second_order = gains == "ddp";
+          s.gains_lambda = gains_lambda;
+          if (!markers.empty()) s.markers = read_markers_csv(markers);
+          s.observer_energy = observer_energy;
+          const ClosedLoopRun run = run_closed_loop(*scene, plan, read_plant(plant), s);
+          return out.empty() ? closed_loop_summary_json(*scene, run) : write_closed_loop_folder(out, *scene, run);
+        },
+        py::arg("scene"), py::arg("controls"), py::arg("csv"), py::arg("plant"), py::arg("kind"), py::arg("tick"),
+        py::arg("iterations"), py::arg("time_budget"), py::arg("latency"), py::arg("gains"), py::arg("gains_lambda"),
+        py::arg("markers"), py::arg("observer_energy"), py::arg("out"));
   m.def("has_ipopt", &has_ipopt, "True when this fling was built with the Ipopt solver.");
 }

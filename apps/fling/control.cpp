@@ -39,18 +39,7 @@ void run_control(const ControlArgs& a) {
   s.tick = a.tick;
   s.iterations = a.iterations;
   s.time_budget = a.time_budget;
-  if (a.latency == "cpu") {
-    s.cpu_clock = true;
-  } else if (a.latency != "wall") {
-    std::size_t used = 0;
-    double v = -1;
-    try {
-      v = std::stod(a.latency, &used);
-    } catch (const std::exception&) {
-    }
-    FLING_CHECK(used == a.latency.size() && v >= 0, "", "--latency", a.latency, "expected wall, cpu or a time >= 0 s");
-    s.latency = v;
-  }
+  s.set_latency(a.latency);
   FLING_CHECK(a.gains == "ddp" || a.gains == "ilqr", "", "--gains", a.gains, "expected ddp or ilqr");
   s.second_order = a.gains == "ddp";
   s.gains_lambda = a.gains_lambda;

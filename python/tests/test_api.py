@@ -162,3 +162,22 @@ def test_execute_and_correct_on_a_plant(scenes, tmp_path):
         bad = tmp_path / "bad.json"
         bad.write_text('{"tracking": {"lag": -1}}')
         fling.execute(scene, plan, bad)
+
+
+def test_control_closes_the_loop_after_a_push(scenes, tmp_path):
+    """Issue 21: MPC and DDP's feedback law against a push the plan did not expect."""
+    scene = fling.load_scene(scenes / "pendulum_hit_1.json")
+    plan = fling.solve(scene, "newton", refine=1)
+    plant = tmp_path / "pushed.json"
+    plant.write_text('{"refine": 2, "disturbances": [{"nodes": [0], "time": 0.3333333333333333, '
+                     '"impulse": [0, -0.009, 0]}]}')
+    open_loop = fling.control(scene, plan, plant, controller="open_loop")
+    mpc = fling.control(scene, plan, plant, tick=2 * scene.time_step, latency=0.02, out=tmp_path / "mpc")
+    feedback = fling.control(scene, plan.controls, plant, controller="feedback")
+    miss = {name: s["task"][0]["distance"] for name, s in
+            [("open", open_loop), ("mpc", mpc), ("feedback", feedback)]}
+    assert miss["mpc"] < 0.3 * miss["open"] and miss["feedback"] < 0.5 * miss["open"]
+    assert all(t["applied_at"] == pytest.approx(t["time"] + 0.02) for t in mpc["ticks"])
+    assert (tmp_path / "mpc" / "predictions.csv").exists()
+    with pytest.raises(fling.InputError, match="latency"):
+        fling.control(scene, plan, plant, latency="soon")

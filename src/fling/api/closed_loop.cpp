@@ -179,6 +179,20 @@ void ControllerSettings::validate(const Scene& scene) const {
               latency ? std::to_string(*latency) : "", "must be a time >= 0 s");
 }
 
+void ControllerSettings::set_latency(const std::string& text, const std::string& where) {
+  cpu_clock = text == "cpu";
+  latency.reset();
+  if (text == "cpu" || text == "wall") return;
+  std::size_t used = 0;
+  double v = -1;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  FLING_CHECK(used == text.size() && v >= 0 && std::isfinite(v), "", where, text, "expected wall, cpu or a time >= 0 s");
+  latency = v;
+}
+
 double ClosedLoopRun::max_real_time_factor() const { return mean_of(ticks, tick_period, true); }
 double ClosedLoopRun::mean_real_time_factor() const { return mean_of(ticks, tick_period, false); }
 

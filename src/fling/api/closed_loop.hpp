@@ -43,6 +43,8 @@ struct ControllerSettings {
   std::vector<MarkerSpec> markers;
   double observer_energy = 1e-3;  ///< e of MarkerObserver, J
   void validate(const Scene& scene) const;  ///< InputError naming the setting
+  /// From "wall", "cpu" or a time in seconds (the command line's --latency); InputError naming `where`.
+  void set_latency(const std::string& text, const std::string& where = "--latency");
 };
 
 /// One controller update.
