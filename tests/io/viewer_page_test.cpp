@@ -41,6 +41,7 @@ ViewerData box_data(int frames) {
   for (int k = 0; k < frames; ++k) d.cables[0].anchors.push_back(Vec3(0, 0, 0.3 + 0.01 * k));
   d.targets = {{"hit", "target", frames - 1, {0, 1}, {Vec3(0.1, 0.2, 0.3)}, Vec3::Zero()}};
   d.convergence = {{0, 10.0, 3.0}, {1, 0.5, 0.1}};
+  d.predictions = {{"update at t = 0.05 s", 0.05, {Vec3(0.1, 0.2, 0.3), Vec3(0.1, 0.2, 0.31)}}};
   return d;
 }
 
@@ -87,6 +88,9 @@ TEST(ViewerPage, JsonHasWhatThePageReads) {
   EXPECT_EQ(j["targets"][0]["nodes"], json({0, 1}));
   EXPECT_EQ(j["convergence"].size(), 2u);
   EXPECT_EQ(j["convergence"][1]["objective"], 0.5);
+  ASSERT_EQ(j["predictions"].size(), 1u);
+  EXPECT_EQ(j["predictions"][0]["time"], 0.05);
+  EXPECT_EQ(j["predictions"][0]["points"][1], json({0.1, 0.2, 0.31}));
 }
 
 TEST(ViewerPage, CoordinatesAreRoundedToTheResolution) {

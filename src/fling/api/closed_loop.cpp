@@ -130,14 +130,6 @@ VecX measured_stage_state(const FeedbackLaw& law, const History& history, const 
   return z;
 }
 
-/// The nodes whose path the predictions record: the first target's, else the first velocity's.
-std::vector<int> tracked_nodes(const Scene& scene) {
-  const ObjectiveSpec& o = *scene.spec.objective;
-  if (!o.targets.empty()) return scene_nodes(scene, o.targets[0].nodes, o.targets[0].where);
-  if (!o.velocities.empty()) return scene_nodes(scene, o.velocities[0].nodes, o.velocities[0].where);
-  return {};
-}
-
 double mean_of(const std::vector<TickRecord>& ticks, double period, bool max) {
   double m = 0;
   for (const TickRecord& t : ticks) m = max ? std::max(m, t.latency / period) : m + t.latency / period;
@@ -228,7 +220,7 @@ ClosedLoopRun run_closed_loop(const Scene& scene, const MatX& plan, const PlantS
     o.lambda = settings.gains_lambda;
     law = feedback_gains(build_problem(scene, scene_objective(scene)), plan, o);
   }
-  const std::vector<int> path_nodes = tracked_nodes(scene);
+  const std::vector<int> path_nodes = task_path_nodes(scene);
   std::optional<MarkerObserver> observer;
   std::mt19937_64 rng(run.plant.spec.noise.seed);
   std::normal_distribution<double> noise(0.0, 1.0);
@@ -365,7 +357,11 @@ Scene closed_loop_scene(const std::string& path) {
 
 std::string write_closed_loop_folder(const std::string& dir, const Scene& scene, const ClosedLoopRun& run) {
   begin_result_folder(dir);
-  ResultFiles files = write_result_files(dir, *run.plant.scene, run.states, run.executed, "control", {});
+  std::vector<ViewerPrediction> predictions;
+  for (const TickRecord& t : run.ticks)
+    if (!t.predicted_path.empty())
+      predictions.push_back({"update at t = " + std::to_string(t.time) + " s", t.applied_at, t.predicted_path});
+  ResultFiles files = write_result_files(dir, *run.plant.scene, run.states, run.executed, "control", {}, 1, predictions);
   JointTrajectory sent{controlled_names(*scene.robot), run.command.times, run.command.positions, ""};
   write_joint_trajectory_csv(path_in(dir, "command.csv"), sent);
   files.add("command", path_in(dir, "command.csv"));
@@ -378,7 +374,7 @@ std::string write_closed_loop_folder(const std::string& dir, const Scene& scene,
     ticks.close();
     files.add("ticks", ticks.path());
   }
-  const std::vector<int> nodes = tracked_nodes(scene);
+  const std::vector<int> nodes = task_path_nodes(scene);
   if (!nodes.empty()) {
     OutputFile path(path_in(dir, "path.csv"));
     path.stream() << "time,x,y,z\n";

@@ -144,7 +144,13 @@ PlanExecution execute_plan(const Scene& scene, const CommandedTrajectory& comman
 
 std::string write_execution_folder(const std::string& dir, const Scene& scene, const PlanExecution& e) {
   begin_result_folder(dir);
-  ResultFiles files = write_result_files(dir, *e.plant.scene, e.run.states, e.run.executed, "execute", {});
+  std::vector<ViewerPrediction> predicted;
+  const std::vector<int> nodes = task_path_nodes(scene);
+  if (!nodes.empty() && e.model.ok) {
+    predicted.push_back({"the model's prediction", 0.0, {}});
+    for (const VecX& x : e.model.states) predicted.back().points.push_back(mean_position(x, nodes));
+  }
+  ResultFiles files = write_result_files(dir, *e.plant.scene, e.run.states, e.run.executed, "execute", {}, 1, predicted);
   files.add("prediction", write_vtk_series(dir, "prediction", scene.mesh, e.model.states, scene.spec.time_step));
   write_states_csv(path_in(dir, "prediction_states.csv"), e.model.states, scene.spec.time_step);
   files.add("prediction_states", path_in(dir, "prediction_states.csv"));

@@ -31,7 +31,8 @@ void begin_result_folder(const std::string& dir) {
 
 ResultFiles write_result_files(const std::string& dir, const Scene& scene, const std::vector<VecX>& states,
                                const MatX& controls, const std::string& command,
-                               const std::vector<IterationLog>& convergence, int every) {
+                               const std::vector<IterationLog>& convergence, int every,
+                               const std::vector<ViewerPrediction>& predictions) {
   const double h = scene.spec.time_step;
   ResultFiles files;
   ensure_directory(dir);
@@ -67,7 +68,8 @@ ResultFiles write_result_files(const std::string& dir, const Scene& scene, const
     write_link_frames_csv(path_in(dir, "handles.csv"), names, frames, h);
     files.add("handles", path_in(dir, "handles.csv"));
   }
-  const ViewerData viewer = viewer_data(scene, command, states, frames, controls, convergence);
+  ViewerData viewer = viewer_data(scene, command, states, frames, controls, convergence);
+  viewer.predictions = predictions;
   const ViewerPageOptions page;
   write_viewer_page(path_in(dir, "index.html"), viewer, viewer_script(), page);
   files.add("viewer", path_in(dir, "index.html"));

@@ -14,6 +14,7 @@
 
 #include "fling/api/simulate_scene.hpp"
 #include "fling/api/solve_scene.hpp"
+#include "fling/io/viewer_page.hpp"
 
 namespace fling {
 
@@ -34,7 +35,8 @@ void begin_result_folder(const std::string& dir);
 /// every-th frame (and the last) — a long simulation's thousands of files; the CSVs and the viewer all of them.
 ResultFiles write_result_files(const std::string& dir, const Scene& scene, const std::vector<VecX>& states,
                                const MatX& controls, const std::string& command,
-                               const std::vector<IterationLog>& convergence, int every = 1);
+                               const std::vector<IterationLog>& convergence, int every = 1,
+                               const std::vector<ViewerPrediction>& predictions = {});
 
 /// One row per iteration: objective, gradient norm, λ, α, rollouts, the time split, the dynamics' violation.
 void write_convergence_csv(const std::string& path, const std::vector<IterationLog>& log);

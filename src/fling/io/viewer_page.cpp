@@ -74,6 +74,16 @@ json targets_json(const ViewerData& data, double resolution) {
   return out;
 }
 
+json predictions_json(const ViewerData& data, double resolution) {
+  json out = json::array();
+  for (const ViewerPrediction& p : data.predictions) {
+    json points = json::array();
+    for (const Vec3& x : p.points) points.push_back(vec3(x, resolution));
+    out.push_back({{"name", p.name}, {"time", p.time}, {"points", std::move(points)}});
+  }
+  return out;
+}
+
 }  // namespace
 
 int viewer_frame_stride(long long frames, long long values_per_frame, const ViewerPageOptions& options) {
@@ -125,6 +135,7 @@ std::string viewer_json(const ViewerData& data, const ViewerPageOptions& options
       {"planes", std::move(planes)},
       {"cables", cables_json(data, kept, res)},
       {"targets", targets_json(data, res)},
+      {"predictions", predictions_json(data, res)},
       {"convergence", std::move(convergence)},
   };
   return doc.dump();

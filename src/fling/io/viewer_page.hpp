@@ -38,6 +38,14 @@ struct ViewerCable {
   std::vector<Vec3> anchors;  ///< the anchor's world position at every frame (as ViewerData::states), m
 };
 
+/// A predicted path of a node set's mean (the model's prediction beside a plant's motion: `fling execute`'s, or
+/// each closed-loop update's): drawn as a dashed line, the latest one made by the shown frame's time bright.
+struct ViewerPrediction {
+  std::string name;
+  double time = 0;          ///< when it was made, s
+  std::vector<Vec3> points;  ///< from `time` on, m
+};
+
 /// A convergence log entry (objective per iteration).
 struct ViewerIteration {
   int iteration = 0;
@@ -62,6 +70,7 @@ struct ViewerData {
   std::vector<ViewerCable> cables;
   std::vector<ViewerTarget> targets;
   std::vector<ViewerIteration> convergence;  ///< empty: no plot
+  std::vector<ViewerPrediction> predictions;
 };
 
 struct ViewerPageOptions {

@@ -55,6 +55,14 @@ Problem build_remaining_problem(const Scene& scene, const MidMotionStart& start)
   return p;
 }
 
+std::vector<int> task_path_nodes(const Scene& scene) {
+  if (!scene.spec.objective) return {};
+  const ObjectiveSpec& o = *scene.spec.objective;
+  if (!o.targets.empty()) return scene_nodes(scene, o.targets[0].nodes, o.targets[0].where);
+  if (!o.velocities.empty()) return scene_nodes(scene, o.velocities[0].nodes, o.velocities[0].where);
+  return {};
+}
+
 Vec3 mean_velocity(const std::vector<VecX>& states, const std::vector<int>& nodes, int k, const std::vector<double>& b,
                    double h) {
   Vec3 v = b[0] * mean_position(states[k], nodes);

@@ -29,6 +29,10 @@ struct MidMotionStart {
 /// is not used): n − s steps, the objective's terms after step s (build_objective's first_step).
 Problem build_remaining_problem(const Scene& scene, const MidMotionStart& start);
 
+/// The nodes whose path stands for the task (the predictions' paths, path.csv): the first target's, else the
+/// first velocity's; none without either.
+std::vector<int> task_path_nodes(const Scene& scene);
+
 /// The objective the scene's "objective" section describes (InputError when it has none).
 Objective scene_objective(const Scene& scene);
 

@@ -5,7 +5,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import css from './style.css';
 import { frameOfStep, hashOptions, readData } from './data.js';
-import { Body, Cables, Links, Targets, planes, sceneBox } from './world.js';
+import { Body, Cables, Links, Predictions, Targets, planes, sceneBox } from './world.js';
 import { convergencePlot } from './plot.js';
 
 const style = document.createElement('style');
@@ -77,7 +77,8 @@ function start3d() {
   const links = data.links ? new Links(data) : null;
   const targets = new Targets(data);
   const cables = new Cables(data);
-  scene.add(body.group, targets.group, cables.group);
+  const predictions = new Predictions(data);
+  scene.add(body.group, targets.group, cables.group, predictions.group);
   if (links) scene.add(links.group);
 
   const state = { frame: 0, playing: false, speed: 1, overlay: [], clock: 0 };
@@ -92,6 +93,7 @@ function start3d() {
     if (links) links.show(state.frame);
     cables.show(state.frame);
     targets.show(state.frame);
+    predictions.show(state.frame);
     ui.update();
     draw();
   }

@@ -222,3 +222,34 @@ export class Targets {
     }
   }
 }
+
+/**
+ * Predicted paths of the task's node set (a plant run's model prediction, each closed-loop update's): dashed
+ * lines; the latest one made by the shown frame's time is bright, earlier ones faint, later ones hidden.
+ */
+export class Predictions {
+  constructor(data) {
+    this.data = data;
+    this.group = new THREE.Group();
+    this.items = (data.predictions || []).map((p) => {
+      const geometry = new THREE.BufferGeometry().setFromPoints(p.points.map((x) => new THREE.Vector3().fromArray(x)));
+      const material = new THREE.LineDashedMaterial({ color: 0xf08c00, dashSize: 0.01, gapSize: 0.006, transparent: true });
+      const line = new THREE.Line(geometry, material);
+      line.computeLineDistances();
+      this.group.add(line);
+      return { time: p.time, line, material };
+    });
+  }
+
+  show(frame) {
+    const t = this.data.frames.times[frame] + 1e-9;
+    let latest = -1;
+    this.items.forEach((item, k) => {
+      if (item.time <= t) latest = k;
+    });
+    this.items.forEach((item, k) => {
+      item.line.visible = k <= latest;
+      item.material.opacity = k === latest ? 1 : 0.25;
+    });
+  }
+}
