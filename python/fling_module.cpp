@@ -351,16 +351,17 @@ PYBIND11_MODULE(_fling, m) {
   // Issue 21: the closed loop; returns summary.json's text.
   m.def("_control",
         [](ScenePtr scene, std::optional<MatX> controls, const std::string& csv, const std::string& plant,
-           const std::string& kind, double tick, int iterations, double time_budget, const std::string& latency,
+           const std::string& kind, std::optional<double> tick, std::optional<int> iterations,
+           std::optional<double> time_budget, const std::string& latency,
            const std::string& gains, double gains_lambda, const std::string& markers, double observer_energy,
            const std::string& out) {
           py::gil_scoped_release release;
           const MatX plan = controls ? *controls : controls_at_steps(*scene, commanded_from_csv(*scene, csv));
-          ControllerSettings s;
+          ControllerSettings s = controller_defaults(*scene);
           s.kind = parse_controller(kind, "controller");
-          s.tick = tick;
-          s.iterations = iterations;
-          s.time_budget = time_budget;
+          if (tick) s.tick = *tick;
+          if (iterations) s.iterations = *iterations;
+          if (time_budget) s.time_budget = *time_budget;
           s.set_latency(latency, "latency");
           FLING_CHECK(gains == "ddp" || gains == "ilqr", "", "gains", gains, "expected ddp or ilqr");
           s.second_order = gains == "ddp";

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
@@ -15,9 +16,9 @@ namespace {
 struct ControlArgs {
   std::string scene, plan, plant, out = "out/control";
   std::string controller = "mpc";
-  double tick = 0;
-  int iterations = 1;
-  double time_budget = 0;
+  std::optional<double> tick;  ///< unset: the scene's "control" section, else its defaults
+  std::optional<int> iterations;
+  std::optional<double> time_budget;
   std::string latency = "wall";
   std::string gains = "ddp";
   double gains_lambda = ControllerSettings{}.gains_lambda;
@@ -34,11 +35,11 @@ void run_control(const ControlArgs& a) {
   const MatX plan = controls_at_steps(scene, commanded_from_csv(scene, csv));
   PlantSpec plant = read_plant(a.plant);
   if (a.refine > 0) plant.refine = a.refine;
-  ControllerSettings s;
+  ControllerSettings s = controller_defaults(scene);
   s.kind = parse_controller(a.controller, "--controller");
-  s.tick = a.tick;
-  s.iterations = a.iterations;
-  s.time_budget = a.time_budget;
+  if (a.tick) s.tick = *a.tick;
+  if (a.iterations) s.iterations = *a.iterations;
+  if (a.time_budget) s.time_budget = *a.time_budget;
   s.set_latency(a.latency);
   FLING_CHECK(a.gains == "ddp" || a.gains == "ilqr", "", "--gains", a.gains, "expected ddp or ilqr");
   s.second_order = a.gains == "ddp";
@@ -71,9 +72,10 @@ void add_control(CLI::App& app) {
   cmd->add_option("--plan", a->plan, "a plan's result folder (its controls.csv)")->required();
   cmd->add_option("--plant", a->plant, "plant file (.json): mismatch, tracking, disturbances (docs/robustness.md)")->required();
   cmd->add_option("--controller", a->controller, "open_loop, feedback (DDP's gains at every step) or mpc")->capture_default_str();
-  cmd->add_option("--tick", a->tick, "MPC: seconds between re-plans, a multiple of h (default: h)");
-  cmd->add_option("--iterations", a->iterations, "MPC: Gauss-Newton iterations per re-plan")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--time-budget", a->time_budget, "MPC: seconds per re-plan (0: only --iterations)")->capture_default_str();
+  cmd->add_option("--tick", a->tick, "MPC: seconds between re-plans, a multiple of h (default: the scene's control.tick, else h)");
+  cmd->add_option("--iterations", a->iterations, "MPC: Gauss-Newton iterations per re-plan (default: the scene's, else 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--time-budget", a->time_budget, "MPC: seconds per re-plan, 0: only --iterations (default: the scene's, else 0)");
   cmd->add_option("--latency", a->latency,
                   "an update's latency: its measured wall time (wall), its thread's CPU time (cpu), or a fixed time, s")
       ->capture_default_str();

@@ -224,18 +224,22 @@ def correct(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: st
 
 
 def control(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: str | os.PathLike, *,
-            controller: str = "mpc", tick: float = 0.0, iterations: int = 1, time_budget: float = 0.0,
+            controller: str = "mpc", tick: float | None = None, iterations: int | None = None,
+            time_budget: float | None = None,
             latency: str | float = "wall", gains: str = "ddp", gains_lambda: float = 1e-6,
             markers: str | os.PathLike | None = None, observer_energy: float = 1e-3,
             out: str | os.PathLike | None = None) -> dict:
     """Runs a plan on the plant in closed loop, as ``fling control``: ``controller`` "open_loop", "feedback" (DDP's
     gains at every step) or "mpc" (the remaining horizon re-solved every ``tick`` s within ``iterations`` and
-    ``time_budget``); ``latency`` "wall", "cpu" or a fixed time in seconds; ``markers`` (a markers CSV) makes the
+    ``time_budget``; None: the scene's "control" section, else h, 1 and no time limit); ``latency`` "wall", "cpu" or a fixed time in seconds; ``markers`` (a markers CSV) makes the
     controller see only those. Returns summary.json's content (every update, the task, the real-time factor) and
     writes the folder when ``out`` is given."""
     controls, csv = _plan_source(scene, plan)
-    return json.loads(_fling._control(scene, controls, csv, os.fspath(plant), controller, float(tick), int(iterations),
-                                      float(time_budget), str(latency), gains, float(gains_lambda),
+    return json.loads(_fling._control(scene, controls, csv, os.fspath(plant), controller,
+                                      None if tick is None else float(tick),
+                                      None if iterations is None else int(iterations),
+                                      None if time_budget is None else float(time_budget), str(latency), gains,
+                                      float(gains_lambda),
                                       os.fspath(markers) if markers else "", float(observer_energy),
                                       os.fspath(out) if out else ""))
 

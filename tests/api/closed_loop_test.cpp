@@ -97,6 +97,25 @@ TEST(ClosedLoop, BadSettingsNameTheSetting) {
   EXPECT_NE(error_of([] { parse_controller("pid", "--controller"); }).find("--controller"), std::string::npos);
 }
 
+TEST(ClosedLoop, TheScenesControlSectionSetsTheDefaults) {
+  const SceneSpec whip = read_scene(kScenes + "whip_1.json");
+  ASSERT_TRUE(whip.control.has_value());
+  EXPECT_EQ(*whip.control->tick, 0.125);
+  EXPECT_EQ(*whip.control->iterations, 4);
+  SceneSpec spec = read_scene(kScenes + "pendulum_hit_1.json");
+  spec.control = ControlSpec{0.015, 2, 0.1, "/control"};
+  Scene off_grid = build_scene(spec);
+  EXPECT_NE(error_of([&] { controller_defaults(off_grid); }).find("/control/tick"), std::string::npos);
+  spec.control->tick = 2 * spec.time_step;
+  const ControllerSettings s = controller_defaults(build_scene(spec));
+  EXPECT_DOUBLE_EQ(s.tick, 2 * spec.time_step);
+  EXPECT_EQ(s.iterations, 2);
+  EXPECT_EQ(s.time_budget, 0.1);
+  EXPECT_NE(error_of([] { read_scene_text(R"({"object": {"point_mass": {"mass": 1, "position": [0, 0, 0]}}, "control": {"iterations": 0}})",
+                                          "s.json", "."); })
+                .find("s.json: /control/iterations"), std::string::npos);
+}
+
 TEST(ClosedLoop, PushChangesTheVelocityByImpulseOverMass) {
   // The bob (45 g) pushed with 0.009 N·s: 0.2 m/s, less what the cable and gravity take in one step.
   const Scene& s = pendulum();

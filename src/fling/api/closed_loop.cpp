@@ -171,6 +171,21 @@ void ControllerSettings::validate(const Scene& scene) const {
               latency ? std::to_string(*latency) : "", "must be a time >= 0 s");
 }
 
+ControllerSettings controller_defaults(const Scene& scene) {
+  ControllerSettings s;
+  if (!scene.spec.control) return s;
+  const ControlSpec& c = *scene.spec.control;
+  if (c.tick) {
+    const double m = *c.tick / scene.spec.time_step;
+    FLING_CHECK(std::abs(m - std::round(m)) <= 1e-9 * m && std::round(m) >= 1, scene.spec.file, c.where + "/tick",
+                std::to_string(*c.tick), "must be a multiple of the time step h = ", scene.spec.time_step, " s");
+    s.tick = *c.tick;
+  }
+  if (c.iterations) s.iterations = *c.iterations;
+  if (c.time_budget) s.time_budget = *c.time_budget;
+  return s;
+}
+
 void ControllerSettings::set_latency(const std::string& text, const std::string& where) {
   cpu_clock = text == "cpu";
   latency.reset();

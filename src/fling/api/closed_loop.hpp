@@ -84,6 +84,10 @@ struct ClosedLoopRun {
   double mean_real_time_factor() const;
 };
 
+/// The scene's "control" section as settings (the rest at their defaults); InputError naming the scene file
+/// and the field for a tick that is not a multiple of h.
+ControllerSettings controller_defaults(const Scene& scene);
+
 using TickCallback = std::function<void(const TickRecord&)>;
 
 /// Runs the plan `plan` (the scene's steps × n_c, row i = u_i at t_{i+1}) on the plant under the controller.

@@ -205,6 +205,23 @@ RobotSpec read_robot(const JsonObject& r, const std::string& folder) {
   return spec;
 }
 
+/// "control": {"tick": s, "iterations": N, "time_budget": s}
+ControlSpec read_control(const JsonObject& o) {
+  ControlSpec c;
+  c.where = o.pointer();
+  if (o.has("tick")) c.tick = o.positive("tick");
+  if (o.has("iterations")) {
+    c.iterations = o.integer("iterations");
+    if (*c.iterations < 1) throw o.error("iterations", "must be at least 1");
+  }
+  if (o.has("time_budget")) {
+    c.time_budget = o.number("time_budget");
+    if (!(*c.time_budget >= 0) || !std::isfinite(*c.time_budget)) throw o.error("time_budget", "must be a time >= 0 s");
+  }
+  o.finish();
+  return c;
+}
+
 /// "solver": {"ipopt": {name: value, …}}: option values as text, typed later by the solver's registry.
 SolverSpec read_solver(const JsonObject& o) {
   SolverSpec spec;
@@ -362,6 +379,7 @@ SceneSpec read_scene_document(const json& doc, const std::string& path, const st
   if (root.has("objective")) s.objective = scene_detail::read_objective(root.object("objective"));
   if (root.has("solver")) s.solver = read_solver(root.object("solver"));
   if (root.has("robust")) s.robust = scene_detail::read_robust(root.object("robust"));
+  if (root.has("control")) s.control = read_control(root.object("control"));
   const std::string init = root.string("initial_state", "equilibrium");
   if (init != "equilibrium" && init != "rest") throw root.error("initial_state", "expected \"equilibrium\" or \"rest\"");
   s.initial_state = init == "equilibrium" ? InitialState::equilibrium : InitialState::rest;

@@ -11,6 +11,7 @@
 #include "fling/physics/energy_term.hpp"
 #include "fling/physics/plane_contact_energy.hpp"
 #include "fling/scene/objective_spec.hpp"
+#include "fling/scene/control_spec.hpp"
 #include "fling/scene/robust_spec.hpp"
 #include "fling/sim/bdf.hpp"
 #include "fling/sim/newton_options.hpp"
@@ -142,6 +143,7 @@ struct SceneSpec {
   std::optional<ObjectiveSpec> objective;  ///< the "objective" section (build it with build_objective)
   SolverSpec solver;
   std::optional<RobustSpec> robust;  ///< the "robust" section: optimize over model variants (docs/robustness.md)
+  std::optional<ControlSpec> control;  ///< the "control" section: the closed loop's defaults (docs/feedback.md)
 };
 
 /// Reads and validates a scene file; every error names the file, the JSON pointer and the value. The file
