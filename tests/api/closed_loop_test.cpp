@@ -7,6 +7,7 @@
 
 #include "fling/api/closed_loop.hpp"
 #include "fling/core/error.hpp"
+#include "support/input_error.hpp"
 #include "fling/core/finite_diff.hpp"
 #include "fling/opt/ddp_solver.hpp"
 #include "fling/opt/newton_solver.hpp"
@@ -16,14 +17,7 @@ namespace {
 
 const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::function<void()>& f) { return testing::input_error_of(f); }
 
 const Scene& pendulum() {
   static const Scene scene = load_scene(kScenes + "pendulum_hit_1.json");

@@ -9,6 +9,7 @@
 #include "fling/api/execute_plan.hpp"
 #include "fling/api/plan_checks.hpp"
 #include "fling/core/error.hpp"
+#include "support/input_error.hpp"
 #include "fling/opt/newton_solver.hpp"
 #include "fling/robot/joint_tracking.hpp"
 #include "fling/scene/refined_scene.hpp"
@@ -19,14 +20,7 @@ namespace {
 
 const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::function<void()>& f) { return testing::input_error_of(f); }
 
 /// The pendulum's plan on the nominal model, solved once for every test here.
 const MatX& pendulum_plan(const Scene& scene) {
