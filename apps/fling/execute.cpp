@@ -19,6 +19,8 @@ struct ExecuteArgs {
   int trials = 3;
   double tolerance = 0;
   double lambda = CorrectSettings{}.lambda;
+  std::string markers;
+  double capture_rate = 100;
   bool quiet = false;
 };
 
@@ -42,7 +44,8 @@ void print_misses(const char* what, const std::vector<TaskObservation>& obs, con
 
 void run_execute(const ExecuteArgs& args) {
   const Scene scene = load_scene(args.scene);
-  const PlanExecution e = execute_plan(scene, commanded_from_csv(scene, plan_csv(args.plan)), plant_of(args));
+  PlanExecution e = execute_plan(scene, commanded_from_csv(scene, plan_csv(args.plan)), plant_of(args));
+  if (!args.markers.empty() && e.run.ok) capture_execution(e, args.markers, args.capture_rate);
   write_execution_folder(args.out, scene, e);
   std::printf("%s on %s: %s (plant h = %g s, %.2f s, %.2f CPU s); results in %s/\n", scene.spec.name.c_str(),
               e.plant.spec.name.c_str(), e.run.ok ? "ok" : e.run.failure.c_str(), e.plant.scene->spec.time_step, e.run.seconds,
@@ -85,6 +88,9 @@ void add_execute(CLI::App& app) {
   args->out = "out/execute";
   CLI::App* cmd = app.add_subcommand("execute", "Run a plan on a mismatched plant: task metrics, measurements, the model's prediction");
   add_common(cmd, *args);
+  cmd->add_option("--markers", args->markers,
+                  "markers CSV: also write the plant's motion capture of them (motion.csv, the plant's noise) for `fling identify`");
+  cmd->add_option("--capture-rate", args->capture_rate, "motion capture rate, Hz")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
   cmd->callback([args] { run_execute(*args); });
 }

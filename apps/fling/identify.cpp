@@ -16,6 +16,7 @@ namespace {
 struct IdentifyArgs {
   std::string scene, markers, params, out = "out/identify";
   std::vector<std::string> data, validate, init, bounds;
+  std::string controls;
   double time_step = 0;
   int max_iterations = 50;
   bool quiet = false;
@@ -53,6 +54,8 @@ void run_identify(const IdentifyArgs& a) {
   s.markers_csv = a.markers;
   for (const std::string& d : a.data) s.data.push_back(motion_source(d));
   for (const std::string& d : a.validate) s.validate.push_back(motion_source(d));
+  for (auto* list : {&s.data, &s.validate})
+    for (MotionSource& m : *list) m.controls = a.controls;
   for (const std::string& item : a.init) {
     for (const std::string& pair : split(item, ',')) {
       const auto eq = pair.find('=');
@@ -125,6 +128,8 @@ void add_identify(CLI::App& app) {
   cmd->add_option("scene", a->scene, "scene file (.json)")->required();
   cmd->add_option("--data", a->data, "motion CSV to fit, FILE or FILE@SCENE (its own scene); repeat to fit jointly")->required();
   cmd->add_option("--validate", a->validate, "held-out motion CSV, FILE or FILE@SCENE: RMS only");
+  cmd->add_option("--controls", a->controls,
+                  "the robot's joint trajectory CSV that drove the motions (e.g. a plan's controls.csv; default: the scene's)");
   cmd->add_option("--markers", a->markers, "markers CSV (name,x,y,z in the rest configuration, or name,node)")->required();
   cmd->add_option("--params", a->params, "parameters to fit, comma-separated: density, shear_modulus (mu), bulk_modulus "
                                          "(kappa), damping, viscosity, coupling, cable")->required();

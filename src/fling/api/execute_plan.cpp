@@ -9,6 +9,7 @@
 #include "fling/api/result_folder.hpp"
 #include "fling/core/error.hpp"
 #include "fling/core/stopwatch.hpp"
+#include "fling/ident/markers.hpp"
 #include "fling/io/csv.hpp"
 #include "fling/io/output_file.hpp"
 #include "fling/io/vtk_series.hpp"
@@ -142,6 +143,14 @@ PlanExecution execute_plan(const Scene& scene, const CommandedTrajectory& comman
   return e;
 }
 
+void capture_execution(PlanExecution& e, const std::string& markers_csv, double rate) {
+  FLING_CHECK(rate > 0 && std::isfinite(rate), "", "--capture-rate", std::to_string(rate), "must be a rate > 0 Hz");
+  const Scene& s = *e.plant.scene;
+  const std::vector<Marker> markers = locate_markers(s.mesh, read_markers_csv(markers_csv), markers_csv);
+  e.capture = capture_motion(markers, e.run.states, s.spec.time_step, rate, e.plant.spec.noise.position,
+                             e.plant.spec.noise.seed);
+}
+
 std::string write_execution_folder(const std::string& dir, const Scene& scene, const PlanExecution& e) {
   begin_result_folder(dir);
   std::vector<ViewerPrediction> predicted;
@@ -154,6 +163,10 @@ std::string write_execution_folder(const std::string& dir, const Scene& scene, c
   files.add("prediction", write_vtk_series(dir, "prediction", scene.mesh, e.model.states, scene.spec.time_step));
   write_states_csv(path_in(dir, "prediction_states.csv"), e.model.states, scene.spec.time_step);
   files.add("prediction_states", path_in(dir, "prediction_states.csv"));
+  if (e.capture.num_markers() > 0) {
+    write_text_file(path_in(dir, "motion.csv"), format_motion_csv(e.capture));
+    files.add("motion", path_in(dir, "motion.csv"));
+  }
   const std::string summary = execution_summary_json(scene, e, &files);
   write_text_file(path_in(dir, "summary.json"), summary);
   return summary;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fling/api/plant_simulation.hpp"
+#include "fling/ident/motion_data.hpp"
 #include "fling/robot/joint_tracking.hpp"
 #include "fling/scene/plant_spec.hpp"
 #include "fling/scene/scene.hpp"
@@ -73,14 +74,21 @@ struct PlanExecution {
   Plant plant;
   PlantRun run;
   ModelPrediction model;
+  /// A motion capture of the plant's run (capture_execution), for `fling identify`; empty: none.
+  MotionData capture;
   double cpu_seconds = 0;
 };
+
+/// Markers (a markers CSV) on the plant's motion at `rate` Hz with the plant's noise and seed, in the
+/// identification's format: execution.capture. InputError naming the file for a marker outside the mesh.
+void capture_execution(PlanExecution& execution, const std::string& markers_csv, double rate);
 /// The plan on the plant, and the model's prediction. InputError as build_plant's, or a scene without objective.
 PlanExecution execute_plan(const Scene& scene, const CommandedTrajectory& command, const PlantSpec& plant, int trial = 0);
 
 /// The result folder of an execution: the plant's motion as a simulation's folder (mesh.pvd, states.csv,
 /// robot.pvd, controls.csv = the executed joints, index.html), the model's prediction beside it
-/// (prediction.pvd, prediction_states.csv), summary.json last (execution_json.hpp). Returns its text.
+/// (prediction.pvd, prediction_states.csv), motion.csv (its capture, if any), summary.json last
+/// (execution_json.hpp). Returns its text.
 std::string write_execution_folder(const std::string& dir, const Scene& scene, const PlanExecution& execution);
 
 }  // namespace fling

@@ -71,7 +71,7 @@ bool simulate_motion_at(const Motion& m, const std::vector<MaterialParameter>& p
   std::vector<VecX> anchors;
   if (scene.has_robot()) {
     bool held = false;
-    const MatX U = scene_controls(scene, "", held);
+    const MatX U = scene_controls(scene, m.source.controls, held);
     anchors = scene.step_anchors(&U);
   } else {
     anchors = scene.step_anchors();

@@ -22,6 +22,7 @@ namespace fling {
 struct MotionSource {
   std::string csv;
   std::string scene;
+  std::string controls;  ///< the robot's joint trajectory CSV that drove it (empty: the scene's own controls)
 };
 
 struct ParameterBound {
