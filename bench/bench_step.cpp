@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <vector>
@@ -106,7 +107,56 @@ void BM_Rollout(benchmark::State& state, BarSize size, fling::BdfScheme scheme, 
   state.counters["rollout_s"] = seconds / static_cast<double>(state.iterations());
 }
 
+double process_cpu_seconds() {  // every thread of the process: OpenMP and BLAS workers, spinning or not
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// Issue #25's rollout floor: a 40-step BDF1 rollout of the bar with default options (automatic backend),
+/// plain (a simulation) or keeping each step's exact factorization (an optimizer's rollout). Counters:
+/// process CPU and wall seconds per rollout, factorizations and Newton iterations per step.
+void BM_RolloutFloor(benchmark::State& state, BarSize size, bool keep) {
+  const BarCase& c = bar_case(size);
+  const fling::StepModel model(c.bar.system, fling::BdfScheme::bdf1(), kTimeStep);
+  const fling::History start = fling::history_at_rest(c.bar.x0, model.scheme());
+  fling::RolloutOptions options;
+  options.keep_step_data = keep;
+  double wall = 0.0, cpu = 0.0;
+  int iterations = 0, factorizations = 0, steps = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = process_cpu_seconds();
+    const fling::Trajectory traj = fling::rollout(model, start, c.path, options);
+    cpu += process_cpu_seconds() - c0;
+    wall += seconds_since(t0);
+    if (!traj.ok()) {
+      state.SkipWithError(traj.failure_message(kTimeStep).c_str());
+      break;
+    }
+    for (const fling::StepRecord& r : traj.steps) iterations += r.iterations, factorizations += r.factorizations;
+    steps += traj.num_steps();
+  }
+  if (steps == 0) return;
+  const double n = static_cast<double>(state.iterations());
+  state.counters["nodes"] = c.bar.mesh.num_nodes();
+  state.counters["newton_its_per_step"] = static_cast<double>(iterations) / steps;
+  state.counters["factorizations_per_step"] = static_cast<double>(factorizations) / steps;
+  state.counters["rollout_s"] = wall / n;
+  state.counters["rollout_cpu_s"] = cpu / n;
+}
+
 void register_all() {
+  for (const BarSize size : {fling::bench::kRod68, fling::bench::kBar1k, fling::bench::kBar5k})
+    for (const bool keep : {false, true}) {
+      auto* b = benchmark::RegisterBenchmark(
+                    ("RolloutFloor/" + std::string(keep ? "kept" : "plain") + "/" + size.label()).c_str(),
+                    BM_RolloutFloor, size, keep)
+                    ->UseRealTime()
+                    ->Unit(benchmark::kMillisecond);
+      if (size.nodes() > 2000) b->Iterations(1);
+    }
+
   const fling::LinearSolverKind solvers[] = {fling::LinearSolverKind::eigen_ldlt,
                                              fling::LinearSolverKind::cholmod_simplicial,
                                              fling::LinearSolverKind::cholmod_supernodal};

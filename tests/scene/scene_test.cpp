@@ -228,6 +228,10 @@ TEST(Scene, NewtonSectionReachesTheStepModelAndBadValuesAreNamed) {
   EXPECT_NE(deep.find("9"), std::string::npos) << deep;
   const std::string text = error_of(scene_with("\"newton\": {\"branch_selection_depth\": \"deep\"}"));
   EXPECT_NE(text.find("/newton/branch_selection_depth"), std::string::npos) << text;
+  const Scene chord = load_scene(write_temp("chord.json", scene_with("\"newton\": {\"chord_contraction\": 0.5}")));
+  EXPECT_EQ(chord.model->options().chord_contraction, 0.5);
+  const std::string one = error_of(scene_with("\"newton\": {\"chord_contraction\": 1}"));
+  EXPECT_NE(one.find("/newton/chord_contraction"), std::string::npos) << one;
 }
 
 TEST(Scene, MissingSceneFileIsAnError) {

@@ -226,5 +226,51 @@ TEST(Step, BranchSelectionBucklesPastTheSaddle) {
               1e3 * buckled_lateral, eigen.eigenvalues()(0), buckled.iterations, U(buckled.x), U(straight.x));
 }
 
+// Chord Newton (NewtonOptions::chord_contraction) stops at the same tolerance, so each state differs from
+// full Newton's by no more than the two solutions' distance to the exact one; the factor each step keeps is
+// still a fresh one of the exact ∂g/∂x_{i+1} at the returned x (what the derivatives use).
+TEST(Step, ChordNewtonReachesTheSameStatesAndKeepsTheExactFactor) {
+  SmallBar s;
+  NewtonOptions chord;
+  chord.chord_contraction = 0.5;
+  for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+    const StepModel newton_model(elastic_body(s.mesh, s.spec), scheme, 0.025);
+    const StepModel chord_model(elastic_body(s.mesh, s.spec), scheme, 0.025, chord);
+    const VecX x0 = flatten(s.mesh.rest);
+    std::vector<VecX> anchors;
+    for (int i = 0; i < 12; ++i)  // the clamped end swings up and sideways: several iterations per step
+      anchors.push_back(rest_anchors(s.mesh, s.spec) + VecX::Constant(3 * s.spec.clamped.size(), 0.004 * (i + 1)));
+    RolloutOptions keep;
+    keep.keep_step_data = true;
+    const Trajectory a = rollout(newton_model, history_at_rest(x0, scheme), anchors, keep);
+    const Trajectory b = rollout(chord_model, history_at_rest(x0, scheme), anchors, keep);
+    ASSERT_TRUE(a.ok() && b.ok()) << scheme.name;
+    int newton_factorizations = 0, chord_factorizations = 0;
+    for (size_t i = 0; i < anchors.size(); ++i) {
+      newton_factorizations += a.steps[i].factorizations;
+      chord_factorizations += b.steps[i].factorizations;
+      EXPECT_LE(b.steps[i].residual_norm, chord.tolerance * chord_model.force_scale()) << scheme.name << " step " << i;
+      EXPECT_LT((a.states[i + 1] - b.states[i + 1]).lpNorm<Eigen::Infinity>(), 1e-9) << scheme.name << " step " << i;
+
+      const StepData& d = b.data[i];
+      ASSERT_TRUE(d.factor_exact_at_x) << scheme.name << " step " << i;
+      SpMat J = chord_model.pattern().hessian_structure();
+      AssemblyScratch scratch;
+      chord_model.step_jacobian(d.x, anchors[i], J, scratch);
+      EXPECT_LT((MatX(J) - MatX(d.dg_dx)).norm(), 1e-12 * MatX(J).norm()) << scheme.name << " step " << i;
+      const VecX rhs = VecX::Random(d.x.size());
+      VecX y;
+      d.factor->solve(rhs, y);
+      EXPECT_LT((J * y - rhs).norm(), 1e-9 * rhs.norm()) << scheme.name << " step " << i;
+    }
+    EXPECT_LT(chord_factorizations, newton_factorizations) << scheme.name;
+    std::printf("%s: factorizations %d (Newton) vs %d (chord)\n", scheme.name.c_str(), newton_factorizations,
+                chord_factorizations);
+  }
+  NewtonOptions bad;
+  bad.chord_contraction = 1.0;
+  EXPECT_THROW(bad.validate(), InputError);
+}
+
 }  // namespace
 }  // namespace fling::testing

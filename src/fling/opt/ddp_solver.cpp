@@ -192,7 +192,7 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
     // of its controls gives. (A warm start from the nominal state held branches of the sheet's step that the
     // usual start does not reach: a two-arm toss replayed 3.8 cm away, docs/experiments.md.)
     solve_step(*p.model, history, points.a, data, true, nullptr, i > 0 ? &previous_anchors : nullptr);
-    new_traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status});
+    new_traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status, data.factorizations});
     if (data.status != StepStatus::converged) {
       new_traj.failed_step = i;
       return false;

@@ -31,10 +31,23 @@ Eigen::Matrix<double, 3, 4> ElasticEnergy::corners(const VecX& x, int t) const {
   return X;
 }
 
+namespace {
+// The element loops run on OpenMP threads only where the loop itself is long: waking the team and, under
+// libgomp's default wait policy, the workers' spin-wait after the region (milliseconds) cost more CPU than
+// the exact Hessian's or the energy's loop saves, and the spinning worker takes the core from the
+// factorization that follows in every Newton iteration. On the benchmark bar up to 24300 tets (5100 nodes)
+// the serial loops leave a rollout's wall time unchanged and cut its CPU time by a third (docs/benchmarks.md,
+// "Rollout floor"). The projected Hessian costs ~30× more per element (a 9×9 eigen-decomposition) and keeps
+// its low threshold.
+constexpr size_t kParallelTetsEnergy = 200000;  // ~0.1 µs per tet
+constexpr size_t kParallelTetsExact = 100000;   // ~0.25 µs per tet
+constexpr size_t kParallelTetsProjected = 200;  // ~7 µs per tet
+}  // namespace
+
 double ElasticEnergy::value(const VecX& x, const VecX& /*anchors*/) const {
   double sum = 0.0;
   bool inverted = false;
-#pragma omp parallel for reduction(+ : sum) reduction(|| : inverted) schedule(static) if (rest_.size() > 2000)
+#pragma omp parallel for reduction(+ : sum) reduction(|| : inverted) schedule(static) if (rest_.size() > kParallelTetsEnergy)
   for (int t = 0; t < num_tets(); ++t) {
     const double e = tet_energy(corners(x, t), rest_[t], mu_, kappa_);
     if (std::isfinite(e))
@@ -76,7 +89,8 @@ void ElasticEnergy::hessian_pattern(std::vector<SparseEntry>& entries) const {
 
 void ElasticEnergy::hessian_values(const VecX& x, const VecX& /*anchors*/, HessianMode mode, double* out) const {
   const bool project = mode == HessianMode::projected;
-#pragma omp parallel for schedule(static) if (rest_.size() > 200)
+  const size_t parallel_from = project ? kParallelTetsProjected : kParallelTetsExact;
+#pragma omp parallel for schedule(static) if (rest_.size() > parallel_from)
   for (int t = 0; t < num_tets(); ++t) {
     const Mat12 K = tet_hessian(corners(x, t), rest_[t], mu_, kappa_, project);
     Eigen::Map<Mat12>(out + 144 * static_cast<size_t>(t)) = K;  // column-major = the pattern's order

@@ -352,6 +352,7 @@ SceneSpec read_scene_document(const json& doc, const std::string& path, const st
     s.newton.hessian = hessian == "exact" ? HessianMode::exact : HessianMode::projected;
     s.newton.linear_solver = parse_linear_solver(n.string("linear_solver", "automatic"), n.field("linear_solver"));
     s.newton.branch_selection_depth = n.integer("branch_selection_depth", s.newton.branch_selection_depth);
+    s.newton.chord_contraction = n.number("chord_contraction", s.newton.chord_contraction);
     n.finish();
     try {
       s.newton.validate("/newton");

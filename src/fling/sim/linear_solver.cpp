@@ -2,6 +2,7 @@
 #include "fling/sim/linear_solver.hpp"
 
 #include <cholmod.h>
+#include <dlfcn.h>
 
 #include <Eigen/SparseCholesky>
 #include <stdexcept>
@@ -106,6 +107,42 @@ struct CholmodSymbolic {
   CholmodSymbolic& operator=(const CholmodSymbolic&) = delete;
 };
 
+/// While alive, OpenBLAS (when it is the process's BLAS) runs on one thread. CHOLMOD's supernodal
+/// factorization of our meshes calls the BLAS on small supernodes: a second OpenBLAS thread gains no wall
+/// time there and its workers' busy-waiting between calls costs ~40 % more CPU (docs/benchmarks.md, "Rollout
+/// floor"). Looked up at run time, so the reference BLAS (no such symbol) is left alone; the caller's
+/// setting is restored. Solves keep the caller's threads (many right-hand sides are dense products).
+class SingleThreadedBlas {
+ public:
+  SingleThreadedBlas() {
+    if (api().set && api().get) {
+      previous_ = api().get();
+      if (previous_ != 1) api().set(1);
+    }
+  }
+  ~SingleThreadedBlas() {
+    if (previous_ > 1) api().set(previous_);
+  }
+  SingleThreadedBlas(const SingleThreadedBlas&) = delete;
+  SingleThreadedBlas& operator=(const SingleThreadedBlas&) = delete;
+
+ private:
+  struct Api {
+    void (*set)(int) = nullptr;
+    int (*get)() = nullptr;
+  };
+  static const Api& api() {
+    static const Api a = [] {
+      Api r;
+      r.set = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+      r.get = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+      return r;
+    }();
+    return a;
+  }
+  int previous_ = 1;
+};
+
 /// CHOLMOD: each object owns a copy of the shared symbolic factor and factorizes numerically into it.
 class Cholmod final : public SpdFactorization {
  public:
@@ -127,6 +164,7 @@ class Cholmod final : public SpdFactorization {
   std::string_view name() const override { return supernodal_ ? "cholmod_supernodal" : "cholmod_simplicial"; }
   bool factorize(const SpMat& A) override {
     cholmod_sparse view_A = view(A);
+    const SingleThreadedBlas single_thread;
     const int ok = cholmod_factorize(&view_A, factor_, &common_);
     if (!ok || common_.status != CHOLMOD_OK || factor_->minor != factor_->n) return false;
     if (factor_->is_super || factor_->is_ll) return true;  // a Cholesky factor exists only for SPD matrices

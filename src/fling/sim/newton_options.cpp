@@ -15,6 +15,8 @@ void NewtonOptions::validate(const std::string& where) const {
   FLING_CHECK(armijo > 0 && armijo < 0.5, "", where + "/armijo", std::to_string(armijo), "must lie in (0, 0.5)");
   FLING_CHECK(branch_selection_depth >= 0 && branch_selection_depth <= 6, "", where + "/branch_selection_depth",
               std::to_string(branch_selection_depth), "must lie in [0, 6] (halvings of the time step)");
+  FLING_CHECK(chord_contraction >= 0 && chord_contraction < 1, "", where + "/chord_contraction",
+              std::to_string(chord_contraction), "must lie in [0, 1) (0: a fresh factorization every iteration)");
 }
 
 std::string_view to_string(StepStatus status) {

@@ -30,6 +30,14 @@ struct NewtonOptions {
   /// solution (its derivatives unchanged). 0: off.
   int branch_selection_depth = 2;
   LinearSolverKind linear_solver = LinearSolverKind::automatic;
+  /// Chord (modified) Newton: after a full, unshifted Newton step, the next iterations reuse that
+  /// factorization instead of refactoring, for as long as each of them is a full step that satisfies the
+  /// Armijo condition and shrinks ‖g‖ by at least this factor; a chord step that fails those tests is
+  /// replaced by a fresh Newton iteration. The convergence test (tolerance, step_tolerance) is unchanged, and
+  /// the factorization at the solution (for the derivatives) is always a fresh one of the exact ∂g/∂x_{i+1}.
+  /// A factorization costs 10–20 chord iterations' solves on meshes of ~1k nodes (docs/benchmarks.md,
+  /// "Rollout floor"). 0: off, a fresh factorization at every iteration.
+  double chord_contraction = 0.0;
 
   /// Throws InputError naming the offending field.
   void validate(const std::string& where = "newton") const;

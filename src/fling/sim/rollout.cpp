@@ -43,7 +43,7 @@ Trajectory rollout(const StepModel& model, const History& initial_history, const
     if (options.keep_step_data) traj.data.emplace_back(model);
     StepData& data = options.keep_step_data ? traj.data.back() : scratch;
     solve_step(model, history, anchors[i], data, options.keep_step_data, nullptr, i > 0 ? &anchors[i - 1] : nullptr);
-    traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status});
+    traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status, data.factorizations});
     if (options.on_step) options.on_step(step, data);
     if (data.status != StepStatus::converged) {
       traj.failed_step = step;

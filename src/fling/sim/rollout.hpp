@@ -30,6 +30,7 @@ struct StepRecord {
   int line_search_halvings = 0;
   double residual_norm = 0.0;
   StepStatus status = StepStatus::converged;
+  int factorizations = 0;  ///< numeric factorizations the step spent
 };
 
 struct Trajectory {

@@ -139,6 +139,7 @@ bool factorize_descent_matrix(const IncrementalPotential& U, const VecX& x, Hess
                               bool& unshifted) {
   U.hessian(x, mode, data, 0.0);
   unshifted = true;
+  ++data.factorizations;
   if (data.factor->factorize(data.dg_dx)) return true;
   unshifted = false;
   double scale = 0.0;
@@ -147,9 +148,40 @@ bool factorize_descent_matrix(const IncrementalPotential& U, const VecX& x, Hess
   if (scale == 0.0) scale = 1.0;
   for (double shift = 1e-10 * scale; shift < 1e12 * scale; shift *= 10.0) {
     U.hessian(x, mode, data, shift);
+    ++data.factorizations;
     if (data.factor->factorize(data.dg_dx)) return true;
   }
   return false;
+}
+
+enum class ChordResult { rejected, accepted, contracting };
+
+/// One chord iteration: the Newton step with the factorization data.factor already holds (of U's matrix at
+/// an earlier iterate), taken only in full and only when it satisfies the Armijo condition (or, at round-off
+/// level of U, reduces ‖g‖). `contracting`: accepted, and ‖g‖ shrank by NewtonOptions::chord_contraction,
+/// so the factorization may serve again. On rejection data.x, data.g, data.residual_norm and `value` are
+/// unchanged.
+ChordResult chord_step(const IncrementalPotential& U, StepData& data, double& value) {
+  const NewtonOptions& opt = U.model.options();
+  data.factor->solve(data.g, data.direction);
+  data.direction = -data.direction;
+  const double slope = data.g.dot(data.direction);
+  if (!(slope < 0)) return ChordResult::rejected;
+  data.trial = data.x + data.direction;
+  const double trial_value = U.value(data.trial);
+  if (!std::isfinite(trial_value)) return ChordResult::rejected;
+  U.gradient(data.trial, data.trial_g);
+  const double trial_residual = data.trial_g.norm();
+  bool ok = trial_value <= value + opt.armijo * slope;
+  if (!ok && std::abs(trial_value - value) <= 1e-12 * std::max(1.0, std::abs(value)))
+    ok = trial_residual < data.residual_norm;
+  if (!ok) return ChordResult::rejected;
+  const double previous_residual = data.residual_norm;
+  data.x.swap(data.trial);
+  data.g.swap(data.trial_g);
+  value = trial_value;
+  data.residual_norm = trial_residual;
+  return trial_residual <= opt.chord_contraction * previous_residual ? ChordResult::contracting : ChordResult::accepted;
 }
 
 /// Minimizes U from data.x, whose value U(data.x) the caller has already evaluated (`value`). With
@@ -161,6 +193,7 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
   const double tolerance = opt.tolerance * U.model.force_scale();
   data.iterations = 0;
   data.line_search_halvings = 0;
+  data.factorizations = 0;
   data.factor_valid = false;
   data.factor_exact_at_x = false;
 
@@ -169,11 +202,13 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
   data.residual_norm = data.g.norm();
 
   bool stagnated = false;
+  bool chord = false;  // data.factor (an SPD matrix of U at an earlier iterate) may serve the next iteration
   for (;;) {
     if (data.residual_norm <= tolerance || stagnated) {
       data.status = StepStatus::converged;
       if (factor_at_solution) {
         U.hessian(data.x, HessianMode::exact, data, 0.0);
+        ++data.factorizations;
         data.factor_valid = data.factor->factorize(data.dg_dx);
         data.factor_exact_at_x = data.factor_valid;
         if (!data.factor_valid) data.status = StepStatus::unstable_solution;
@@ -182,6 +217,13 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
     }
     if (data.iterations == opt.max_iterations) return data.status = StepStatus::max_iterations;
     ++data.iterations;
+
+    if (chord) {
+      const ChordResult result = chord_step(U, data, value);
+      chord = result == ChordResult::contracting;
+      if (result != ChordResult::rejected) continue;
+      // Rejected: this iteration becomes a fresh Newton iteration from the same x.
+    }
 
     bool unshifted = false;
     data.factor_valid = factorize_descent_matrix(U, data.x, opt.hessian, data, unshifted);
@@ -229,6 +271,7 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
     if (!accepted) return data.status = StepStatus::line_search_failed;
     U.gradient(data.x, data.g);
     data.residual_norm = data.g.norm();
+    chord = opt.chord_contraction > 0 && unshifted && alpha == 1.0;
   }
 }
 
@@ -242,7 +285,10 @@ BdfScheme half_step_scheme(const BdfScheme& scheme, double h) {
 struct StepCounts {
   int iterations = 0;
   int halvings = 0;
-  void add(const StepData& d) { iterations += d.iterations, halvings += d.line_search_halvings; }
+  int factorizations = 0;
+  void add(const StepData& d) {
+    iterations += d.iterations, halvings += d.line_search_halvings, factorizations += d.factorizations;
+  }
 };
 
 /// One step of size h with `scheme` (solve_step's contract); `depth` half-step levels left for choosing the
@@ -315,6 +361,7 @@ StepStatus solve_step(const StepModel& model, std::span<const VecX* const> histo
                                           model.options().branch_selection_depth, data, factor_at_solution, guess, counts);
   data.iterations = counts.iterations;
   data.line_search_halvings = counts.halvings;
+  data.factorizations = counts.factorizations;
   return status;
 }
 

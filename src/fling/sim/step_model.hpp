@@ -90,6 +90,7 @@ struct StepData {
 
   int iterations = 0;
   int line_search_halvings = 0;  ///< summed over iterations
+  int factorizations = 0;        ///< numeric factorizations spent (shifted retries and the one at the solution too)
   double residual_norm = 0.0;    ///< ‖g(x)‖₂, N
   StepStatus status = StepStatus::converged;
 
