@@ -113,12 +113,15 @@ double process_cpu_seconds() {  // every thread of the process: OpenMP and BLAS 
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-/// Issue #25's rollout floor: a 40-step BDF1 rollout of the bar with default options (automatic backend),
-/// plain (a simulation) or keeping each step's exact factorization (an optimizer's rollout). Counters:
-/// process CPU and wall seconds per rollout, factorizations and Newton iterations per step.
-void BM_RolloutFloor(benchmark::State& state, BarSize size, bool keep) {
+/// Issue #25's rollout floor: a 40-step BDF1 rollout of the bar with default options (automatic backend,
+/// chord Newton) or plain Newton (chord_contraction 0: a factorization every iteration), as a simulation
+/// ("plain") or keeping each step's exact factorization (an optimizer's rollout, "kept"). Counters: process
+/// CPU and wall seconds per rollout, factorizations and Newton iterations (chord ones included) per step.
+void BM_RolloutFloor(benchmark::State& state, BarSize size, bool keep, bool chord) {
   const BarCase& c = bar_case(size);
-  const fling::StepModel model(c.bar.system, fling::BdfScheme::bdf1(), kTimeStep);
+  fling::NewtonOptions newton;
+  if (!chord) newton.chord_contraction = 0.0;
+  const fling::StepModel model(c.bar.system, fling::BdfScheme::bdf1(), kTimeStep, newton);
   const fling::History start = fling::history_at_rest(c.bar.x0, model.scheme());
   fling::RolloutOptions options;
   options.keep_step_data = keep;
@@ -148,14 +151,15 @@ void BM_RolloutFloor(benchmark::State& state, BarSize size, bool keep) {
 
 void register_all() {
   for (const BarSize size : {fling::bench::kRod68, fling::bench::kBar1k, fling::bench::kBar5k})
-    for (const bool keep : {false, true}) {
-      auto* b = benchmark::RegisterBenchmark(
-                    ("RolloutFloor/" + std::string(keep ? "kept" : "plain") + "/" + size.label()).c_str(),
-                    BM_RolloutFloor, size, keep)
-                    ->UseRealTime()
-                    ->Unit(benchmark::kMillisecond);
-      if (size.nodes() > 2000) b->Iterations(1);
-    }
+    for (const bool keep : {false, true})
+      for (const bool chord : {true, false}) {
+        const std::string name = "RolloutFloor/" + std::string(keep ? "kept" : "plain") + "/" +
+                                 (chord ? "chord" : "newton") + "/" + size.label();
+        auto* b = benchmark::RegisterBenchmark(name.c_str(), BM_RolloutFloor, size, keep, chord)
+                      ->UseRealTime()
+                      ->Unit(benchmark::kMillisecond);
+        if (size.nodes() > 2000) b->Iterations(1);
+      }
 
   const fling::LinearSolverKind solvers[] = {fling::LinearSolverKind::eigen_ldlt,
                                              fling::LinearSolverKind::cholmod_simplicial,

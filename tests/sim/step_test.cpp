@@ -231,10 +231,11 @@ TEST(Step, BranchSelectionBucklesPastTheSaddle) {
 // still a fresh one of the exact ∂g/∂x_{i+1} at the returned x (what the derivatives use).
 TEST(Step, ChordNewtonReachesTheSameStatesAndKeepsTheExactFactor) {
   SmallBar s;
-  NewtonOptions chord;
+  NewtonOptions newton, chord;
+  newton.chord_contraction = 0.0;
   chord.chord_contraction = 0.5;
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
-    const StepModel newton_model(elastic_body(s.mesh, s.spec), scheme, 0.025);
+    const StepModel newton_model(elastic_body(s.mesh, s.spec), scheme, 0.025, newton);
     const StepModel chord_model(elastic_body(s.mesh, s.spec), scheme, 0.025, chord);
     const VecX x0 = flatten(s.mesh.rest);
     std::vector<VecX> anchors;

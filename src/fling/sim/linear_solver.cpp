@@ -111,7 +111,7 @@ struct CholmodSymbolic {
 /// factorization of our meshes calls the BLAS on small supernodes: a second OpenBLAS thread gains no wall
 /// time there and its workers' busy-waiting between calls costs ~40 % more CPU (docs/benchmarks.md, "Rollout
 /// floor"). Looked up at run time, so the reference BLAS (no such symbol) is left alone; the caller's
-/// setting is restored. Solves keep the caller's threads (many right-hand sides are dense products).
+/// setting is restored. Solves with many right-hand sides (dense products) keep the caller's threads.
 class SingleThreadedBlas {
  public:
   SingleThreadedBlas() {
@@ -177,6 +177,7 @@ class Cholmod final : public SpdFactorization {
   }
   void solve(const VecX& b, VecX& x) override {
     x.resize(b.size());
+    const SingleThreadedBlas single_thread;  // one right-hand side: triangular solves on small supernodes
     solve_into(b.data(), x.data(), b.size(), 1);
   }
   void solve(const MatX& B, MatX& X) override {
