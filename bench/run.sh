@@ -5,7 +5,8 @@
 # table. Not part of `make test`.
 #
 #   bash bench/run.sh BUILD_DIR          quick: every physics benchmark, steps and rollouts up to 1k nodes,
-#                                        factorizations at 5k nodes, the solver parts at 68 and 1k nodes,
+#                                        factorizations and the rollout floor (RolloutFloor) at 5k nodes,
+#                                        the solver parts at 68 and 1k nodes,
 #                                        and the solver figures' quick sweep (fling_sweep, bench/plot.py)
 #   bash bench/run.sh BUILD_DIR --full   everything, up to the 10k-node rollouts of every backend and
 #                                        scheme and the long sweeps (hours on 2 cores)
@@ -75,6 +76,7 @@ run bench_linear_solver solver_small "$reps" "$small"
 run bench_step step_small "$reps" "$small"
 if [[ $mode == quick ]]; then
   run bench_linear_solver solver_5k 1 '/51x10x10/'
+  run bench_step floor_5k 1 'RolloutFloor/.*/51x10x10/'  # issue #25's rollout floor at 5100 nodes (~3 min)
 else
   run bench_linear_solver solver_large 1 '/(51x10x10|101x10x10)/'
   run bench_step step_large 1 '/(51x10x10|101x10x10)/'

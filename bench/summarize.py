@@ -11,8 +11,9 @@ import sys
 FIXED = ["binary", "name", "run_type", "aggregate", "repetitions", "iterations", "real_time", "cpu_time", "time_unit"]
 SKIP = set(FIXED) | {"family_index", "per_family_instance_index", "run_name", "repetition_index", "threads",
                      "aggregate_name", "aggregate_unit", "error_occurred", "error_message"}
-TABLE_COUNTERS = {"newton_its": "newton_its", "newton_its_per_step": "its/step", "ms_per_step": "ms/step",
-                  "rollout_s": "rollout_s", "elements/s": "elements/s"}
+TABLE_COUNTERS = {"newton_its": "newton_its", "newton_its_per_step": "its/step",
+                  "factorizations_per_step": "facts/step", "ms_per_step": "ms/step", "rollout_s": "rollout_s",
+                  "rollout_cpu_s": "cpu_s", "elements/s": "elements/s"}
 
 
 def load(paths):

@@ -35,10 +35,9 @@ namespace {
 // The element loops run on OpenMP threads only where the loop itself is long: waking the team and, under
 // libgomp's default wait policy, the workers' spin-wait after the region (milliseconds) cost more CPU than
 // the exact Hessian's or the energy's loop saves, and the spinning worker takes the core from the
-// factorization that follows in every Newton iteration. On the benchmark bar up to 24300 tets (5100 nodes)
-// the serial loops leave a rollout's wall time unchanged and cut its CPU time by a third (docs/benchmarks.md,
-// "Rollout floor"). The projected Hessian costs ~30× more per element (a 9×9 eigen-decomposition) and keeps
-// its low threshold.
+// factorization that follows in every Newton iteration. Measured on the benchmark bar up to 24300 tets
+// (docs/benchmarks.md, "Rollout floor"). The projected Hessian costs ~30× more per element (a 9×9
+// eigen-decomposition) and keeps its low threshold.
 constexpr size_t kParallelTetsEnergy = 200000;  // ~0.1 µs per tet
 constexpr size_t kParallelTetsExact = 100000;   // ~0.25 µs per tet
 constexpr size_t kParallelTetsProjected = 200;  // ~7 µs per tet

@@ -93,11 +93,17 @@ void configure(cholmod_common& c, bool supernodal) {
 struct CholmodSymbolic {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
+  /// Below this many flops per factorization (the benchmark bars up to 10k nodes) the supernodes are small
+  /// and BLAS threads did not pay (docs/benchmarks.md, "Rollout floor"); above it, where bigger supernodes
+  /// may let them pay (not measured), the caller's BLAS threads are kept.
+  static constexpr double kSingleThreadedBlasFlops = 1e10;
+  bool single_threaded_blas = true;
   CholmodSymbolic(const SpMat& pattern, bool supernodal) {
     configure(common, supernodal);
     cholmod_sparse A = view(pattern);
     factor = cholmod_analyze(&A, &common);
     if (!factor) throw std::runtime_error("CHOLMOD symbolic analysis failed");
+    single_threaded_blas = common.fl < kSingleThreadedBlasFlops;
   }
   ~CholmodSymbolic() {
     cholmod_free_factor(&factor, &common);
@@ -107,15 +113,15 @@ struct CholmodSymbolic {
   CholmodSymbolic& operator=(const CholmodSymbolic&) = delete;
 };
 
-/// While alive, OpenBLAS (when it is the process's BLAS) runs on one thread. CHOLMOD's supernodal
-/// factorization of our meshes calls the BLAS on small supernodes: a second OpenBLAS thread gains no wall
-/// time there and its workers' busy-waiting between calls costs ~40 % more CPU (docs/benchmarks.md, "Rollout
-/// floor"). Looked up at run time, so the reference BLAS (no such symbol) is left alone; the caller's
-/// setting is restored. Solves with many right-hand sides (dense products) keep the caller's threads.
+/// While alive (and `active`), OpenBLAS (when it is the process's BLAS) runs on one thread. CHOLMOD's
+/// supernodal factorization of thin meshes calls the BLAS on small supernodes, where more OpenBLAS threads
+/// gain no wall time and busy-wait between calls beside fling's own work (docs/benchmarks.md, "Rollout
+/// floor"). Looked up at run time, so the reference BLAS (no such symbol) is left alone; the caller's setting
+/// is restored. Solves with many right-hand sides (dense products) keep the caller's threads.
 class SingleThreadedBlas {
  public:
-  SingleThreadedBlas() {
-    if (api().set && api().get) {
+  explicit SingleThreadedBlas(bool active) {
+    if (active && api().set && api().get) {
       previous_ = api().get();
       if (previous_ != 1) api().set(1);
     }
@@ -164,7 +170,7 @@ class Cholmod final : public SpdFactorization {
   std::string_view name() const override { return supernodal_ ? "cholmod_supernodal" : "cholmod_simplicial"; }
   bool factorize(const SpMat& A) override {
     cholmod_sparse view_A = view(A);
-    const SingleThreadedBlas single_thread;
+    const SingleThreadedBlas single_thread(symbolic_->single_threaded_blas);
     const int ok = cholmod_factorize(&view_A, factor_, &common_);
     if (!ok || common_.status != CHOLMOD_OK || factor_->minor != factor_->n) return false;
     if (factor_->is_super || factor_->is_ll) return true;  // a Cholesky factor exists only for SPD matrices
@@ -177,7 +183,7 @@ class Cholmod final : public SpdFactorization {
   }
   void solve(const VecX& b, VecX& x) override {
     x.resize(b.size());
-    const SingleThreadedBlas single_thread;  // one right-hand side: triangular solves on small supernodes
+    const SingleThreadedBlas single_thread(symbolic_->single_threaded_blas);  // one right-hand side
     solve_into(b.data(), x.data(), b.size(), 1);
   }
   void solve(const MatX& B, MatX& X) override {

@@ -35,8 +35,9 @@ struct NewtonOptions {
   /// Armijo condition and shrinks ‖g‖ by at least this factor; a chord step that fails those tests is
   /// replaced by a fresh Newton iteration. The convergence test (tolerance, step_tolerance) is unchanged, and
   /// the factorization at the solution (for the derivatives) is always a fresh one of the exact ∂g/∂x_{i+1}.
-  /// A chord iteration costs one solve, one energy and one gradient; on the benchmark bar 0.1 saves 40 % of
-  /// the factorizations and is faster from 68 to 5100 nodes (docs/benchmarks.md, "Rollout floor").
+  /// A chord iteration costs one solve, one energy and one gradient, a fresh one an assembly and a
+  /// factorization more; the default was measured faster than plain Newton on the benchmark bar from 68 to
+  /// 5100 nodes (docs/benchmarks.md, "Rollout floor").
   /// 0: off, a fresh factorization at every iteration (plain Newton).
   double chord_contraction = 0.1;
 
