@@ -2,6 +2,7 @@
 #include "fling/sim/linear_solver.hpp"
 
 #include <cholmod.h>
+#include <dlfcn.h>
 
 #include <Eigen/SparseCholesky>
 #include <stdexcept>
@@ -92,11 +93,17 @@ void configure(cholmod_common& c, bool supernodal) {
 struct CholmodSymbolic {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
+  /// Below this many flops per factorization (the benchmark bars up to 10k nodes) the supernodes are small
+  /// and BLAS threads did not pay (docs/benchmarks.md, "Rollout floor"); above it, where bigger supernodes
+  /// may let them pay (not measured), the caller's BLAS threads are kept.
+  static constexpr double kSingleThreadedBlasFlops = 1e10;
+  bool single_threaded_blas = true;
   CholmodSymbolic(const SpMat& pattern, bool supernodal) {
     configure(common, supernodal);
     cholmod_sparse A = view(pattern);
     factor = cholmod_analyze(&A, &common);
     if (!factor) throw std::runtime_error("CHOLMOD symbolic analysis failed");
+    single_threaded_blas = common.fl < kSingleThreadedBlasFlops;
   }
   ~CholmodSymbolic() {
     cholmod_free_factor(&factor, &common);
@@ -104,6 +111,42 @@ struct CholmodSymbolic {
   }
   CholmodSymbolic(const CholmodSymbolic&) = delete;
   CholmodSymbolic& operator=(const CholmodSymbolic&) = delete;
+};
+
+/// While alive (and `active`), OpenBLAS (when it is the process's BLAS) runs on one thread. CHOLMOD's
+/// supernodal factorization of thin meshes calls the BLAS on small supernodes, where more OpenBLAS threads
+/// gain no wall time and busy-wait between calls beside fling's own work (docs/benchmarks.md, "Rollout
+/// floor"). Looked up at run time, so the reference BLAS (no such symbol) is left alone; the caller's setting
+/// is restored. Solves with many right-hand sides (dense products) keep the caller's threads.
+class SingleThreadedBlas {
+ public:
+  explicit SingleThreadedBlas(bool active) {
+    if (active && api().set && api().get) {
+      previous_ = api().get();
+      if (previous_ != 1) api().set(1);
+    }
+  }
+  ~SingleThreadedBlas() {
+    if (previous_ > 1) api().set(previous_);
+  }
+  SingleThreadedBlas(const SingleThreadedBlas&) = delete;
+  SingleThreadedBlas& operator=(const SingleThreadedBlas&) = delete;
+
+ private:
+  struct Api {
+    void (*set)(int) = nullptr;
+    int (*get)() = nullptr;
+  };
+  static const Api& api() {
+    static const Api a = [] {
+      Api r;
+      r.set = reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+      r.get = reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+      return r;
+    }();
+    return a;
+  }
+  int previous_ = 1;
 };
 
 /// CHOLMOD: each object owns a copy of the shared symbolic factor and factorizes numerically into it.
@@ -127,6 +170,7 @@ class Cholmod final : public SpdFactorization {
   std::string_view name() const override { return supernodal_ ? "cholmod_supernodal" : "cholmod_simplicial"; }
   bool factorize(const SpMat& A) override {
     cholmod_sparse view_A = view(A);
+    const SingleThreadedBlas single_thread(symbolic_->single_threaded_blas);
     const int ok = cholmod_factorize(&view_A, factor_, &common_);
     if (!ok || common_.status != CHOLMOD_OK || factor_->minor != factor_->n) return false;
     if (factor_->is_super || factor_->is_ll) return true;  // a Cholesky factor exists only for SPD matrices
@@ -139,6 +183,7 @@ class Cholmod final : public SpdFactorization {
   }
   void solve(const VecX& b, VecX& x) override {
     x.resize(b.size());
+    const SingleThreadedBlas single_thread(symbolic_->single_threaded_blas);  // one right-hand side
     solve_into(b.data(), x.data(), b.size(), 1);
   }
   void solve(const MatX& B, MatX& X) override {
