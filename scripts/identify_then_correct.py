@@ -32,6 +32,8 @@ def main():
     ap.add_argument("--scene", default="whip_1", help="a scene of scenes/ with a <scene>_markers.csv beside it")
     ap.add_argument("--out", default=None, help="default: out/identify_then_correct/<scene>")
     ap.add_argument("--trials", type=int, default=5)
+    ap.add_argument("--params", default="density,shear_modulus,bulk_modulus,damping",
+                    help="what to identify (density matters through contact and the attachments' coupling)")
     ap.add_argument("--lambda", dest="lam", type=float, default=1e-8, help="the corrector's initial λ")
     a = ap.parse_args()
     out = Path(a.out) if a.out else ROOT / "out" / "identify_then_correct" / a.scene
@@ -55,7 +57,7 @@ def main():
          "--markers", markers, "--capture-rate", 200, "--out", out / "trial_0"])
     h = scene["integrator"]["time_step"] / 4
     run([a.fling, "identify", model, "--data", out / "trial_0" / "motion.csv", "--controls",
-         out / "trial_0" / "controls.csv", "--markers", markers, "--params", "shear_modulus,bulk_modulus,damping",
+         out / "trial_0" / "controls.csv", "--markers", markers, "--params", a.params,
          "--init", "damping=0.1", "--time-step", h, "--quiet", "--out", out / "identified"])
     fine = dict(scene)
     fine["name"] = f"{a.scene}_identified"
@@ -74,8 +76,7 @@ def main():
     t0 = json.loads((out / "trial_0" / "summary.json").read_text())
     c = json.loads((out / "corrected" / "summary.json").read_text())
     print("identified:", {k: round(v, 4) for k, v in identified.items()},
-          "truth:", {"shear_modulus": 1.3 * m["shear_modulus"] / 0.85, "bulk_modulus": 1.3 * m["bulk_modulus"] / 0.85,
-                     "damping": 0.5}, "(moduli per the model's density)")
+          "plant:", {k: round(v, 4) for k, v in plant["overrides"].items()})
     names = [o["name"] for o in t0["measured"]]
     unit = {o["name"]: ("m/s" if o["kind"] == "velocity" else "mm") for o in t0["measured"]}
     scale = {n: (1 if unit[n] == "m/s" else 1e3) for n in names}
