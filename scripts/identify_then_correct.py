@@ -32,6 +32,8 @@ def main():
     ap.add_argument("--scene", default="whip_1", help="a scene of scenes/ with a <scene>_markers.csv beside it")
     ap.add_argument("--out", default=None, help="default: out/identify_then_correct/<scene>")
     ap.add_argument("--trials", type=int, default=5)
+    ap.add_argument("--replan-step", choices=["plant", "scene"], default="plant",
+                    help="re-plan at the plant's step (h/4: no discretization mismatch) or at the scene's h (faster)")
     ap.add_argument("--params", default="density,shear_modulus,bulk_modulus,damping",
                     help="what to identify (density matters through contact and the attachments' coupling)")
     ap.add_argument("--lambda", dest="lam", type=float, default=1e-8, help="the corrector's initial λ")
@@ -61,12 +63,13 @@ def main():
          "--init", "damping=0.1", "--time-step", h, "--quiet", "--out", out / "identified"])
     fine = dict(scene)
     fine["name"] = f"{a.scene}_identified"
-    fine["integrator"] = dict(scene["integrator"], time_step=h, steps=4 * scene["integrator"]["steps"])
+    if a.replan_step == "plant":
+        fine["integrator"] = dict(scene["integrator"], time_step=h, steps=4 * scene["integrator"]["steps"])
     fine["material_override"] = str(out / "identified" / "identified.json")
     identified_scene = out / f"{a.scene}_identified.json"
     identified_scene.write_text(json.dumps(fine, indent=1))
     # The same plant, relative to the identified model's file: absolute values, at its step.
-    (out / "plant_fine.json").write_text(json.dumps(dict(plant, refine=1), indent=1))
+    (out / "plant_fine.json").write_text(json.dumps(dict(plant, refine=1 if a.replan_step == "plant" else 4), indent=1))
     run([a.fling, "solve", identified_scene, "--quiet", "--refine", "1", "--out", out / "replanned"])
     subprocess.run([a.fling, "correct", identified_scene, "--plan", out / "replanned", "--plant",
                           out / "plant_fine.json", "--trials", str(a.trials), "--lambda", str(a.lam),
@@ -89,7 +92,8 @@ def main():
     print(f"| 0 | nominal (h = {scene['integrator']['time_step'] * 1e3:g} ms) | " +
           " | ".join(f"{scale[n] * true0[n]:.2f}" for n in names) + " |")
     for t in c["trials"]:
-        what = "re-planned on the identified material (h/4)" if t["trial"] == 0 else f"correction {t['trial']}"
+        step = "h/4" if a.replan_step == "plant" else "h"
+        what = f"re-planned on the identified material ({step})" if t["trial"] == 0 else f"correction {t['trial']}"
         flag = "" if t["accepted"] else " (rejected)"
         miss = {m["name"]: m["miss"] for m in t["true"]}
         print(f"| {t['trial'] + 1} | {what}{flag} | " + " | ".join(f"{scale[n] * miss[n]:.2f}" for n in names) + " |")

@@ -4,6 +4,8 @@
 // --controls`): the plant's material back, where the commanded joints (the plant's tracking delay unmodelled)
 // bias it.
 #include <gtest/gtest.h>
+#include <string>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -36,7 +38,7 @@ TEST(IdentifyFromPlant, ExecutedJointsRecoverThePlantsStiffness) {
   capture_execution(e, kScenes + "whip_1_markers.csv", 100);
   ASSERT_EQ(e.capture.num_markers(), 8);
   EXPECT_EQ(e.capture.times.size(), 101);  // 0 … 1 s at 100 Hz
-  const fs::path dir = fs::temp_directory_path() / "fling_identify_plant";
+  const fs::path dir = fs::temp_directory_path() / ("fling_identify_plant_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   write_execution_folder(dir.string(), scene, e);
   ASSERT_TRUE(fs::exists(dir / "motion.csv"));

@@ -25,7 +25,7 @@ using fling::testing::kScenes;
 CliRun run(const std::string& args) { return fling::testing::run_cli(args); }
 
 TEST(Cli, SimulateWritesParaViewCsvAndSummary) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_simulate";
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_cli_simulate_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   const CliRun r = run("simulate " + kScenes + "rod_swing.json --steps 6 --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -51,7 +51,7 @@ TEST(Cli, CheckReportsTheScene) {
 }
 
 TEST(Cli, BadSceneIsOneLineNamingFileAndField) {
-  const auto path = std::filesystem::temp_directory_path() / "fling_cli_bad.json";
+  const auto path = std::filesystem::temp_directory_path() / ("fling_cli_bad.json_" + std::to_string(::getpid()));
   std::ofstream(path) << R"({"object": {"point_mass": {"mass": -1, "position": [0, 0, 0]}}})";
   const CliRun r = run("check " + path.string());
   EXPECT_EQ(r.code, 2);
@@ -61,7 +61,7 @@ TEST(Cli, BadSceneIsOneLineNamingFileAndField) {
 }
 
 TEST(Cli, ExplicitEulerBlowsUpWithNonZeroExit) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_explicit";
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_cli_explicit_" + std::to_string(::getpid()));
   const CliRun r = run("simulate " + kScenes + "rod_swing.json --explicit -q --out " + dir.string());
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("blew up"), std::string::npos) << r.output;
@@ -72,7 +72,7 @@ TEST(Cli, ExplicitEulerBlowsUpWithNonZeroExit) {
 namespace {
 
 TEST(Cli, RobotSceneWritesRobotFramesAndTheControlsUsed) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_yumi";
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_cli_yumi_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   const CliRun r = run("simulate " + kScenes + "yumi_rod_wave.json --steps 4 -q --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -104,7 +104,7 @@ TEST(Cli, ControlsWithoutARobotAreAnError) {
 namespace {
 
 TEST(Cli, SolvePendulumHitsItsTargetAndOutputsAgree) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_solve";
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_cli_solve_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   const CliRun r = run("solve " + kScenes + "pendulum_hit_1.json -q --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -146,7 +146,7 @@ TEST(Cli, SolvePendulumHitsItsTargetAndOutputsAgree) {
 }
 
 TEST(Cli, CtrlCEndsASolveAndStillWritesTheBestIterate) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_interrupt";
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_cli_interrupt_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   int fds[2];
   ASSERT_EQ(pipe(fds), 0);
@@ -228,7 +228,7 @@ TEST(Cli, SolveWritesARosJointTrajectoryThatAgreesWithControlsCsv) {
 }
 
 TEST(Cli, SolvePendulumWithIpoptMeetsTheDynamicsAndReportsItsStatus) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_solve_ipopt";
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_cli_solve_ipopt_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   const CliRun r = run("solve " + kScenes + "pendulum_hit_1.json --solver ipopt -q --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -249,7 +249,7 @@ TEST(Cli, SolvePendulumWithIpoptMeetsTheDynamicsAndReportsItsStatus) {
 
 // pendulum_hit_4 sets "ipopt_hessian": "full" and "ipopt": {"max_iter": 3000}; the command line wins over both.
 TEST(Cli, IpoptTakesTheScenesHessianAndTheCommandLinesIterationCap) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_ipopt_scene_settings";
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_cli_ipopt_scene_settings_" + std::to_string(::getpid()));
   const auto solve = [&](const std::string& flags) {
     std::filesystem::remove_all(dir);
     const CliRun r = run("solve " + kScenes + "pendulum_hit_4.json --solver ipopt -q --max-iterations 2 " + flags +
@@ -268,7 +268,7 @@ TEST(Cli, IpoptTakesTheScenesHessianAndTheCommandLinesIterationCap) {
 
 TEST(Cli, UnknownIpoptOptionIsOneLineNamingIt) {
   const CliRun r = run("solve " + kScenes + "pendulum_hit_1.json --solver ipopt -q --ipopt-option tolerance=1 --out " +
-                       (std::filesystem::temp_directory_path() / "fling_cli_bad_ipopt").string());
+                       (std::filesystem::temp_directory_path() / ("fling_cli_bad_ipopt_" + std::to_string(::getpid()))).string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--ipopt-option"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("tolerance=1"), std::string::npos) << r.output;
@@ -289,7 +289,7 @@ TEST(Cli, EvaluatePrintsTermsAndTheGradient) {
 namespace {
 
 TEST(Cli, EveryWritesEveryNthFrameOfTheSeriesAndTheLast) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_every";
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_cli_every_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   const CliRun r = run("simulate " + kScenes + "pendulum_swing.json --steps 53 --every 10 --quiet --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -307,7 +307,7 @@ TEST(Cli, EveryWritesEveryNthFrameOfTheSeriesAndTheLast) {
 }
 
 TEST(Cli, ControlRunsMpcOnAPushedPlantAndAccountsForItsLatency) {
-  const auto dir = std::filesystem::temp_directory_path() / "fling_cli_control";
+  const auto dir = std::filesystem::temp_directory_path() / ("fling_cli_control_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   const CliRun solve = run("solve " + kScenes + "pendulum_hit_1.json --quiet --out " + (dir / "plan").string());
   ASSERT_EQ(solve.code, 0) << solve.output;

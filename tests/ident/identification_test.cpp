@@ -2,6 +2,8 @@
 // Material identification: ∂loss/∂θ against central differences for every parameter kind (markers inside
 // tets and on a node, missing samples), noise-free data recovered to 1e-6, and bad input named.
 #include <gtest/gtest.h>
+#include <string>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -43,7 +45,7 @@ struct Fixture {
   fs::path dir;
   std::string scene, markers, data;
   Fixture(const std::string& tag, const std::string& scene_text = kRodScene) {
-    dir = fs::temp_directory_path() / ("fling_identify_" + tag);
+    dir = fs::temp_directory_path() / ("fling_identify_" + tag + "_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     scene = (dir / "rod.json").string();
     markers = (dir / "markers.csv").string();

@@ -3,6 +3,8 @@
 // solves at h (the hit moves 0.22 mm at h/2), halves h once (0.05 mm) and stops there; bad tolerances are
 // errors naming the field; the command line's --accuracy, --export-rate and --knot-spacing are checked.
 #include <gtest/gtest.h>
+#include <string>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -181,7 +183,7 @@ TEST(AccuracySolve, ToleranceMustBePositive) {
 
 TEST(AccuracySolve, CommandLineRejectsBadAccuracyExportRateAndKnotSpacing) {
   const std::string scene = testing::kScenes + "pendulum_hit_1.json";
-  const std::string out = (std::filesystem::temp_directory_path() / "fling_accuracy_cli").string();
+  const std::string out = (std::filesystem::temp_directory_path() / ("fling_accuracy_cli_" + std::to_string(::getpid()))).string();
   struct Bad { std::string args, field, words; };
   for (const Bad& b : {Bad{"--knot-spacing 0.025 --accuracy 0", "--accuracy", "must be > 0"},
                        Bad{"--knot-spacing 0.025 --accuracy -0.001", "--accuracy", "must be > 0"},
@@ -197,7 +199,7 @@ TEST(AccuracySolve, CommandLineRejectsBadAccuracyExportRateAndKnotSpacing) {
 }
 
 TEST(AccuracySolve, CommandLineWritesLevelsAndAnExactRobotRateExport) {
-  const std::string out = (std::filesystem::temp_directory_path() / "fling_accuracy_cli_ok").string();
+  const std::string out = (std::filesystem::temp_directory_path() / ("fling_accuracy_cli_ok_" + std::to_string(::getpid()))).string();
   const testing::CliRun r = testing::run_cli("solve " + testing::kScenes +
                                              "pendulum_hit_1.json --quiet --knot-spacing 0.025 --accuracy 1e-4 "
                                              "--export-rate 250 --out " + out);

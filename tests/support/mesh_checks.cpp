@@ -3,6 +3,8 @@
 
 #include <Eigen/Geometry>  // cross
 #include <algorithm>
+#include <string>
+#include <unistd.h>
 #include <array>
 #include <fstream>
 #include <limits>
@@ -15,7 +17,7 @@ TempDir::TempDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = info ? std::string(info->test_suite_name()) + "_" + info->name() : "no_test";
   std::replace(name.begin(), name.end(), '/', '_');
-  dir_ = std::filesystem::temp_directory_path() / ("fling_test_" + name);
+  dir_ = std::filesystem::temp_directory_path() / ("fling_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir_);
   std::filesystem::create_directories(dir_);
 }

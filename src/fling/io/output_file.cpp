@@ -30,7 +30,13 @@ OutputFile::OutputFile(const std::string& path) : path_(path) {
   const std::filesystem::path parent = p.parent_path();
   if (!parent.empty()) ensure_directory(parent.string());
   FLING_CHECK(!std::filesystem::is_directory(p), path, "", "", "is a directory, not a file to write");
-  temporary_ = (parent / ("." + p.filename().string() + "." + std::to_string(::getpid()) + ".tmp")).string();
+  // Appended piece by piece: GCC 12's -Wrestrict misreads a chain of operator+ on temporaries here.
+  std::string name = ".";
+  name += p.filename().string();
+  name += '.';
+  name += std::to_string(::getpid());
+  name += ".tmp";
+  temporary_ = (parent / name).string();
   out_.open(temporary_, std::ios::binary | std::ios::trunc);
   FLING_CHECK(out_.is_open(), path, "", "", "cannot open file for writing (", temporary_, ")");
   out_.imbue(std::locale::classic());
