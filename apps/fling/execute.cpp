@@ -65,7 +65,7 @@ void run_correct(const ExecuteArgs& args) {
   const PlanCorrection c = correct_plan(scene, U0, plant_of(args), settings, [&](const CorrectionTrial& t) {
     if (args.quiet) return;
     std::fprintf(stderr, "  trial %d%s: max position miss %.3e m, Φ %.4e%s\n", t.trial, t.trial == 0 ? " (open loop)" : "",
-                 t.max_position_miss, t.measured_objective, t.accepted ? "" : "  (rejected: λ grows)");
+                 t.max_position_miss, t.measured_objective, t.accepted ? "" : "  (rejected: the next step is held to a quarter of this one)");
   });
   write_correction_folder(args.out, scene, c);
   std::printf("%s on %s: %zu trials, best %d, max position miss %.3e m → %.3e m (%.2f CPU s); results in %s/\n",

@@ -79,6 +79,7 @@ void CorrectSettings::validate() const {
   FLING_CHECK(trials >= 1, "", "trials", std::to_string(trials), "must be at least 1");
   FLING_CHECK(lambda > 0 && std::isfinite(lambda), "", "lambda", std::to_string(lambda), "must be a finite number > 0");
   FLING_CHECK(lambda_factor > 1 && std::isfinite(lambda_factor), "", "lambda_factor", std::to_string(lambda_factor), "must be > 1");
+  FLING_CHECK(shrink > 0 && shrink < 1, "", "shrink", std::to_string(shrink), "must lie in (0, 1)");
   FLING_CHECK(tolerance >= 0 && std::isfinite(tolerance), "", "tolerance", std::to_string(tolerance), "must be >= 0 (m)");
 }
 
@@ -127,15 +128,29 @@ PlanCorrection correct_plan(const Scene& scene, const MatX& U0, const PlantSpec&
   FLING_CHECK(current.ok, scene.spec.file, "", "", "the plan's model rollout fails");
   if (on_trial) on_trial(c.trials[0]);
   double lambda = settings.lambda;
+  double radius = 0;  // the trust radius on ‖δU‖ after a rejected trial; 0: none
   CorrectionSystem system = correction_system(problem, c.observations, current, U0, c.trials[0].run.residual);
   for (int k = 1; k <= settings.trials; ++k) {
     const CorrectionTrial& best = c.trials[c.best_trial];
     if (settings.tolerance > 0 && best.max_position_miss <= settings.tolerance) break;
     const double scale = std::max(system.hessian.diagonal().cwiseAbs().mean(), 1e-12);
-    MatX A = system.hessian;
-    A.diagonal().array() += lambda * scale;
-    Eigen::LDLT<MatX> ldlt(A);
-    const VecX delta = -ldlt.solve(system.gradient);
+    const auto step = [&](double l) {
+      MatX A = system.hessian;
+      A.diagonal().array() += l * scale;
+      return VecX(-Eigen::LDLT<MatX>(A).solve(system.gradient));
+    };
+    VecX delta = step(lambda);
+    if (radius > 0 && delta.norm() > radius) {
+      // ‖δ(λ)‖ falls as λ grows: bisect log λ for the largest step within the radius.
+      double lo = lambda, hi = lambda;
+      while (step(hi).norm() > radius && hi < 1e12 * lambda) hi *= 100;
+      for (int it = 0; it < 40 && hi / lo > 1.01; ++it) {
+        const double mid = std::sqrt(lo * hi);
+        (step(mid).norm() > radius ? lo : hi) = mid;
+      }
+      lambda = hi;
+      delta = step(lambda);
+    }
     MatX U = best.controls;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < nc; ++j)
@@ -143,6 +158,8 @@ PlanCorrection correct_plan(const Scene& scene, const MatX& U0, const PlantSpec&
     ModelPoint m;
     CorrectionTrial t = run_trial(k, U, m);
     t.lambda = lambda;
+    t.step_norm = delta.norm();
+    t.radius = radius;
     t.expected_residual = best.run.residual + system.J * delta;
     t.expected_miss = misses(c.observations, t.expected_residual);
     t.accepted = t.run.ok && m.ok && t.measured_objective < best.measured_objective;
@@ -152,9 +169,10 @@ PlanCorrection correct_plan(const Scene& scene, const MatX& U0, const PlantSpec&
       current = std::move(m);
       system = correction_system(problem, c.observations, current, U, c.trials.back().run.residual);
       lambda = std::max(lambda / settings.lambda_factor, 1e-12);
+      radius = 0;
     } else {
       c.trials.push_back(std::move(t));
-      lambda *= settings.lambda_factor;
+      radius = settings.shrink * c.trials.back().step_norm;
     }
     if (on_trial) on_trial(c.trials.back());
   }

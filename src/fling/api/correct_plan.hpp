@@ -6,8 +6,8 @@
 ///   Φ(U + δ) ≈ ½‖e + J δ‖² + R(U + δ),
 /// e the measured task residuals, J = dr/dU the model's (task_residual_jacobian), R the objective's other
 /// terms (joint regularizers, soft limits, maximized velocities, with their Gauss–Newton curvature). The step is
-/// taken on the next trial and kept only when that trial's measured Φ decreased (else λ grows and the next
-/// trial tries a shorter step from the same plan). Positions stay within the URDF's joint limits.
+/// taken on the next trial and kept only when that trial's measured Φ decreased (else the next trial tries a
+/// step from the same plan held to `shrink` × the rejected one's norm, λ raised until it fits). Positions stay within the URDF's joint limits.
 #include <functional>
 #include <vector>
 
@@ -18,7 +18,11 @@ namespace fling {
 struct CorrectSettings {
   int trials = 3;             ///< correction trials after the open-loop one (≥ 1)
   double lambda = 1e-6;       ///< initial λ relative to the mean |diagonal| of the Gauss–Newton Hessian (> 0)
-  double lambda_factor = 10;  ///< λ ÷ after an accepted trial, × after a rejected one (> 1)
+  double lambda_factor = 10;  ///< λ ÷ after an accepted trial (> 1)
+  /// After a rejected trial the next step is held to this fraction of the rejected one's norm (a trust region on
+  /// ‖δU‖, λ raised until the step fits: Moré–Hebden), in (0, 1). Each trial is a throw: a ×10 λ per rejection
+  /// can take several throws to shorten the step enough, the radius does it in one.
+  double shrink = 0.25;
   /// Stop early once every target and placement miss measured is at most this (m); 0: run every trial.
   double tolerance = 0;
   void validate() const;  ///< InputError naming the setting
@@ -29,6 +33,8 @@ struct CorrectionTrial {
   MatX controls;            ///< the plan this trial ran (#steps × n_c)
   bool accepted = true;     ///< its measured Φ decreased (trial 0: always)
   double lambda = 0;        ///< relative λ of the step that made this plan (trial 0: none)
+  double step_norm = 0;     ///< ‖δU‖ of that step, rad
+  double radius = 0;        ///< the trust radius it was held to (0: none)
   PlantRun run;             ///< the plant's motion, the truth and the measurements
   VecX expected_residual;   ///< what the corrector's linear model expected this trial to measure (trial ≥ 1)
   std::vector<double> measured_miss;   ///< per observation: ‖measured − reference‖ (m, or m/s)

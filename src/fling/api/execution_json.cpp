@@ -134,7 +134,8 @@ std::string correction_summary_json(const Scene& scene, const PlanCorrection& c,
   json s = {{"command", "correct"}, {"scene", scene.spec.name}, {"plant", plant_json(c.plant)}};
   json trials = json::array();
   for (const CorrectionTrial& t : c.trials) {
-    json j = {{"trial", t.trial}, {"accepted", t.accepted}, {"lambda", t.lambda}, {"ok", t.run.ok}};
+    json j = {{"trial", t.trial}, {"accepted", t.accepted}, {"lambda", t.lambda}, {"step_norm", t.step_norm},
+              {"radius", t.radius}, {"ok", t.run.ok}};
     if (!t.run.ok) j["failure"] = t.run.failure;
     j["measured_objective"] = t.measured_objective;
     j["max_position_miss"] = t.max_position_miss;
