@@ -147,5 +147,27 @@ TEST(CorrectPlan, PendulumOnAMismatchedPlantReachesOneMillimetre) {
   EXPECT_GE(limits.min_position_margin, 0);
 }
 
+TEST(CorrectPlan, ARejectedTrialHoldsTheNextStepToAQuarterOfIt) {
+  // whip_1 on the mismatched plant: its model's J is wrong enough that the second correction overshoots.
+  const Scene scene = load_scene(kScenes + "whip_1.json");
+  bool held = false;
+  const MatX plan = solve_newton(build_problem(scene, scene_objective(scene)), scene_controls(scene, "", held)).controls;
+  CorrectSettings settings;
+  settings.trials = 3;
+  const PlanCorrection c = correct_plan(scene, plan, read_plant(kScenes + "plants/mismatch.json"), settings);
+  ASSERT_EQ(c.trials.size(), 4u);
+  int rejected = 0;
+  for (size_t k = 1; k + 1 < c.trials.size(); ++k) {
+    if (c.trials[k].accepted) continue;
+    ++rejected;
+    const CorrectionTrial& next = c.trials[k + 1];
+    EXPECT_DOUBLE_EQ(next.radius, settings.shrink * c.trials[k].step_norm);
+    EXPECT_LE(next.step_norm, next.radius * (1 + 1e-9));
+    EXPECT_GT(next.step_norm, 0.5 * next.radius);  // the largest step within it, not a crawl
+  }
+  EXPECT_GE(rejected, 1);
+  EXPECT_LT(c.trials[c.best_trial].max_position_miss, c.trials[0].max_position_miss);
+}
+
 }  // namespace
 }  // namespace fling
