@@ -287,12 +287,12 @@ PYBIND11_MODULE(_fling, m) {
            const std::vector<std::pair<std::string, std::string>>& validate,
            const std::vector<std::pair<std::string, double>>& initial,
            const std::vector<std::tuple<std::string, double, double>>& bounds, double time_step, int max_iterations,
-           const std::string& out) {
+           const std::string& controls, const std::string& out) {
           IdentifySettings s;
           s.params = params;
           s.markers_csv = markers;
-          for (const auto& [csv, sc] : data) s.data.push_back({csv, sc});
-          for (const auto& [csv, sc] : validate) s.validate.push_back({csv, sc});
+          for (const auto& [csv, sc] : data) s.data.push_back({csv, sc, controls});
+          for (const auto& [csv, sc] : validate) s.validate.push_back({csv, sc, controls});
           s.initial = initial;
           for (const auto& [name, lo, hi] : bounds) s.bounds.push_back({name, lo, hi});
           s.time_step = time_step;
@@ -328,13 +328,15 @@ PYBIND11_MODULE(_fling, m) {
   // Issue 20: a plan on a plant (execute) and trial-to-trial correction; both return summary.json's text.
   m.def("_execute",
         [](ScenePtr scene, std::optional<MatX> controls, const std::string& csv, const std::string& plant,
-           const std::string& out) {
+           const std::string& markers, double capture_rate, const std::string& out) {
           py::gil_scoped_release release;
           const CommandedTrajectory command = controls ? commanded_from_controls(*scene, *controls) : commanded_from_csv(*scene, csv);
-          const PlanExecution e = execute_plan(*scene, command, read_plant(plant));
+          PlanExecution e = execute_plan(*scene, command, read_plant(plant));
+          if (!markers.empty() && e.run.ok) capture_execution(e, markers, capture_rate);
           return out.empty() ? execution_summary_json(*scene, e) : write_execution_folder(out, *scene, e);
         },
-        py::arg("scene"), py::arg("controls"), py::arg("csv"), py::arg("plant"), py::arg("out"));
+        py::arg("scene"), py::arg("controls"), py::arg("csv"), py::arg("plant"), py::arg("markers"),
+        py::arg("capture_rate"), py::arg("out"));
   m.def("_correct",
         [](ScenePtr scene, std::optional<MatX> controls, const std::string& csv, const std::string& plant, int trials,
            double tolerance, const std::string& out) {

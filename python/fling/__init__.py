@@ -180,12 +180,14 @@ def _motion(item: str | os.PathLike | tuple) -> tuple[str, str]:
 def identify(scene: str | os.PathLike, data: Sequence[str | os.PathLike | tuple], markers: str | os.PathLike,
              params: Sequence[str], *, validate: Sequence[str | os.PathLike | tuple] = (),
              init: Mapping[str, float] | None = None, bounds: Mapping[str, tuple[float, float]] | None = None,
-             time_step: float | None = None, max_iterations: int = 50, out: str | os.PathLike | None = None) -> dict:
+             time_step: float | None = None, max_iterations: int = 50, controls: str | os.PathLike | None = None,
+             out: str | os.PathLike | None = None) -> dict:
     """Fits material parameters to motion-capture data, as ``fling identify`` (docs/identification.md).
 
     ``data``/``validate``: motion CSVs, each a path or ``(path, scene_path)`` for a motion of another scene;
     ``params``: density, shear_modulus, bulk_modulus, damping, viscosity, coupling, cable; ``init``: start values
-    (default: the scene's); ``bounds``: ``{name: (lower, upper)}``. Returns what identification.json holds
+    (default: the scene's); ``bounds``: ``{name: (lower, upper)}``; ``controls``: the robot's joint trajectory CSV
+    that drove the motions (e.g. ``execute``'s controls.csv, the joints as executed; default: the scene's). Returns what identification.json holds
     (parameters with standard errors, correlations, per-marker RMS, validation, the iteration log); with ``out``
     the result folder is written too (identified.json for a scene's "material_override").
     """
@@ -193,7 +195,7 @@ def identify(scene: str | os.PathLike, data: Sequence[str | os.PathLike | tuple]
     summary = _fling._identify(os.fspath(scene), list(params), os.fspath(markers), [_motion(d) for d in data],
                                [_motion(d) for d in validate], [(k, float(v)) for k, v in (init or {}).items()],
                                bound_list, float(time_step or 0.0), int(max_iterations),
-                               os.fspath(out) if out is not None else "")
+                               os.fspath(controls) if controls else "", os.fspath(out) if out is not None else "")
     return json.loads(summary)
 
 
@@ -207,11 +209,14 @@ def _plan_source(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike):
 
 
 def execute(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: str | os.PathLike, *,
+            markers: str | os.PathLike | None = None, capture_rate: float = 100.0,
             out: str | os.PathLike | None = None) -> dict:
     """Runs a plan (a Plan, steps × joints, a result folder or a joint trajectory CSV) on the plant file's
-    "reality", as ``fling execute``; returns summary.json's content (and writes the folder when ``out`` is given)."""
+    "reality", as ``fling execute``; returns summary.json's content (and writes the folder when ``out`` is given;
+    with ``markers``, a markers CSV, also the plant's motion capture, motion.csv, for ``identify``)."""
     controls, csv = _plan_source(scene, plan)
-    return json.loads(_fling._execute(scene, controls, csv, os.fspath(plant), os.fspath(out) if out else ""))
+    return json.loads(_fling._execute(scene, controls, csv, os.fspath(plant), os.fspath(markers) if markers else "",
+                                      float(capture_rate), os.fspath(out) if out else ""))
 
 
 def correct(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: str | os.PathLike, *, trials: int = 3,

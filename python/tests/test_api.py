@@ -181,3 +181,18 @@ def test_control_closes_the_loop_after_a_push(scenes, tmp_path):
     assert (tmp_path / "mpc" / "predictions.csv").exists()
     with pytest.raises(fling.InputError, match="latency"):
         fling.control(scene, plan, plant, latency="soon")
+
+
+def test_identify_from_a_plants_throw(scenes, tmp_path):
+    """Issues 20 + 22: a throw on a stiffer plant, captured; its stiffness identified with the executed joints."""
+    scene = fling.load_scene(scenes / "whip_1.json")
+    plan = fling.solve(scene, "newton", max_iterations=4, refine=1)
+    plant = tmp_path / "stiff.json"
+    plant.write_text('{"overrides": {"stiffness": {"scale": 1.3}}, "tracking": {"delay": 0.015}, '
+                     '"noise": {"position": 1e-4}, "refine": 1}')
+    e = fling.execute(scene, plan, plant, markers=scenes / "whip_1_markers.csv", out=tmp_path / "throw")
+    assert "motion" in e["files"]
+    r = fling.identify(scenes / "whip_1.json", [tmp_path / "throw" / "motion.csv"], scenes / "whip_1_markers.csv",
+                       ["shear_modulus", "bulk_modulus"], controls=tmp_path / "throw" / "controls.csv")
+    assert r["parameters"]["shear_modulus"]["value"] == pytest.approx(1.3 * 21149, rel=0.02)
+
