@@ -368,7 +368,7 @@ PYBIND11_MODULE(_fling, m) {
           FLING_CHECK(gains == "ddp" || gains == "ilqr", "", "gains", gains, "expected ddp or ilqr");
           s.second_order = gains == "ddp";
           s.gains_lambda = gains_lambda;
-          if (!markers.empty()) s.markers = read_markers_csv(markers);
+          if (!markers.empty()) s.markers = read_markers_csv(markers), s.markers_file = markers;
           s.observer_energy = observer_energy;
           const ClosedLoopRun run = run_closed_loop(*scene, plan, read_plant(plant), s);
           return out.empty() ? closed_loop_summary_json(*scene, run) : write_closed_loop_folder(out, *scene, run);

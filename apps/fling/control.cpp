@@ -44,7 +44,7 @@ void run_control(const ControlArgs& a) {
   FLING_CHECK(a.gains == "ddp" || a.gains == "ilqr", "", "--gains", a.gains, "expected ddp or ilqr");
   s.second_order = a.gains == "ddp";
   s.gains_lambda = a.gains_lambda;
-  if (!a.markers.empty()) s.markers = read_markers_csv(a.markers);
+  if (!a.markers.empty()) s.markers = read_markers_csv(a.markers), s.markers_file = a.markers;
   s.observer_energy = a.observer_energy;
   const ClosedLoopRun run = run_closed_loop(scene, plan, plant, s, [&](const TickRecord& t) {
     if (a.quiet || s.kind != ControllerKind::mpc) return;

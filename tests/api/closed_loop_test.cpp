@@ -224,7 +224,9 @@ TEST(ClosedLoop, AnUpdateTakesOverOnlyAfterItsLatency) {
   for (int j = 0; j < run.executed.rows(); ++j) {
     const double t = (j + 1) * hf;
     const double d = (run.executed.row(j) - open.executed.row(j)).norm();
-    if (t <= 0.1 + 1e-12) EXPECT_EQ(d, 0.0) << "t = " << t;
+    if (t <= 0.1 + 1e-12) {
+      EXPECT_EQ(d, 0.0) << "t = " << t;
+    }
   }
   EXPECT_GT((run.executed.bottomRows(1) - open.executed.bottomRows(1)).norm(), 1e-6);
 

@@ -49,6 +49,7 @@ class Command {
   /// From time t on: the rows of `rows` (row r is u_{first + r}) whose times t_{first+r+1} lie after t, and a
   /// sample at t on the command as it was, so the command stays continuous where the new plan takes over.
   void replace_after(double t, const MatX& rows, int first) {
+    ++version_;
     const VecX now = at(t);
     const double eps = 1e-9 * h_;
     while (!times_.empty() && times_.back() > t + eps) pop();
@@ -58,6 +59,8 @@ class Command {
       if (tr > t + eps) push(tr, rows.row(r).transpose());
     }
   }
+  /// Changes with every replace_after: what the plant's joints were tracked from is out of date.
+  int version() const { return version_; }
   CommandedTrajectory trajectory() const {
     CommandedTrajectory c;
     c.times = times_;
@@ -79,24 +82,29 @@ class Command {
   double h_;
   std::vector<double> times_;
   std::vector<VecX> q_;
+  int version_ = 0;
 };
 
 /// The plant in the loop: its simulation, the joints its tracking gives, and what the controller reads.
 class PlantLoop {
  public:
-  PlantLoop(const Plant& plant) : plant_(plant), sim_(*plant.scene, plant.impulses) {}
-  /// Steps the plant up to its step `target` under the command as it is now.
+  explicit PlantLoop(const Plant& plant) : plant_(plant), sim_(*plant.scene, plant.impulses) {
+    const Scene& s = *plant.scene;
+    for (int k = 1; k <= s.spec.steps; ++k) step_times_.push_back(k * s.spec.time_step);
+  }
+  /// Steps the plant up to its step `target` under the command as it is now. The joints of every plant step are
+  /// tracked once per version of the command (tracking is causal: a later change leaves earlier rows as they
+  /// were), as `fling execute` tracks them.
   bool advance_to(int target, const Command& command) {
     const Scene& s = *plant_.scene;
-    const double h = s.spec.time_step;
-    while (sim_.steps_done() < target) {
-      const int j = sim_.steps_done();
-      std::vector<double> at(static_cast<size_t>(j + 1));
-      for (int k = 0; k <= j; ++k) at[static_cast<size_t>(k)] = (k + 1) * h;
+    if (tracked_version_ != command.version()) {
       const CommandedTrajectory c = command.trajectory();
-      const MatX q = track_joint_trajectory(c.times, c.positions, s.initial_controls, plant_.tracking, at,
-                                            std::min(1e-3, h / 4));
-      executed_.push_back(q.row(j).transpose());
+      tracked_ = track_joint_trajectory(c.times, c.positions, s.initial_controls, plant_.tracking, step_times_,
+                                        std::min(1e-3, s.spec.time_step / 4));
+      tracked_version_ = command.version();
+    }
+    while (sim_.steps_done() < target) {
+      executed_.push_back(tracked_.row(sim_.steps_done()).transpose());
       if (!sim_.step(s.anchors_for(executed_.back()))) return false;
     }
     return true;
@@ -117,6 +125,9 @@ class PlantLoop {
  private:
   const Plant& plant_;
   PlantSimulation sim_;
+  std::vector<double> step_times_;  ///< t_1 … t_n of the plant
+  MatX tracked_;                    ///< the joints at step_times_ under the command's tracked version
+  int tracked_version_ = -1;
   std::vector<VecX> executed_;
 };
 
@@ -240,7 +251,7 @@ ClosedLoopRun run_closed_loop(const Scene& scene, const MatX& plan, const PlantS
   std::mt19937_64 rng(run.plant.spec.noise.seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   if (!settings.markers.empty()) {
-    run.markers = locate_markers(scene.mesh, settings.markers, "--markers");
+    run.markers = locate_markers(scene.mesh, settings.markers, settings.markers_file);
     observer.emplace(scene, run.markers, run.plant.spec.noise.position, settings.observer_energy);
   }
   // What the controller knows of the object at model step s: the plant's states, or the estimate.

@@ -41,6 +41,7 @@ struct ControllerSettings {
   /// What the controller sees: empty, the plant's full state; else only these markers, with the plant's
   /// noise, from which a MarkerObserver estimates the model's state at every step.
   std::vector<MarkerSpec> markers;
+  std::string markers_file = "markers";  ///< where `markers` came from, for errors
   double observer_energy = 1e-3;  ///< e of MarkerObserver, J
   void validate(const Scene& scene) const;  ///< InputError naming the setting
   /// From "wall", "cpu" or a time in seconds (the command line's --latency); InputError naming `where`.

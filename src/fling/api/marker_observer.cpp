@@ -3,6 +3,7 @@
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>
+#include <cmath>
 
 #include "fling/core/error.hpp"
 
@@ -17,12 +18,17 @@ MarkerObserver::MarkerObserver(const Scene& model_scene, std::vector<Marker> mar
   FLING_CHECK(prior_energy > 0, "", "observer prior energy", std::to_string(prior_energy), "must be > 0 J");
   FLING_CHECK(!markers_.empty(), "", "markers", "", "the marker observer needs at least one marker");
   const Eigen::Index nx = model_scene.model->system().num_dofs(), nm = static_cast<Eigen::Index>(markers_.size());
-  markers_map_t_ = MatX::Zero(nx, 3 * nm);
+  Triplets c;
   for (Eigen::Index k = 0; k < nm; ++k)
     for (int a = 0; a < 4; ++a)
       for (int d = 0; d < 3; ++d)
-        markers_map_t_(3 * markers_[static_cast<size_t>(k)].nodes[a] + d, 3 * k + d) += markers_[static_cast<size_t>(k)].weights[a];
-  markers_normal_ = (markers_map_t_ * markers_map_t_.transpose()).sparseView();
+        c.emplace_back(3 * k + d, 3 * markers_[static_cast<size_t>(k)].nodes[a] + d, markers_[static_cast<size_t>(k)].weights[a]);
+  markers_map_.resize(3 * nm, nx);
+  markers_map_.setFromTriplets(c.begin(), c.end());
+  markers_normal_ = SpMat(markers_map_.transpose()) * markers_map_;
+  jacobian_ = model_scene.model->pattern().hessian_structure();
+  system_ = jacobian_ + weight_ * markers_normal_;
+  solver_.analyzePattern(system_);
   window_.resize(static_cast<size_t>(model_scene.model->scheme().history_size()), window_.back());
   estimates_.push_back(window_[0]);
 }
@@ -36,22 +42,21 @@ bool MarkerObserver::update(const VecX& control_sent, const VecX& measured) {
   const bool ok = data_.status == StepStatus::converged;
   VecX x = data_.x;
   // The correction: (A + (e/σ²) CᵀC) δ = (e/σ²) Cᵀ (y − C x̂⁻).
-  SpMat A(x.size(), x.size());
-  A = scene_.model->pattern().hessian_structure();
-  AssemblyScratch scratch;
-  scene_.model->step_jacobian(x, anchors, A, scratch);
+  scene_.model->step_jacobian(x, anchors, jacobian_, scratch_);
   const VecX residual = measured - marker_positions(markers_, x);
-  const VecX rhs = weight_ * (markers_map_t_ * residual);
-  SpMat system = A + weight_ * markers_normal_;
-  Eigen::SimplicialLDLT<SpMat> solver(system);
-  if (solver.info() != Eigen::Success || (solver.vectorD().array() <= 0).any()) {
+  const VecX rhs = weight_ * (markers_map_.transpose() * residual);
+  system_ = jacobian_ + weight_ * markers_normal_;
+  solver_.factorize(system_);
+  if (solver_.info() == Eigen::Success && (solver_.vectorD().array() > 0).all()) {
+    x += solver_.solve(rhs);
+  } else {
     // The exact ∂g/∂x is indefinite here (a buckling rod): its inertia part alone.
     SpMat inertia(x.size(), x.size());
     inertia.reserve(Eigen::VectorXi::Constant(x.size(), 1));
     for (Eigen::Index i = 0; i < x.size(); ++i) inertia.insert(i, i) = scene_.model->lag_mass(0)[i];
-    solver.compute(inertia + weight_ * markers_normal_);
+    const Eigen::SimplicialLDLT<SpMat> fallback(inertia + weight_ * markers_normal_);
+    x += fallback.solve(rhs);
   }
-  x += solver.solve(rhs);
   previous_anchors_ = anchors;
   for (size_t l = window_.size() - 1; l > 0; --l) window_[l] = window_[l - 1];
   window_[0] = x;

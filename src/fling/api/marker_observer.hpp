@@ -9,6 +9,7 @@
 /// the model to make it), C the markers' (linear) map, σ the marker noise and e the prior energy scale of the
 /// model's error. The BDF history the controllers read is the estimates' (x̂_s, x̂_{s−1}, …), so velocities
 /// follow from the corrected positions.
+#include <Eigen/SparseCholesky>
 #include <vector>
 
 #include "fling/ident/markers.hpp"
@@ -36,8 +37,12 @@ class MarkerObserver {
   const Scene& scene_;
   std::vector<Marker> markers_;
   double weight_;  ///< e / σ²
+  SpMat markers_map_;     ///< C (#markers·3 × #x)
   SpMat markers_normal_;  ///< CᵀC
-  MatX markers_map_t_;    ///< Cᵀ (dense: #x × #markers·3, few markers)
+  SpMat jacobian_;        ///< A, in the model's pattern
+  SpMat system_;          ///< A + (e/σ²) CᵀC: one pattern for every step, analysed once
+  Eigen::SimplicialLDLT<SpMat> solver_;
+  AssemblyScratch scratch_;
   std::vector<VecX> estimates_;
   std::vector<VecX> window_;  ///< the next model step's history
   VecX previous_anchors_;
