@@ -13,6 +13,7 @@
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/stage_layout.hpp"
 #include "fling/opt/stage_transition.hpp"
+#include "fling/opt/spline/spline_regularizer_term.hpp"
 #include "fling/physics/coupling_energy.hpp"
 #include "fling/physics/gravity_energy.hpp"
 #include "fling/robot/urdf_loader.hpp"
@@ -74,6 +75,26 @@ TEST(Ilqr, SolvesTheLinearQuadraticCaseInOneIteration) {
   }
 }
 
+TEST(Ilqr, SolvesTheLinearQuadraticCaseOnKnotsInOneIteration) {
+  // Knots every 2.5 steps (opt/spline/knot_sweep.hpp): the per-step control terms and the dynamics read the
+  // spline's samples, still linear in the knots, so one full step from any start is the optimum.
+  for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+    Problem p = linear_quadratic_problem(scheme);
+    p.spline = std::make_shared<const ControlSpline>(2.5 * p.time_step(), p.num_steps * p.time_step(), p.initial_controls);
+    p.spline_terms = {std::make_shared<SplineRegularizerTerm>(*p.spline, 2, 1e-5)};
+    for (const bool second_order : {false, true}) {
+      IlqrOptions options;
+      options.second_order = second_order;
+      options.lambda = 0.0;
+      options.adaptive = false;
+      options.max_iterations = 1;
+      const SolveResult r = solve_ilqr(p, p.spline->held_knots(), options);
+      ASSERT_EQ(r.log.size(), 2u) << scheme.name;
+      EXPECT_EQ(r.log[1].alpha, 1.0) << scheme.name << ": the full step";
+      EXPECT_LT(r.log[1].gradient_norm, 1e-8 * r.log[0].gradient_norm) << scheme.name << ": at the optimum";
+    }
+  }
+}
 
 Problem bar_problem() {
   const CarriedSystem c = yumi_gripped_bar();

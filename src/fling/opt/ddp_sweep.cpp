@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+#include "fling/opt/ddp_sweep.hpp"
+
+#include <algorithm>
+
+#include "fling/opt/stage_transition.hpp"
+
+namespace fling {
+
+VecX stage_state(const StageLayout& L, const Trajectory& traj, const MatX& U, const VecX& u_initial,
+                 const VecX& u_before, int i) {
+  VecX z(L.size());
+  for (int l = 0; l < L.state_blocks; ++l) {
+    const int k = i - l;
+    const VecX& x = k >= 0 ? traj.states[k] : traj.initial_history[std::min<size_t>(-k, traj.initial_history.size() - 1)];
+    z.segment(L.state_offset(l), L.num_dofs) = x;
+  }
+  for (int m = 0; m < L.control_blocks; ++m) {
+    const int j = i - 1 - m;
+    z.segment(L.control_offset(m), L.num_controls) =
+        j >= 0 ? VecX(U.row(j).transpose()) : (j == -2 && u_before.size() > 0 ? u_before : u_initial);
+  }
+  return z;
+}
+
+void stage_cost_derivatives(const Problem& p, const StageLayout& L, const TrajectoryRef& t, int i, VecX& g, MatX& H) {
+  const int nw = L.size() + L.num_controls;
+  g.setZero(nw);
+  H.setZero(nw, nw);
+  VecX gl;
+  Triplets hl;
+  for (int term : L.stage_terms[i]) {
+    const Stencil s = p.terms[term]->stencil();
+    const std::vector<int> offsets = stage_offsets(L, s, i);
+    std::vector<int> sizes(s.states.size(), L.num_dofs);
+    sizes.insert(sizes.end(), s.controls.size(), L.num_controls);
+    std::vector<int> local_start(offsets.size());
+    for (size_t b = 1; b < offsets.size(); ++b) local_start[b] = local_start[b - 1] + sizes[b - 1];
+    auto to_stage = [&](int local) {
+      size_t b = 0;
+      while (b + 1 < offsets.size() && local >= local_start[b + 1]) ++b;
+      return offsets[b] + (local - local_start[b]);
+    };
+    p.terms[term]->gradient(t, gl);
+    for (size_t b = 0; b < offsets.size(); ++b) g.segment(offsets[b], sizes[b]) += gl.segment(local_start[b], sizes[b]);
+    hl.clear();
+    p.terms[term]->hessian(t, hl);
+    for (const Triplet& e : hl) H(to_stage(e.row()), to_stage(e.col())) += e.value();
+  }
+}
+
+std::vector<StageTransition> all_stage_transitions(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin) {
+  std::vector<StageTransition> transitions(p.num_steps);
+#pragma omp parallel for schedule(dynamic) if (p.num_dofs() >= 96)
+  for (int i = 0; i < p.num_steps; ++i) stage_transition_blocks(p, traj, lin, i, transitions[i]);
+  return transitions;
+}
+
+bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U,
+                   const std::vector<StageTransition>& transitions, double lambda, bool second_order,
+                   SweepWorkspace& w, BackwardPass& out) {
+  const int n = p.num_steps, nc = L.num_controls, nz = L.size();
+  const TrajectoryRef t = trajectory_ref(p, traj, U);
+  stage_cost_derivatives(p, L, t, n, w.g, w.H);
+  w.Vz = w.g.head(nz);
+  w.Vzz = w.H.topLeftCorner(nz, nz);
+  out.k.assign(n, VecX());
+  out.K.assign(n, MatX());
+  out.dV1 = out.dV2 = 0;
+  for (int i = n - 1; i >= 0; --i) {
+    const StageTransition& f = transitions[i];
+    stage_cost_derivatives(p, L, t, i, w.g, w.H);
+    riccati_products(p, L, f, w.Vzz, w.products);
+    transition_transpose_times(p, L, f, w.Vz, w.Fz_t_v, w.Fu_t_v);
+    w.Qz = w.g.head(nz) + w.Fz_t_v;
+    w.Qu = w.g.tail(nc) + w.Fu_t_v;
+    // DDP adds V'_x · f_ww through the implicit function theorem.
+    if (second_order) w.H += implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs));
+    w.Qzz = w.H.topLeftCorner(nz, nz) + w.products.FzVFz;
+    w.Quu = w.H.bottomRightCorner(nc, nc) + w.products.FuVFu;
+    w.Quz = w.H.bottomLeftCorner(nc, nz) + w.products.FuVFz;
+    w.Quu_reg = w.Quu;
+    w.Quu_reg.diagonal().array() += lambda;
+    w.llt.compute(w.Quu_reg);
+    if (w.llt.info() != Eigen::Success) return false;
+    out.k[i] = -w.llt.solve(w.Qu);
+    out.K[i] = -w.llt.solve(w.Quz);
+    const VecX& k = out.k[i];
+    const MatX& K = out.K[i];
+    out.dV1 += k.dot(w.Qu);
+    out.dV2 += 0.5 * k.dot(w.Quu * k);
+    w.Vz = w.Qz;
+    w.Vz.noalias() += K.transpose() * (w.Quu * k);
+    w.Vz.noalias() += K.transpose() * w.Qu;
+    w.Vz.noalias() += w.Quz.transpose() * k;
+    w.QuuK.noalias() = w.Quu * K;
+    w.KtQuz.noalias() = K.transpose() * w.Quz;
+    w.Vzz = w.Qzz;
+    w.Vzz.noalias() += K.transpose() * w.QuuK;
+    w.Vzz += w.KtQuz;
+    w.Vzz += w.KtQuz.transpose();
+    w.Vzz_t = w.Vzz.transpose();  // keep V exactly symmetric against round-off drift over the stages
+    w.Vzz = 0.5 * (w.Vzz + w.Vzz_t);
+  }
+  return true;
+}
+
+bool forward_step(const Problem& p, int i, const MatX& new_U, RobotPointsData& points, VecX& previous_anchors,
+                  Trajectory& new_traj) {
+  const int hist = p.model->scheme().history_size();
+  if (i > 0) previous_anchors = points.a;
+  robot_points_forward(*p.points, new_U.row(i).transpose(), points);
+  std::vector<const VecX*> history(hist);
+  for (int j = 0; j < hist; ++j) history[j] = &new_traj.state(i - j);
+  new_traj.data.emplace_back(*p.model);
+  StepData& data = new_traj.data.back();
+  // From the usual start (the extrapolation), as rollout() does: the nominal trajectory was made the same
+  // way, so unchanged controls reproduce it bit for bit, and every accepted trajectory is the one a replay
+  // of its controls gives. (A warm start from the nominal state held branches of the sheet's step that the
+  // usual start does not reach: a two-arm toss replayed 3.8 cm away, docs/experiments.md.)
+  solve_step(*p.model, history, points.a, data, true, nullptr, i > 0 ? &previous_anchors : nullptr);
+  new_traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status, data.factorizations});
+  if (data.status != StepStatus::converged) {
+    new_traj.failed_step = i;
+    return false;
+  }
+  new_traj.states.push_back(data.x);
+  return true;
+}
+
+bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj, const MatX& U, const BackwardPass& bp,
+                  double alpha, Trajectory& new_traj, MatX& new_U) {
+  const int n = p.num_steps;
+  new_U = U;
+  new_traj = Trajectory{};
+  new_traj.initial_history = traj.initial_history;
+  new_traj.states.reserve(n + 1);
+  new_traj.states.push_back(traj.states[0]);
+  RobotPointsData points(*p.points);
+  VecX previous_anchors;  // the last step's: where a branch choice's half steps start (as in rollout())
+  for (int i = 0; i < n; ++i) {
+    const VecX dz = stage_state(L, new_traj, new_U, p.initial_controls, p.control_before_start, i) -
+                    stage_state(L, traj, U, p.initial_controls, p.control_before_start, i);
+    new_U.row(i) = (U.row(i).transpose() + alpha * bp.k[i] + bp.K[i] * dz).transpose();
+    if (!forward_step(p, i, new_U, points, previous_anchors, new_traj)) return false;
+  }
+  return true;
+}
+
+}  // namespace fling
