@@ -8,8 +8,7 @@ ObjectiveDerivatives objective_derivatives(const Problem& problem, const Traject
   ObjectiveDerivatives d;
   d.dO_dX = VecX::Zero(static_cast<Eigen::Index>(n) * nx);
   d.dO_dU = VecX::Zero(static_cast<Eigen::Index>(n) * nc);
-  Triplets xx, xu;
-  if (hessians) d.d2O_dU2 = MatX::Zero(n * nc, n * nc);
+  Triplets xx, xu, uu;
   VecX g;
   Triplets local;
   for (const auto& term : problem.terms) {
@@ -41,7 +40,7 @@ ObjectiveDerivatives objective_derivatives(const Problem& problem, const Traject
       const auto [cs, c] = global(e.col());
       if (rs && cs) xx.emplace_back(r, c, e.value());
       else if (rs && !cs) xu.emplace_back(r, c, e.value());
-      else if (!rs && !cs) d.d2O_dU2(r, c) += e.value();
+      else if (!rs && !cs) uu.emplace_back(r, c, e.value());
       // (!rs && cs) is the transpose of an X–U entry, already counted through its mirror.
     }
   }
@@ -50,6 +49,8 @@ ObjectiveDerivatives objective_derivatives(const Problem& problem, const Traject
     d.d2O_dX2.setFromTriplets(xx.begin(), xx.end());
     d.d2O_dXdU.resize(n * nx, n * nc);
     d.d2O_dXdU.setFromTriplets(xu.begin(), xu.end());
+    d.d2O_dU2.resize(n * nc, n * nc);
+    d.d2O_dU2.setFromTriplets(uu.begin(), uu.end());
   }
   return d;
 }

@@ -12,7 +12,7 @@ struct ObjectiveDerivatives {
   VecX dO_dU;   ///< n·n_c
   SpMat d2O_dX2;   ///< n·#x square
   SpMat d2O_dXdU;  ///< n·#x × n·n_c
-  MatX d2O_dU2;    ///< n·n_c square (dense: the controls' blocks couple neighbouring steps)
+  SpMat d2O_dU2;   ///< n·n_c square (banded: the controls' blocks couple neighbouring steps)
 };
 
 /// Gradient only (hessians = false) or gradient and Hessian blocks.

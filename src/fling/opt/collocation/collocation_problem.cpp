@@ -270,11 +270,11 @@ bool gauss_newton_hessian_values(const CollocationProblem& cp, const Collocation
   MatX knot_block;
   if (map) {
     const SpMat J = flattened_jacobian(*map);
-    const MatX UUJ = d.d2O_dU2 * J;
-    knot_block = J.transpose() * UUJ;
+    const SpMat UUJ = d.d2O_dU2 * J;
+    knot_block = MatX(SpMat(J.transpose() * UUJ));
     add_spline_terms_hessian(cp.problem(), data.knots, knot_block);
   }
-  const MatX& UU = map ? knot_block : d.d2O_dU2;
+  const auto UU = [&](Eigen::Index r, Eigen::Index c) { return map ? knot_block(r, c) : d.d2O_dU2.coeff(r, c); };
   const std::vector<SparseEntry>& pattern = cp.hessian_pattern();
   for (size_t s = 0; s < pattern.size(); ++s)
     if (pattern[s].row >= nX && pattern[s].col >= nX)
@@ -282,9 +282,9 @@ bool gauss_newton_hessian_values(const CollocationProblem& cp, const Collocation
   // A spline term's entry outside the band of the pattern would be lost: check (the band holds any term
   // that reads one support at a time).
   if (map)
-    for (Eigen::Index c = 0; c < UU.cols(); ++c)
-      for (Eigen::Index r = c; r < UU.rows(); ++r)
-        if (UU(r, c) != 0.0 && cp.hessian_slot(nX + static_cast<int>(r), nX + static_cast<int>(c)) < 0) inside = false;
+    for (Eigen::Index c = 0; c < knot_block.cols(); ++c)
+      for (Eigen::Index r = c; r < knot_block.rows(); ++r)
+        if (knot_block(r, c) != 0.0 && cp.hessian_slot(nX + static_cast<int>(r), nX + static_cast<int>(c)) < 0) inside = false;
   return inside;
 }
 

@@ -24,8 +24,8 @@ MatX gauss_newton_from_knot_rows(const SplineSamples& map, const MatX& SK_rows, 
   const MatX OxuJ = Oxu * J;
   const MatX XUtS = OxuJ.transpose() * SK_rows;
   H += XUtS + XUtS.transpose();
-  const MatX UUJ = d.d2O_dU2 * J;  // dense × sparse: 4 nonzeros per row of J
-  H += J.transpose() * UUJ;
+  const SpMat UUJ = d.d2O_dU2 * J;
+  H += SpMat(J.transpose() * UUJ);
   return 0.5 * (H + H.transpose());
 }
 
