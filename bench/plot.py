@@ -2,7 +2,7 @@
 """fling_sweep's CSVs -> the paper's Figs. 3, 5, 8, 9 as PNG (next to the CSVs) and tables.md (markdown).
 
 usage: python3 bench/plot.py SWEEP_DIR
-Reads points.csv and fig3.csv, fig5.csv, fig8.csv, fig9.csv (whichever exist).
+Reads points.csv and fig3.csv, fig5.csv, fig8.csv, fig9.csv, knots.csv (whichever exist).
 """
 import csv
 import math
@@ -49,8 +49,13 @@ def per_iteration_split(iterations):
     return roll, lin
 
 
-def fig3(d, points, iterations, md):
-    pts = [p for p in points if p["figure"] == "fig3"]
+FIG3_TITLE = "Fig. 3: time per iteration vs horizon (same duration, h = T / n_t; ✗ = stopped)"
+KNOTS_TITLE = "Knots fixed (every 25 ms): time per iteration vs horizon (h = T / n_t; ✗ = stopped)"
+
+
+def fig3(d, points, iterations, md, figure="fig3", title=FIG3_TITLE):
+    """Seconds per iteration against n_t: Fig. 3 (per-step controls) or "knots" (a spline, knots fixed)."""
+    pts = [p for p in points if p["figure"] == figure]
     if not pts:
         return
     by_point = defaultdict(list)
@@ -89,17 +94,18 @@ def fig3(d, points, iterations, md):
     for row in axes:
         row[0].set_ylabel("seconds per iteration")
     axes[0][0].legend(fontsize=7)
-    fig.suptitle("Fig. 3: time per iteration vs horizon (same duration, h = T / n_t; ✗ = stopped)", fontsize=10)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.path.join(d, "fig3.png"), dpi=110)
+    fig.savefig(os.path.join(d, f"{figure}.png"), dpi=110)
     plt.close(fig)
 
-    md.append("### Fig. 3: seconds per iteration\n")
-    md.append("| scene | n_t | n_s | n_c | n_z | solver | status | its | CPU s/it | wall s/it | wall s/it in rollouts | wall s/it in derivatives + solve | peak RSS MB |")
-    md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    md.append(f"### {title.split(':')[0]}: seconds per iteration\n")
+    md.append("| scene | n_t | n_s | n_c | n_z | knots | solver | status | its | CPU s/it | wall s/it | wall s/it in rollouts | wall s/it in derivatives + solve | peak RSS MB |")
+    md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for p in pts:
         roll, lin = per_iteration_split(by_point[(p["scene"], p["solver"], p["n_t"])])
-        md.append(f"| {p['scene']} | {p['n_t']} | {p['n_s']} | {p['n_c']} | {p['n_z']} | {p['solver']} | {p['status']} | "
+        knots = p.get("n_k") or "—"
+        md.append(f"| {p['scene']} | {p['n_t']} | {p['n_s']} | {p['n_c']} | {p['n_z']} | {knots if knots != '0' else '—'} | {p['solver']} | {p['status']} | "
                   f"{p['iterations']} | {fmt(p['cpu_per_iteration'])} | {fmt(p['wall_per_iteration'])} | {fmt(roll)} | {fmt(lin)} | {fmt(p['max_rss_mb'])} |")
     md.append("")
 
@@ -195,6 +201,7 @@ def main():
         p = points[0]
         md.append(f"Machine: {p['hostname']}, {p['cpu_model']}, {p['cores']} cores; build {p['build_type']}.\n")
     fig3(d, points, read(os.path.join(d, "fig3.csv")), md)
+    fig3(d, points, read(os.path.join(d, "knots.csv")), md, figure="knots", title=KNOTS_TITLE)
     f5 = read(os.path.join(d, "fig5.csv"))
     if f5:
         convergence(d, "fig5.png", "Fig. 5: DDP objective per iteration, fixed λ and adaptive", f5, lambda_label, "objective", md)

@@ -11,11 +11,12 @@
 #   bash bench/run.sh BUILD_DIR --full   everything, up to the 10k-node rollouts of every backend and
 #                                        scheme and the long sweeps (hours on 2 cores)
 #
-# The sweep writes bench/results/<stamp>-<mode>-sweep/ (points.csv, fig3/5/8/9.csv, the PNGs, tables.md).
+# The sweep writes bench/results/<stamp>-<mode>-sweep/ (points.csv, fig3/5/8/9.csv, knots.csv, the PNGs,
+# tables.md).
 #
 # Environment: REPS (repetitions of the fast benchmarks, default 3; medians are reported), MICRO (0: skip the
 # Google Benchmark part, run only the sweep),
-# FIGURES (the sweep's figures, default fig3,fig5,fig8,fig9; empty: no sweep), SWEEP_ARGS (more arguments
+# FIGURES (the sweep's figures, default fig3,fig5,fig8,fig9,knots; empty: no sweep), SWEEP_ARGS (more arguments
 # for fling_sweep, e.g. "--budget 30"),
 # OMP_NUM_THREADS (default: all cores), OMP_WAIT_POLICY (default passive: on a shared machine, libgomp's
 # spinning idle workers otherwise steal the core the factorization runs on; see docs/benchmarks.md).
@@ -91,7 +92,7 @@ python3 "$here/summarize.py" "$base.csv" "${runs[@]}"
 echo "wrote $base.csv and $base.machine.txt"
 fi
 
-figures=${FIGURES-fig3,fig5,fig8,fig9}
+figures=${FIGURES-fig3,fig5,fig8,fig9,knots}
 if [[ -n $figures ]]; then
   sweep=$base-sweep
   # shellcheck disable=SC2086  # SWEEP_ARGS is a list of arguments

@@ -2,7 +2,7 @@
 // fling_sweep: the solver figures of the paper (Figs. 3, 5, 8, 9) as CSV. Each point (scene, n_t, solver,
 // setting) runs in its own child process with a time budget and a memory limit; see docs/benchmarks.md.
 //
-//   fling_sweep [--full] [--out DIR] [--figures fig3,fig5,fig8,fig9] [--budget S] [--memory-gb G]
+//   fling_sweep [--full] [--out DIR] [--figures fig3,fig5,fig8,fig9,knots] [--budget S] [--memory-gb G]
 //               [--scenes a,b] [--solvers newton,ilqr,ddp,ipopt] [--horizons 10,20,…] [--iterations N]
 #include <cstdio>
 #include <filesystem>
@@ -22,7 +22,7 @@ namespace {
 struct Args {
   bool full = false;
   std::string out = "sweep";
-  std::vector<std::string> figures = {"fig3", "fig5", "fig8", "fig9"};
+  std::vector<std::string> figures = {"fig3", "fig5", "fig8", "fig9", "knots"};
   double budget = 0;  // s per point; 0: per-figure default
   double memory_gb = 8;
   PlanOverrides overrides;
@@ -54,7 +54,7 @@ Args parse(int argc, char** argv) {
     else if (arg == "--horizons")
       for (const std::string& n : split(value(), ',')) a.overrides.horizons.push_back(std::stoi(n));
     else throw std::runtime_error("unknown argument " + arg +
-                                  " (usage: fling_sweep [--full] [--out DIR] [--figures fig3,fig5,fig8,fig9] "
+                                  " (usage: fling_sweep [--full] [--out DIR] [--figures fig3,fig5,fig8,fig9,knots] "
                                   "[--budget S] [--memory-gb G] [--scenes a,b] [--solvers a,b] [--horizons 10,20] [--iterations N])");
   }
   return a;
@@ -66,7 +66,8 @@ std::string num(double v) {
   return buf;
 }
 
-const char* kPointColumns = "hostname,cpu_model,cores,build_type,figure,scene,solver,lambda,adaptive,n_t,h,n_s,n_c,n_z";
+const char* kPointColumns =
+    "hostname,cpu_model,cores,build_type,figure,scene,solver,lambda,adaptive,n_t,h,n_s,n_c,n_z,knot_spacing,n_k";
 const char* kIterationColumns =
     "iteration,objective,gradient_norm,step_lambda,alpha,rollouts,wall_s,cpu_s,rollout_s,derivative_s,solve_s,"
     "transition_s,violation";
@@ -78,9 +79,10 @@ const char* kOutcomeColumns =
 /// solver's status ("F,…").
 void run_point(const SweepPoint& point, const std::function<void(const std::string&)>& send) {
   const SweepProblem p = make_sweep_problem(std::string(FLING_SOURCE_DIR) + "/scenes/" + point.scene + ".json",
-                                            point.steps);
+                                            point.steps, point.knot_spacing);
   send("S," + std::to_string(p.n_t) + "," + num(p.time_step) + "," + std::to_string(p.n_s) + "," +
-       std::to_string(p.n_c) + "," + std::to_string(p.n_z));
+       std::to_string(p.n_c) + "," + std::to_string(p.n_z) + "," +
+       (point.knot_spacing > 0 ? num(point.knot_spacing) : std::string()) + "," + std::to_string(p.n_k));
   const std::string status = run_solver(p, point.setting, [&](const IterationSample& s) {
     const IterationLog& l = s.log;
     send("I," + std::to_string(l.iteration) + "," + num(l.objective) + "," + num(l.gradient_norm) + "," +
@@ -114,7 +116,7 @@ int run(const Args& args) {
       table = std::make_unique<CsvTable>(args.out + "/" + point.figure + ".csv",
                                          std::string(kPointColumns) + "," + kIterationColumns);
     const SolverSetting& s = point.setting;
-    std::string sizes = std::to_string(point.steps) + ",,,,";
+    std::string sizes = std::to_string(point.steps) + ",,,,,,";
     std::vector<std::string> last;  // the last iteration's fields
     std::string first_objective, solver_status;
     const auto prefix = [&] {
@@ -141,7 +143,7 @@ int run(const Args& args) {
             last = split(body, ',');
             if (first_objective.empty()) first_objective = last[1];
           });
-      if (point.figure == "fig3" && (outcome.status == "time_budget" || outcome.status == "out_of_memory" ||
+      if ((point.figure == "fig3" || point.figure == "knots") && (outcome.status == "time_budget" || outcome.status == "out_of_memory" ||
                                      outcome.status.rfind("crashed", 0) == 0))
         given_up[point.series()] = outcome.status + " at a smaller n_t";
     }

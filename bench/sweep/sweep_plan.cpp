@@ -65,6 +65,21 @@ std::vector<SweepPoint> sweep_plan(bool full, const std::vector<std::string>& fi
       plan.push_back({"fig9", "whip_1", 20, s});
     }
   }
+  if (wanted(figures, "knots")) {
+    // whip_1's 1 s with knots every 25 ms (40 knots × 7 joints at every n_t): Fig. 3's question when the
+    // decision vector does not grow with the steps.
+    std::vector<int> horizons = full ? std::vector<int>{40, 80, 160, 320, 640} : std::vector<int>{40, 80, 160};
+    if (!overrides.horizons.empty()) horizons = overrides.horizons;
+    std::vector<std::string> names = {"newton", "ilqr", "ddp"};
+    if (have_ipopt()) names.push_back("ipopt");
+    for (const std::string& scene : scenes_or({"whip_1"}))
+      for (const std::string& name : names)
+        for (int n_t : horizons) {
+          SweepPoint p{"knots", scene, n_t, solver(name, full ? 4 : 2)};
+          p.knot_spacing = 0.025;
+          plan.push_back(p);
+        }
+  }
   if (!overrides.solvers.empty())
     std::erase_if(plan, [&](const SweepPoint& p) { return !wanted(overrides.solvers, p.setting.solver); });
   if (overrides.iterations > 0)

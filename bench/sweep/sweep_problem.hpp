@@ -16,12 +16,14 @@ struct SweepProblem {
   Problem problem;
   MatX initial_controls;  ///< U0 (n_t × n_c): the scene's joint trajectory, or its start held
   int n_t = 0, n_s = 0, n_c = 0;
+  int n_k = 0;  ///< spline knots (0: per-step controls)
   int n_z = 0;  ///< the DDP augmented state (Eq. 28), #z
   double time_step = 0;
 };
 
-/// `steps` ≤ 0 keeps the scene's own n_t and h. Throws InputError as load_scene does (e.g. a "time" term
-/// off the new step grid).
-SweepProblem make_sweep_problem(const std::string& scene_path, int steps);
+/// `steps` ≤ 0 keeps the scene's own n_t and h; `knot_spacing` > 0 makes the controls a spline with knots
+/// that far apart (the decision variables do not grow with n_t; U0 the knots closest to the scene's
+/// joint trajectory). Throws InputError as load_scene does (e.g. a "time" term off the new step grid).
+SweepProblem make_sweep_problem(const std::string& scene_path, int steps, double knot_spacing = 0);
 
 }  // namespace fling
