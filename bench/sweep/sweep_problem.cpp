@@ -28,7 +28,7 @@ SweepProblem make_sweep_problem(const std::string& scene_path, int steps, double
   s.n_s = s.problem.num_dofs();
   s.n_c = s.problem.num_controls();
   // With knots, the stages also carry the window of four control points (opt/spline/knot_sweep.hpp).
-  s.n_z = make_stage_layout(s.problem).size() + (s.problem.spline ? 4 * s.n_c : 0);
+  s.n_z = make_stage_layout(s.problem).max_size() + (s.problem.spline ? 4 * s.n_c : 0);
   s.time_step = s.problem.time_step();
   return s;
 }

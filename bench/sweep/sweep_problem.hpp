@@ -17,7 +17,7 @@ struct SweepProblem {
   MatX initial_controls;  ///< U0 (n_t × n_c): the scene's joint trajectory, or its start held
   int n_t = 0, n_s = 0, n_c = 0;
   int n_k = 0;  ///< spline knots (0: per-step controls)
-  int n_z = 0;  ///< the DDP augmented state (Eq. 28), #z
+  int n_z = 0;  ///< the DDP augmented state (Eq. 28), the widest stage's #z
   double time_step = 0;
 };
 

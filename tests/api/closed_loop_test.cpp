@@ -141,7 +141,7 @@ TEST(ClosedLoop, FeedbackLawIsTheDerivativeOfTheOptimalFirstControl) {
   ASSERT_EQ(law.gains.size(), static_cast<size_t>(s.spec.steps));
   const int nx = nominal.num_dofs();
   MatX dz_ddelta = MatX::Zero(law.gains[0].cols(), 3);
-  for (int l = 0; l < law.state_blocks; ++l) dz_ddelta.block(l * nx, 0, 3, 3).setIdentity();
+  for (int l = 0; l < law.state_blocks[0]; ++l) dz_ddelta.block(l * nx, 0, 3, 3).setIdentity();
   const MatX analytic = law.gains[0] * dz_ddelta;
   const auto first_control = [&](const VecX& delta) {
     Problem p = nominal;

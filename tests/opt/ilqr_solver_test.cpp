@@ -13,6 +13,7 @@
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/stage_layout.hpp"
 #include "fling/opt/stage_transition.hpp"
+#include "fling/opt/terms/node_velocity_term.hpp"
 #include "fling/opt/spline/spline_regularizer_term.hpp"
 #include "fling/physics/coupling_energy.hpp"
 #include "fling/physics/gravity_energy.hpp"
@@ -54,10 +55,33 @@ Problem linear_quadratic_problem(const BdfScheme& scheme) {
 TEST(StageLayout, IsDerivedFromTheSchemeAndTheStencils) {
   const Problem p1 = linear_quadratic_problem(BdfScheme::bdf1());
   const StageLayout l1 = make_stage_layout(p1);
-  EXPECT_EQ(l1.state_blocks, 2);    // BDF1 reads x_i, x_{i−1}
-  EXPECT_EQ(l1.control_blocks, 2);  // the control term reads x_{k+1} (stage k+1) and u_{k−1}
+  const int n = p1.num_steps;
+  for (int i = 0; i <= n; ++i) {
+    // BDF1's step reads x_i, x_{i−1}; the last stage only has the target's x_n.
+    EXPECT_EQ(l1.state_blocks[i], i < n ? 2 : 1) << i;
+    // The control term at stage k+1 reads u_k and u_{k−1} (u_{−1} is fixed, not a variable).
+    EXPECT_EQ(l1.control_blocks[i], std::min(i, 2)) << i;
+  }
   const Problem p2 = linear_quadratic_problem(BdfScheme::bdf2());
-  EXPECT_EQ(make_stage_layout(p2).state_blocks, 3);  // BDF2 reads x_i, x_{i−1}, x_{i−2}
+  const StageLayout l2 = make_stage_layout(p2);
+  EXPECT_EQ(l2.state_blocks[0], 3);  // BDF2's step reads x_i, x_{i−1}, x_{i−2}
+  EXPECT_EQ(l2.state_blocks[n], 1);
+  // A term at the last stage that reads further back widens only the last stages' z.
+  Problem p3 = linear_quadratic_problem(BdfScheme::bdf1());
+  p3.terms.push_back(test_node_term(0, n, Vec3(0.3, -0.2, 0.4), 1, 0.0));
+  p3.terms.push_back(std::make_shared<NodeVelocityTerm>(
+      NodeVelocityTerm::towards({0}, n, Vec3(0.1, 0, 0), 1.0, {0.25, 0, 0, 0, -0.25})));  // reads x_n … x_{n−4}
+  const StageLayout l3 = make_stage_layout(p3);
+  for (int i = 0; i <= n; ++i) EXPECT_EQ(l3.state_blocks[i], std::max(2, 5 - (n - i))) << i;
+  // and the sweep across the changing shapes is still exact: the linear-quadratic case in one step.
+  IlqrOptions options;
+  options.lambda = 0.0;
+  options.adaptive = false;
+  options.max_iterations = 1;
+  const SolveResult r = solve_ilqr(p3, hold(p3), options);
+  ASSERT_EQ(r.log.size(), 2u);
+  EXPECT_LT(r.log[1].gradient_norm, 1e-8 * r.log[0].gradient_norm);
+  EXPECT_EQ(r.feedback_gains.back().cols(), l3.size(n - 1));
 }
 
 TEST(Ilqr, SolvesTheLinearQuadraticCaseInOneIteration) {
@@ -283,7 +307,7 @@ TEST(StageTransition, CurvatureMatchesSecondDifferencesOfTheStepSolve) {
       ASSERT_TRUE(traj.ok());
       const StageLayout L = make_stage_layout(p);
       const TrajectoryLinearization lin = linearize(p, traj, U);
-      const int i = 2, nx = L.num_dofs, hist = scheme.history_size(), nz = L.size(), nc = p.num_controls();
+      const int i = 2, nx = L.num_dofs, hist = scheme.history_size(), nz = L.size(i), nc = p.num_controls();
       StageTransition f;
       stage_transition_blocks(p, traj, lin, i, f);
       const VecX v = uniform_vector(nx, -1, 1);
@@ -292,7 +316,7 @@ TEST(StageTransition, CurvatureMatchesSecondDifferencesOfTheStepSolve) {
       auto phi = [&](const VecX& w) {
         std::vector<VecX> hs(hist);
         std::vector<const VecX*> ptr(hist);
-        for (int l = 0; l < hist; ++l) hs[l] = w.segment(L.state_offset(l), nx), ptr[l] = &hs[l];
+        for (int l = 0; l < hist; ++l) hs[l] = w.segment(L.at(i).state_offset(l), nx), ptr[l] = &hs[l];
         RobotPointsData pd(*p.points);
         robot_points_forward(*p.points, w.tail(nc), pd);
         NewtonOptions tight;
@@ -301,11 +325,11 @@ TEST(StageTransition, CurvatureMatchesSecondDifferencesOfTheStepSolve) {
         return v.dot(data.x);
       };
       VecX w = VecX::Zero(nz + nc);
-      for (int l = 0; l < hist; ++l) w.segment(L.state_offset(l), nx) = traj.state(i - l);
+      for (int l = 0; l < hist; ++l) w.segment(L.at(i).state_offset(l), nx) = traj.state(i - l);
       w.tail(nc) = U.row(i).transpose();
       for (int trial = 0; trial < 3; ++trial) {
         VecX d = VecX::Zero(nz + nc);
-        for (int l = 0; l < hist; ++l) d.segment(L.state_offset(l), nx) = uniform_vector(nx, -1e-2, 1e-2);
+        for (int l = 0; l < hist; ++l) d.segment(L.at(i).state_offset(l), nx) = uniform_vector(nx, -1e-2, 1e-2);
         d.tail(nc) = uniform_vector(nc, -1, 1);
         const double t = 1e-3;
         const double second = (phi(w + t * d) - 2 * phi(w) + phi(w - t * d)) / (t * t);
@@ -336,15 +360,15 @@ TEST(StageTransition, StructuredRiccatiProductsEqualDenseOnes) {
     const TrajectoryLinearization lin = linearize(p, traj, U);
     MatX Fz, Fu;
     stage_transition(p, L, traj, lin, 1, Fz, Fu);
-    MatX V = MatX::Random(L.size(), L.size());
+    MatX V = MatX::Random(L.size(2), L.size(2));
     V = (V + V.transpose()).eval();
     StageTransition f;
     stage_transition_blocks(p, traj, lin, 1, f);
     RiccatiProducts r;
-    riccati_products(p, L, f, V, r);
-    const VecX v = VecX::Random(L.size());
+    riccati_products(p, L, 1, f, V, r);
+    const VecX v = VecX::Random(L.size(2));
     VecX Fz_t_v, Fu_t_v;
-    transition_transpose_times(p, L, f, v, Fz_t_v, Fu_t_v);
+    transition_transpose_times(p, L, 1, f, v, Fz_t_v, Fu_t_v);
     EXPECT_LT((Fz_t_v - Fz.transpose() * v).norm(), 1e-12 * Fz_t_v.norm()) << scheme.name;
     EXPECT_LT((Fu_t_v - Fu.transpose() * v).norm(), 1e-12 * Fu_t_v.norm()) << scheme.name;
     const MatX VFz = V * Fz, VFu = V * Fu;

@@ -134,10 +134,10 @@ class PlantLoop {
 /// The z_i of the feedback law from the measured history and the controls sent.
 VecX measured_stage_state(const FeedbackLaw& law, const History& history, const Command& command, int i) {
   const Eigen::Index nx = history[0].size(), nc = law.controls.cols();
-  VecX z(law.state_blocks * nx + law.control_blocks * nc);
-  for (int l = 0; l < law.state_blocks; ++l) z.segment(l * nx, nx) = history[static_cast<size_t>(l)];
-  for (int m = 0; m < law.control_blocks; ++m)
-    z.segment(law.state_blocks * nx + m * nc, nc) = command.step_control(i - 1 - m);
+  const int p = law.state_blocks[static_cast<size_t>(i)], q = law.control_blocks[static_cast<size_t>(i)];
+  VecX z(p * nx + q * nc);
+  for (int l = 0; l < p; ++l) z.segment(l * nx, nx) = history[static_cast<size_t>(l)];
+  for (int m = 0; m < q; ++m) z.segment(p * nx + m * nc, nc) = command.step_control(i - 1 - m);
   return z;
 }
 
@@ -284,7 +284,7 @@ ClosedLoopRun run_closed_loop(const Scene& scene, const MatX& plan, const PlantS
     if (law) {
       const auto t0 = Clock::now();
       const double c0 = thread_cpu_seconds();
-      const History measured = observed_history(s, law->state_blocks);
+      const History measured = observed_history(s, law->state_blocks[static_cast<size_t>(s)]);
       const VecX z = measured_stage_state(*law, measured, command, s);
       const size_t i = static_cast<size_t>(s);
       Update u{{}, (law->controls.row(s).transpose() + law->gains[i] * (z - law->nominal[i])).transpose(), s};

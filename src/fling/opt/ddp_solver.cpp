@@ -237,8 +237,8 @@ FeedbackLaw feedback_gains(const Problem& problem, const MatX& U, const IlqrOpti
   law.controls = nominal.controls;
   law.lambda = damping.lambda;
   law.second_order = tensor;
-  law.state_blocks = layout.state_blocks;
-  law.control_blocks = layout.control_blocks;
+  law.state_blocks.assign(layout.state_blocks.begin(), layout.state_blocks.end() - 1);
+  law.control_blocks.assign(layout.control_blocks.begin(), layout.control_blocks.end() - 1);
   for (int i = 0; i < problem.num_steps; ++i)
     law.nominal.push_back(
         stage_state(layout, nominal.trajectory, nominal.controls, problem.initial_controls, problem.control_before_start, i));

@@ -47,13 +47,13 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
                        const SolveHooks& hooks = {});
 
 /// A time-varying linear feedback law around a trajectory (the DDP/iLQR backward pass's): at step i, with z_i
-/// the augmented state of Eq. 28 (x_i … x_{i−p+1}, u_{i−1} … u_{i−q}) as measured,
+/// the augmented state of Eq. 28 (x_i … x_{i−p_i+1}, u_{i−1} … u_{i−q_i}) as measured,
 ///   u_i = ū_i + K_i (z_i − z̄_i).
 struct FeedbackLaw {
   MatX controls;               ///< ū (n × n_c)
   std::vector<VecX> nominal;   ///< z̄_i
-  std::vector<MatX> gains;     ///< K_i (n_c × #z)
-  int state_blocks = 0, control_blocks = 0;  ///< p, q of z
+  std::vector<MatX> gains;     ///< K_i (n_c × #z_i)
+  std::vector<int> state_blocks, control_blocks;  ///< p_i, q_i of z_i (i = 0 … n−1)
   double lambda = 0;           ///< the λ the backward pass needed (Q_uu + λI)
   bool second_order = false;   ///< with DDP's tensor terms
 };

@@ -9,22 +9,23 @@ namespace fling {
 
 VecX stage_state(const StageLayout& L, const Trajectory& traj, const MatX& U, const VecX& u_initial,
                  const VecX& u_before, int i) {
-  VecX z(L.size());
-  for (int l = 0; l < L.state_blocks; ++l) {
+  const StageShape shape = L.at(i);
+  VecX z(shape.size());
+  for (int l = 0; l < shape.state_blocks; ++l) {
     const int k = i - l;
     const VecX& x = k >= 0 ? traj.states[k] : traj.initial_history[std::min<size_t>(-k, traj.initial_history.size() - 1)];
-    z.segment(L.state_offset(l), L.num_dofs) = x;
+    z.segment(shape.state_offset(l), L.num_dofs) = x;
   }
-  for (int m = 0; m < L.control_blocks; ++m) {
+  for (int m = 0; m < shape.control_blocks; ++m) {
     const int j = i - 1 - m;
-    z.segment(L.control_offset(m), L.num_controls) =
+    z.segment(shape.control_offset(m), L.num_controls) =
         j >= 0 ? VecX(U.row(j).transpose()) : (j == -2 && u_before.size() > 0 ? u_before : u_initial);
   }
   return z;
 }
 
 void stage_cost_derivatives(const Problem& p, const StageLayout& L, const TrajectoryRef& t, int i, VecX& g, MatX& H) {
-  const int nw = L.size() + L.num_controls;
+  const int nw = L.size(i) + L.num_controls;
   g.setZero(nw);
   H.setZero(nw, nw);
   VecX gl;
@@ -59,19 +60,20 @@ std::vector<StageTransition> all_stage_transitions(const Problem& p, Trajectory&
 bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U,
                    const std::vector<StageTransition>& transitions, double lambda, bool second_order,
                    SweepWorkspace& w, BackwardPass& out) {
-  const int n = p.num_steps, nc = L.num_controls, nz = L.size();
+  const int n = p.num_steps, nc = L.num_controls;
   const TrajectoryRef t = trajectory_ref(p, traj, U);
   stage_cost_derivatives(p, L, t, n, w.g, w.H);
-  w.Vz = w.g.head(nz);
-  w.Vzz = w.H.topLeftCorner(nz, nz);
+  w.Vz = w.g.head(L.size(n));
+  w.Vzz = w.H.topLeftCorner(L.size(n), L.size(n));
   out.k.assign(n, VecX());
   out.K.assign(n, MatX());
   out.dV1 = out.dV2 = 0;
   for (int i = n - 1; i >= 0; --i) {
     const StageTransition& f = transitions[i];
+    const int nz = L.size(i);
     stage_cost_derivatives(p, L, t, i, w.g, w.H);
-    riccati_products(p, L, f, w.Vzz, w.products);
-    transition_transpose_times(p, L, f, w.Vz, w.Fz_t_v, w.Fu_t_v);
+    riccati_products(p, L, i, f, w.Vzz, w.products);
+    transition_transpose_times(p, L, i, f, w.Vz, w.Fz_t_v, w.Fu_t_v);
     w.Qz = w.g.head(nz) + w.Fz_t_v;
     w.Qu = w.g.tail(nc) + w.Fu_t_v;
     // DDP adds V'_x · f_ww through the implicit function theorem.

@@ -22,87 +22,92 @@ void stage_transition_blocks(const Problem& p, Trajectory& traj, const Trajector
 
 void stage_transition(const Problem& p, const StageLayout& L, Trajectory& traj, const TrajectoryLinearization& lin,
                       int i, MatX& Fz, MatX& Fu) {
-  const int nx = L.num_dofs, nc = L.num_controls, nz = L.size();
+  const StageShape from = L.at(i), to = L.at(i + 1);
+  const int nx = L.num_dofs, nc = L.num_controls;
   const int hist = p.model->scheme().history_size();
   StageTransition t;
   stage_transition_blocks(p, traj, lin, i, t);
-  Fz.setZero(nz, nz);
-  Fu.setZero(nz, nc);
+  Fz.setZero(to.size(), from.size());
+  Fu.setZero(to.size(), nc);
   for (int l = 1; l <= hist; ++l) {
-    Fz.block(0, L.state_offset(l - 1), nx, nx) = -p.model->scheme().c[l] * t.P;
-    if (t.Q.size() > 0) Fz.block(0, L.state_offset(l - 1), nx, nx) -= p.model->viscous_weight(l) * t.Q;
+    Fz.block(0, from.state_offset(l - 1), nx, nx) = -p.model->scheme().c[l] * t.P;
+    if (t.Q.size() > 0) Fz.block(0, from.state_offset(l - 1), nx, nx) -= p.model->viscous_weight(l) * t.Q;
   }
   Fu.topRows(nx) = t.Xu;
-  for (int l = 1; l < L.state_blocks; ++l) Fz.block(L.state_offset(l), L.state_offset(l - 1), nx, nx).setIdentity();
-  if (L.control_blocks > 0) Fu.block(L.control_offset(0), 0, nc, nc).setIdentity();
-  for (int m = 1; m < L.control_blocks; ++m) Fz.block(L.control_offset(m), L.control_offset(m - 1), nc, nc).setIdentity();
+  for (int l = 1; l < to.state_blocks; ++l) Fz.block(to.state_offset(l), from.state_offset(l - 1), nx, nx).setIdentity();
+  if (to.control_blocks > 0) Fu.block(to.control_offset(0), 0, nc, nc).setIdentity();
+  for (int m = 1; m < to.control_blocks; ++m)
+    Fz.block(to.control_offset(m), from.control_offset(m - 1), nc, nc).setIdentity();
 }
 
-void transition_transpose_times(const Problem& p, const StageLayout& L, const StageTransition& t, const VecX& v,
+void transition_transpose_times(const Problem& p, const StageLayout& L, int i, const StageTransition& t, const VecX& v,
                                 VecX& Fz_t_v, VecX& Fu_t_v) {
+  const StageShape from = L.at(i), to = L.at(i + 1);
   const int nx = L.num_dofs, nc = L.num_controls;
   const int hist = p.model->scheme().history_size();
   const std::vector<double>& c = p.model->scheme().c;
   const VecX Ptv = t.P.transpose() * v.head(nx);
-  Fz_t_v.setZero(L.size());
-  for (int l = 1; l <= hist; ++l) Fz_t_v.segment(L.state_offset(l - 1), nx) = -c[l] * Ptv;
+  Fz_t_v.setZero(from.size());
+  for (int l = 1; l <= hist; ++l) Fz_t_v.segment(from.state_offset(l - 1), nx) = -c[l] * Ptv;
   if (t.Q.size() > 0) {
     const VecX Qtv = t.Q.transpose() * v.head(nx);
-    for (int l = 1; l <= hist; ++l) Fz_t_v.segment(L.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * Qtv;
+    for (int l = 1; l <= hist; ++l) Fz_t_v.segment(from.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * Qtv;
   }
-  for (int l = 1; l < L.state_blocks; ++l) Fz_t_v.segment(L.state_offset(l - 1), nx) += v.segment(L.state_offset(l), nx);
-  for (int m = 1; m < L.control_blocks; ++m)
-    Fz_t_v.segment(L.control_offset(m - 1), nc) += v.segment(L.control_offset(m), nc);
+  for (int l = 1; l < to.state_blocks; ++l) Fz_t_v.segment(from.state_offset(l - 1), nx) += v.segment(to.state_offset(l), nx);
+  for (int m = 1; m < to.control_blocks; ++m)
+    Fz_t_v.segment(from.control_offset(m - 1), nc) += v.segment(to.control_offset(m), nc);
   Fu_t_v.noalias() = t.Xu.transpose() * v.head(nx);
-  if (L.control_blocks > 0) Fu_t_v += v.segment(L.control_offset(0), nc);
+  if (to.control_blocks > 0) Fu_t_v += v.segment(to.control_offset(0), nc);
 }
 
-void riccati_products(const Problem& p, const StageLayout& L, const StageTransition& t, const MatX& V,
+void riccati_products(const Problem& p, const StageLayout& L, int i, const StageTransition& t, const MatX& V,
                       RiccatiProducts& out) {
-  const int nx = L.num_dofs, nc = L.num_controls, nz = L.size();
+  const StageShape from = L.at(i), to = L.at(i + 1);
+  const int nx = L.num_dofs, nc = L.num_controls, nz = from.size(), nz_next = to.size();
   const int hist = p.model->scheme().history_size();
   const std::vector<double>& c = p.model->scheme().c;
-  const bool control_shift = L.control_blocks > 0;
+  const bool control_shift = to.control_blocks > 0;
   // V F_z: the dense block row (−c_l V_{:,x} P for lag l), then the shifts (column block l−1 of F_z picks
-  // row block l of z).
+  // row block l of z_{i+1}).
   out.VP.noalias() = V.leftCols(nx) * t.P;
-  out.VFz.setZero(nz, nz);
-  for (int l = 1; l <= hist; ++l) out.VFz.middleCols(L.state_offset(l - 1), nx) = -c[l] * out.VP;
+  out.VFz.setZero(nz_next, nz);
+  for (int l = 1; l <= hist; ++l) out.VFz.middleCols(from.state_offset(l - 1), nx) = -c[l] * out.VP;
   const bool viscous = t.Q.size() > 0;
   if (viscous) {
     out.VQ.noalias() = V.leftCols(nx) * t.Q;
-    for (int l = 1; l <= hist; ++l) out.VFz.middleCols(L.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * out.VQ;
+    for (int l = 1; l <= hist; ++l) out.VFz.middleCols(from.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * out.VQ;
   }
-  for (int l = 1; l < L.state_blocks; ++l) out.VFz.middleCols(L.state_offset(l - 1), nx) += V.middleCols(L.state_offset(l), nx);
-  for (int m = 1; m < L.control_blocks; ++m)
-    out.VFz.middleCols(L.control_offset(m - 1), nc) += V.middleCols(L.control_offset(m), nc);
+  for (int l = 1; l < to.state_blocks; ++l) out.VFz.middleCols(from.state_offset(l - 1), nx) += V.middleCols(to.state_offset(l), nx);
+  for (int m = 1; m < to.control_blocks; ++m)
+    out.VFz.middleCols(from.control_offset(m - 1), nc) += V.middleCols(to.control_offset(m), nc);
   out.VFu.noalias() = V.leftCols(nx) * t.Xu;
-  if (control_shift) out.VFu += V.middleCols(L.control_offset(0), nc);
+  if (control_shift) out.VFu += V.middleCols(to.control_offset(0), nc);
   // F_zᵀ (V F_z): the same structure on the rows.
   out.PtVFz.noalias() = t.P.transpose() * out.VFz.topRows(nx);
   out.FzVFz.setZero(nz, nz);
-  for (int l = 1; l <= hist; ++l) out.FzVFz.middleRows(L.state_offset(l - 1), nx) = -c[l] * out.PtVFz;
+  for (int l = 1; l <= hist; ++l) out.FzVFz.middleRows(from.state_offset(l - 1), nx) = -c[l] * out.PtVFz;
   if (viscous) {
     out.QtVFz.noalias() = t.Q.transpose() * out.VFz.topRows(nx);
     for (int l = 1; l <= hist; ++l)
-      out.FzVFz.middleRows(L.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * out.QtVFz;
+      out.FzVFz.middleRows(from.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * out.QtVFz;
   }
-  for (int l = 1; l < L.state_blocks; ++l)
-    out.FzVFz.middleRows(L.state_offset(l - 1), nx) += out.VFz.middleRows(L.state_offset(l), nx);
-  for (int m = 1; m < L.control_blocks; ++m)
-    out.FzVFz.middleRows(L.control_offset(m - 1), nc) += out.VFz.middleRows(L.control_offset(m), nc);
+  for (int l = 1; l < to.state_blocks; ++l)
+    out.FzVFz.middleRows(from.state_offset(l - 1), nx) += out.VFz.middleRows(to.state_offset(l), nx);
+  for (int m = 1; m < to.control_blocks; ++m)
+    out.FzVFz.middleRows(from.control_offset(m - 1), nc) += out.VFz.middleRows(to.control_offset(m), nc);
   // F_uᵀ (V F_z) and F_uᵀ (V F_u).
   out.FuVFz.noalias() = t.Xu.transpose() * out.VFz.topRows(nx);
   out.FuVFu.noalias() = t.Xu.transpose() * out.VFu.topRows(nx);
   if (control_shift) {
-    out.FuVFz += out.VFz.middleRows(L.control_offset(0), nc);
-    out.FuVFu += out.VFu.middleRows(L.control_offset(0), nc);
+    out.FuVFz += out.VFz.middleRows(to.control_offset(0), nc);
+    out.FuVFu += out.VFu.middleRows(to.control_offset(0), nc);
   }
 }
 
 MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
                                    const StageTransition& t, const VecX& v) {
-  const int nx = L.num_dofs, nc = L.num_controls, nz = L.size(), nw = nz + nc;
+  const StageShape from = L.at(i);
+  const int nx = L.num_dofs, nc = L.num_controls, nz = from.size(), nw = nz + nc;
   const int hist = p.model->scheme().history_size();
   VecX lambda;
   traj.data[i].factor->solve(v, lambda);
@@ -126,8 +131,8 @@ MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Traje
   const MatX Pt_d2g_xu = t.P.transpose() * cd.d2g_xu, Xut_d2g_xu = t.Xu.transpose() * cd.d2g_xu;
   MatX C = MatX::Zero(nw, nw);
   for (int l = 1; l <= hist; ++l) {
-    const int ol = L.state_offset(l - 1);
-    for (int m = 1; m <= hist; ++m) C.block(ol, L.state_offset(m - 1), nx, nx) = (c[l] * c[m]) * PtTP;
+    const int ol = from.state_offset(l - 1);
+    for (int m = 1; m <= hist; ++m) C.block(ol, from.state_offset(m - 1), nx, nx) = (c[l] * c[m]) * PtTP;
     C.block(ol, nz, nx, nc) = -c[l] * (PtTXu + Pt_d2g_xu);  // the x–u block seen through G, and T's
   }
   if (t.Q.size() > 0) {
@@ -136,11 +141,11 @@ MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Traje
     const MatX PtTQ = t.P.transpose() * TQ, QtTQ = t.Q.transpose() * TQ;
     const MatX Qt_xu = t.Q.transpose() * (TXu + cd.d2g_xu);
     for (int l = 1; l <= hist; ++l) {
-      const int ol = L.state_offset(l - 1);
+      const int ol = from.state_offset(l - 1);
       const double wl = p.model->viscous_weight(l);
       for (int m = 1; m <= hist; ++m) {
         const double wm = p.model->viscous_weight(m);
-        C.block(ol, L.state_offset(m - 1), nx, nx) += (c[l] * wm) * PtTQ + (wl * c[m]) * PtTQ.transpose() + (wl * wm) * QtTQ;
+        C.block(ol, from.state_offset(m - 1), nx, nx) += (c[l] * wm) * PtTQ + (wl * c[m]) * PtTQ.transpose() + (wl * wm) * QtTQ;
       }
       C.block(ol, nz, nx, nc) -= wl * Qt_xu;
     }

@@ -25,32 +25,32 @@ struct StageTransition {
 void stage_transition_blocks(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin, int i,
                              StageTransition& out);
 
-/// F_z (#z × #z) and F_u (#z × n_c) as dense matrices, for tests and inspection.
+/// F_z (#z_{i+1} × #z_i) and F_u (#z_{i+1} × n_c) as dense matrices, for tests and inspection.
 void stage_transition(const Problem& problem, const StageLayout& layout, Trajectory& traj,
                       const TrajectoryLinearization& lin, int i, MatX& Fz, MatX& Fu);
 
-/// F_zᵀ v and F_uᵀ v (v of size #z) from the blocks.
-void transition_transpose_times(const Problem& problem, const StageLayout& layout, const StageTransition& t,
+/// F_zᵀ v and F_uᵀ v (v of size #z_{i+1}) of stage i from the blocks.
+void transition_transpose_times(const Problem& problem, const StageLayout& layout, int i, const StageTransition& t,
                                 const VecX& v, VecX& Fz_t_v, VecX& Fu_t_v);
 
-/// The products of the Riccati sweep, F_zᵀ V F_z, F_uᵀ V F_z, F_uᵀ V F_u (V symmetric, #z square), from the
-/// blocks: two #z × #x × #x products instead of dense #z³ ones. Buffers are reused between calls.
+/// The products of stage i's Riccati sweep, F_zᵀ V F_z, F_uᵀ V F_z, F_uᵀ V F_u (V symmetric, #z_{i+1} square),
+/// from the blocks: two #z × #x × #x products instead of dense #z³ ones. Buffers are reused between calls.
 struct RiccatiProducts {
-  MatX VFz;    ///< V F_z, #z × #z
-  MatX VFu;    ///< V F_u, #z × n_c
+  MatX VFz;    ///< V F_z, #z_{i+1} × #z_i
+  MatX VFu;    ///< V F_u, #z_{i+1} × n_c
   MatX FzVFz;  ///< F_zᵀ V F_z
   MatX FuVFz;  ///< F_uᵀ V F_z, n_c × #z
   MatX FuVFu;  ///< F_uᵀ V F_u
   MatX VP, PtVFz, VQ, QtVFz;  ///< scratch
 };
-void riccati_products(const Problem& problem, const StageLayout& layout, const StageTransition& t, const MatX& V,
-                      RiccatiProducts& out);
+void riccati_products(const Problem& problem, const StageLayout& layout, int i, const StageTransition& t,
+                      const MatX& V, RiccatiProducts& out);
 
 /// The second-order term of DDP for implicit dynamics (Eq. 19, in parentheses): vᵀ ∂²x_{i+1}/∂w², with
 /// w = (z_i, u_i), for v = V'_x (the x_{i+1} part of the next value gradient). By the implicit function
 /// theorem, with λ = −(∂g_i/∂x_{i+1})⁻¹ v and G = ∂(x_{i+1}, u_i)/∂w = [F_z, F_u (x rows); 0, I]:
 ///   vᵀ x_ww = Gᵀ [∂²(λᵀg)/∂x², ∂²(λᵀg)/∂x∂u; ·ᵀ, ∂²(λᵀg)/∂u²] G
-/// (g is linear in the lagged states). (#z + n_c) square.
+/// (g is linear in the lagged states). (#z_i + n_c) square.
 MatX implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
                                    const MatX& U, int i, const StageTransition& t, const VecX& v);
 

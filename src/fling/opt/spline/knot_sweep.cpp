@@ -100,15 +100,15 @@ KnotStageCosts knot_stage_costs(const Problem& p, const std::vector<KnotStage>& 
 bool knot_backward_pass(const Problem& p, const StageLayout& L, const std::vector<KnotStage>& stages, Trajectory& traj,
                         const MatX& U, const MatX& K, const std::vector<StageTransition>& transitions, double lambda,
                         bool second_order, SweepWorkspace& w, BackwardPass& out) {
-  const int n = p.num_steps, nc = L.num_controls, ns = L.size(), nW = 4 * nc, nz = ns + nW;
+  const int n = p.num_steps, nc = L.num_controls, nW = 4 * nc;
   const TrajectoryRef t = trajectory_ref(p, traj, U);
   const KnotStageCosts spline_costs = knot_stage_costs(p, stages, K);
   // V'(z^s, W) in blocks: Vs, VW; Vss (w.Vzz), VsW, VWW.
   stage_cost_derivatives(p, L, t, n, w.g, w.H);
-  VecX Vs = w.g.head(ns), VW = VecX::Zero(nW);
-  w.Vzz = w.H.topLeftCorner(ns, ns);
-  MatX VsW = MatX::Zero(ns, nW), VWW = MatX::Zero(nW, nW);
-  MatX FzT_VsW(ns, nW), FuT_VsW(nc, nW);
+  VecX Vs = w.g.head(L.size(n)), VW = VecX::Zero(nW);
+  w.Vzz = w.H.topLeftCorner(L.size(n), L.size(n));
+  MatX VsW = MatX::Zero(L.size(n), nW), VWW = MatX::Zero(nW, nW);
+  MatX FzT_VsW, FuT_VsW(nc, nW);
   VecX column, Fz_t_col, Fu_t_col;
   out.k.assign(n, VecX());
   out.K.assign(n, MatX());
@@ -116,13 +116,15 @@ bool knot_backward_pass(const Problem& p, const StageLayout& L, const std::vecto
   for (int i = n - 1; i >= 0; --i) {
     const KnotStage& stage = stages[i];
     const StageTransition& f = transitions[i];
+    const int ns = L.size(i), nz = ns + nW;
     stage_cost_derivatives(p, L, t, i, w.g, w.H);
     if (second_order) w.H += implicit_transition_curvature(p, L, traj, U, i, f, Vs.head(L.num_dofs));
-    riccati_products(p, L, f, w.Vzz, w.products);
-    transition_transpose_times(p, L, f, Vs, w.Fz_t_v, w.Fu_t_v);
+    riccati_products(p, L, i, f, w.Vzz, w.products);
+    transition_transpose_times(p, L, i, f, Vs, w.Fz_t_v, w.Fu_t_v);
+    FzT_VsW.resize(ns, nW);
     for (int c = 0; c < nW; ++c) {
       column = VsW.col(c);
-      transition_transpose_times(p, L, f, column, Fz_t_col, Fu_t_col);
+      transition_transpose_times(p, L, i, f, column, Fz_t_col, Fu_t_col);
       FzT_VsW.col(c) = Fz_t_col;
       FuT_VsW.col(c) = Fu_t_col;
     }
@@ -201,7 +203,7 @@ bool knot_forward_pass(const Problem& p, const StageLayout& L, const std::vector
                        const Trajectory& traj, const MatX& U, const MatX& K, const BackwardPass& bp, double alpha,
                        Trajectory& new_traj, MatX& new_U, MatX& new_K) {
   const ControlSpline& spline = *p.spline;
-  const int n = p.num_steps, nc = L.num_controls, ns = L.size();
+  const int n = p.num_steps, nc = L.num_controls;
   new_U = U;
   new_K = K;
   new_traj = Trajectory{};
@@ -209,11 +211,11 @@ bool knot_forward_pass(const Problem& p, const StageLayout& L, const std::vector
   new_traj.states.reserve(n + 1);
   new_traj.states.push_back(traj.states[0]);
   RobotPointsData points(*p.points);
-  VecX previous_anchors;
-  VecX dz(ns + 4 * nc);
+  VecX previous_anchors, dz;
   for (int i = 0; i < n; ++i) {
     const KnotStage& stage = stages[i];
     if (stage.new_knot) {
+      dz.resize(L.size(i) + 4 * nc);
       const int before = stage.newest() - 1, knot = stage.newest() - ControlSpline::kFixedPoints;
       dz << stage_state(L, new_traj, new_U, p.initial_controls, p.control_before_start, i) -
                 stage_state(L, traj, U, p.initial_controls, p.control_before_start, i),
