@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fling/core/error.hpp"
+#include "fling/core/serial_products.hpp"
 #include "fling/io/output_file.hpp"
 #include "fling/scene/material_override.hpp"
 #include "fling/scene/scene.hpp"
@@ -202,6 +203,7 @@ double identification_loss(const std::string& scene_path, const IdentifySettings
 }
 
 IdentifyResult identify_scene(const std::string& scene_path, const IdentifySettings& settings) {
+  const SerialEigenProducts serial_products;
   const auto start = std::chrono::steady_clock::now();
   const Setup setup = prepare(scene_path, settings);
   const SceneSpec& base = setup.base;

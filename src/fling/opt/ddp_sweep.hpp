@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <vector>
 
+#include "fling/core/serial_products.hpp"
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/problem.hpp"
 #include "fling/opt/stage_layout.hpp"
@@ -28,15 +29,6 @@ struct BackwardPass {
   std::vector<VecX> k;
   std::vector<MatX> K;
   double dV1 = 0, dV2 = 0;  ///< expected change: α dV1 + α² dV2
-};
-
-/// Eigen's own GEMM threads off for the lifetime of the object.
-struct SerialEigenProducts {
-  SerialEigenProducts() : saved(Eigen::nbThreads()) { Eigen::setNbThreads(1); }
-  ~SerialEigenProducts() { Eigen::setNbThreads(saved); }
-  SerialEigenProducts(const SerialEigenProducts&) = delete;
-  SerialEigenProducts& operator=(const SerialEigenProducts&) = delete;
-  int saved;
 };
 
 /// Every buffer of the Riccati sweep, sized once per solve (the sweep's matrices are #z square, #z = 626 on

@@ -4,12 +4,12 @@
 namespace fling {
 
 MatX gauss_newton_hessian(const MatX& S, const ObjectiveDerivatives& d) {
-  const MatX XXS = d.d2O_dX2 * S;  // sparse × dense
-  MatX H = S.transpose() * XXS;
-  const MatX XUtS = d.d2O_dXdU.transpose() * S;  // (∂²O/∂X∂U)ᵀ S, n·n_c square
-  H += XUtS + XUtS.transpose();
-  H += d.d2O_dU2;
-  return 0.5 * (H + H.transpose());  // exact symmetry for the Cholesky
+  // Only the rows of S that ∂²O/∂X² and ∂²O/∂X∂U touch contribute: Sᵀ (∂²O/∂X²) S over all n·#x rows cost
+  // (n·#x)·(n·n_c)² flops for a few targets' nodes (2.3 GFlop per iteration on the one-arm cloth).
+  const std::vector<int> rows = hessian_state_rows(d);
+  MatX S_rows(static_cast<Eigen::Index>(rows.size()), S.cols());
+  for (size_t r = 0; r < rows.size(); ++r) S_rows.row(static_cast<Eigen::Index>(r)) = S.row(rows[r]);
+  return gauss_newton_hessian(S_rows, rows, d);
 }
 
 std::vector<int> hessian_state_rows(const ObjectiveDerivatives& d) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fling/core/error.hpp"
+#include "fling/core/serial_products.hpp"
 #include "fling/core/interrupt.hpp"
 #include "fling/core/stopwatch.hpp"
 #include "fling/opt/solve_start.hpp"
@@ -102,6 +103,7 @@ void update_damping(Damping& damping, double alpha, double factor) {
 SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSolverOptions& options,
                          const std::function<void(const IterationLog&)>& on_iteration, const SolveHooks& hooks) {
   options.validate();
+  const SerialEigenProducts serial_products;
   auto start = Clock::now();
   SolveResult result;
   IterationLog log;

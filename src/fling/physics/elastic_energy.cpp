@@ -41,6 +41,7 @@ namespace {
 constexpr size_t kParallelTetsEnergy = 200000;  // ~0.1 µs per tet
 constexpr size_t kParallelTetsExact = 100000;   // ~0.25 µs per tet
 constexpr size_t kParallelTetsProjected = 200;  // ~7 µs per tet
+constexpr size_t kParallelTetsDirectional = 20000;  // the exact Hessian's third derivatives: a few × its cost
 }  // namespace
 
 double ElasticEnergy::value(const VecX& x, const VecX& /*anchors*/) const {
@@ -97,7 +98,7 @@ void ElasticEnergy::hessian_values(const VecX& x, const VecX& /*anchors*/, Hessi
 }
 
 void ElasticEnergy::hessian_directional_values(const VecX& x, const VecX& /*anchors*/, const VecX& v, double* out) const {
-#pragma omp parallel for schedule(static) if (rest_.size() > 200)
+#pragma omp parallel for schedule(static) if (rest_.size() > kParallelTetsDirectional)
   for (int t = 0; t < num_tets(); ++t) {
     const Mat12 dK = tet_hessian_directional(corners(x, t), corners(v, t), rest_[t], mu_, kappa_);
     Eigen::Map<Mat12>(out + 144 * static_cast<size_t>(t)) = dK;

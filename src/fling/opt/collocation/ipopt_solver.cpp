@@ -16,6 +16,7 @@
 #include <limits>
 
 #include "fling/core/error.hpp"
+#include "fling/core/serial_products.hpp"
 #include "fling/core/interrupt.hpp"
 #include "fling/opt/collocation/collocation_problem.hpp"
 #include "fling/opt/collocation/ipopt_options.hpp"
@@ -303,6 +304,7 @@ double next_proximal_weight(const IpoptProximal& p, double rho, double alpha, do
 
 IpoptResult solve_ipopt(const Problem& problem, const MatX& U0, const IpoptSolverOptions& options,
                         const std::function<void(const IterationLog&)>& on_iteration) {
+  const SerialEigenProducts serial_products;
   FLING_CHECK(options.max_iterations >= 0, "", "solver/max_iterations", std::to_string(options.max_iterations),
               "must be >= 0");
   const IpoptProximal& px = options.proximal;

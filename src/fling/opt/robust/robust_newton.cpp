@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "fling/core/interrupt.hpp"
+#include "fling/core/serial_products.hpp"
 #include "fling/opt/line_search.hpp"
 
 namespace fling {
@@ -35,6 +36,7 @@ void keep(SolveResult& r, const RobustEvaluation& e, const MatX& U) {
 SolveResult solve_robust_newton(const RobustProblem& problem, const MatX& U0, const NewtonSolverOptions& options,
                                 const std::function<void(const IterationLog&)>& on_iteration) {
   options.validate();
+  const SerialEigenProducts serial_products;
   const auto start = std::chrono::steady_clock::now();
   const auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const int n = problem.num_steps(), nc = problem.num_controls();
