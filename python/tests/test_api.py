@@ -94,6 +94,15 @@ def test_ddp_returns_feedback_gains(scenes):
     assert "refined" not in plan.summary()
 
 
+def test_ddp_on_spline_knots_reaches_newtons_objective(scenes):
+    scene = fling.load_scene(scenes / "pendulum_hit_1.json")
+    newton = fling.solve(scene, "newton", knot_spacing=0.025, refine=1)
+    ddp = fling.solve(scene, "ddp", knot_spacing=0.025, refine=1)
+    assert ddp.knots is not None and ddp.knots.shape == newton.knots.shape
+    assert abs(ddp.objective - newton.objective) <= 1e-6 * newton.objective
+    assert ddp.feedback_gains == []  # a law on the knots is not a per-step law
+
+
 def test_scene_from_dict_equals_file(scenes):
     text = json.loads((scenes / "pendulum_hit_1.json").read_text())
     from_dict = fling.load_scene(text, folder=scenes)
