@@ -328,28 +328,29 @@ PYBIND11_MODULE(_fling, m) {
   // Issue 20: a plan on a plant (execute) and trial-to-trial correction; both return summary.json's text.
   m.def("_execute",
         [](ScenePtr scene, std::optional<MatX> controls, const std::string& csv, const std::string& plant,
-           const std::string& markers, double capture_rate, const std::string& out) {
+           const std::string& markers, double capture_rate, double lead, const std::string& out) {
           py::gil_scoped_release release;
           const CommandedTrajectory command = controls ? commanded_from_controls(*scene, *controls) : commanded_from_csv(*scene, csv);
-          PlanExecution e = execute_plan(*scene, command, read_plant(plant));
+          PlanExecution e = execute_plan(*scene, command, read_plant(plant), 0, lead);
           if (!markers.empty() && e.run.ok) capture_execution(e, markers, capture_rate);
           return out.empty() ? execution_summary_json(*scene, e) : write_execution_folder(out, *scene, e);
         },
         py::arg("scene"), py::arg("controls"), py::arg("csv"), py::arg("plant"), py::arg("markers"),
-        py::arg("capture_rate"), py::arg("out"));
+        py::arg("capture_rate"), py::arg("lead"), py::arg("out"));
   m.def("_correct",
         [](ScenePtr scene, std::optional<MatX> controls, const std::string& csv, const std::string& plant, int trials,
-           double tolerance, const std::string& out) {
+           double tolerance, double lead, const std::string& out) {
           py::gil_scoped_release release;
           const MatX U0 = controls ? *controls : controls_at_steps(*scene, commanded_from_csv(*scene, csv));
           CorrectSettings settings;
           settings.trials = trials;
           settings.tolerance = tolerance;
+          settings.lead = lead;
           const PlanCorrection c = correct_plan(*scene, U0, read_plant(plant), settings);
           return out.empty() ? correction_summary_json(*scene, c) : write_correction_folder(out, *scene, c);
         },
         py::arg("scene"), py::arg("controls"), py::arg("csv"), py::arg("plant"), py::arg("trials"), py::arg("tolerance"),
-        py::arg("out"));
+        py::arg("lead"), py::arg("out"));
   // Issue 21: the closed loop; returns summary.json's text.
   m.def("_control",
         [](ScenePtr scene, std::optional<MatX> controls, const std::string& csv, const std::string& plant,

@@ -19,6 +19,7 @@ struct ExecuteArgs {
   int trials = 3;
   double tolerance = 0;
   double lambda = CorrectSettings{}.lambda;
+  double lead = 0;
   std::string markers;
   double capture_rate = 100;
   bool quiet = false;
@@ -44,7 +45,7 @@ void print_misses(const char* what, const std::vector<TaskObservation>& obs, con
 
 void run_execute(const ExecuteArgs& args) {
   const Scene scene = load_scene(args.scene);
-  PlanExecution e = execute_plan(scene, commanded_from_csv(scene, plan_csv(args.plan)), plant_of(args));
+  PlanExecution e = execute_plan(scene, commanded_from_csv(scene, plan_csv(args.plan)), plant_of(args), 0, args.lead);
   if (!args.markers.empty() && e.run.ok) capture_execution(e, args.markers, args.capture_rate);
   write_execution_folder(args.out, scene, e);
   std::printf("%s on %s: %s (plant h = %g s, %.2f s, %.2f CPU s); results in %s/\n", scene.spec.name.c_str(),
@@ -62,6 +63,7 @@ void run_correct(const ExecuteArgs& args) {
   settings.trials = args.trials;
   settings.tolerance = args.tolerance;
   settings.lambda = args.lambda;
+  settings.lead = args.lead;
   const PlanCorrection c = correct_plan(scene, U0, plant_of(args), settings, [&](const CorrectionTrial& t) {
     if (args.quiet) return;
     std::fprintf(stderr, "  trial %d%s: max position miss %.3e m, Φ %.4e%s\n", t.trial, t.trial == 0 ? " (open loop)" : "",
@@ -78,6 +80,9 @@ void add_common(CLI::App* cmd, ExecuteArgs& args) {
   cmd->add_option("--plan", args.plan, "a plan's result folder (its controls.csv)")->required();
   cmd->add_option("--plant", args.plant, "plant file (.json): what reality differs in (docs/robustness.md)")->required();
   cmd->add_option("--refine", args.refine, "the plant runs at h/N (default: the plant file's, else 4)")->check(CLI::PositiveNumber);
+  cmd->add_option("--lead", args.lead,
+                  "send the plan this many seconds early (compensates a robot's known tracking delay; default 0)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet,-q", args.quiet, "no progress output");
 }
 

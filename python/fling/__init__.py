@@ -209,22 +209,23 @@ def _plan_source(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike):
 
 
 def execute(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: str | os.PathLike, *,
-            markers: str | os.PathLike | None = None, capture_rate: float = 100.0,
+            markers: str | os.PathLike | None = None, capture_rate: float = 100.0, lead: float = 0.0,
             out: str | os.PathLike | None = None) -> dict:
     """Runs a plan (a Plan, steps × joints, a result folder or a joint trajectory CSV) on the plant file's
     "reality", as ``fling execute``; returns summary.json's content (and writes the folder when ``out`` is given;
-    with ``markers``, a markers CSV, also the plant's motion capture, motion.csv, for ``identify``)."""
+    with ``markers``, a markers CSV, also the plant's motion capture, motion.csv, for ``identify``). ``lead``: the
+    plan goes to the robot this many seconds early (a known tracking delay)."""
     controls, csv = _plan_source(scene, plan)
     return json.loads(_fling._execute(scene, controls, csv, os.fspath(plant), os.fspath(markers) if markers else "",
-                                      float(capture_rate), os.fspath(out) if out else ""))
+                                      float(capture_rate), float(lead), os.fspath(out) if out else ""))
 
 
 def correct(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: str | os.PathLike, *, trials: int = 3,
-            tolerance: float = 0.0, out: str | os.PathLike | None = None) -> dict:
+            tolerance: float = 0.0, lead: float = 0.0, out: str | os.PathLike | None = None) -> dict:
     """Trial-to-trial correction of a plan on the plant, as ``fling correct``; returns summary.json's content (every
-    trial's misses), and writes the folder when ``out`` is given."""
+    trial's misses), and writes the folder when ``out`` is given. ``lead`` as in ``execute``."""
     controls, csv = _plan_source(scene, plan)
-    return json.loads(_fling._correct(scene, controls, csv, os.fspath(plant), trials, tolerance,
+    return json.loads(_fling._correct(scene, controls, csv, os.fspath(plant), trials, tolerance, float(lead),
                                       os.fspath(out) if out else ""))
 
 

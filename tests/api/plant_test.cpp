@@ -124,6 +124,33 @@ TEST(ExecutePlan, AnIdenticalPlantReproducesTheModel) {
               e4.run.task[0].distance, r2.task[0].distance);
 }
 
+TEST(ExecutePlan, ALeadCompensatesAKnownTrackingDelay) {
+  const Scene& scene = pendulum();
+  const CommandedTrajectory command = commanded_from_controls(scene, pendulum_plan(scene));
+  const PlanExecution on_time = execute_plan(scene, command, read_plant_text("{\"refine\": 1}", "same.json"));
+  const PlantSpec late = read_plant_text(R"({"refine": 1, "tracking": {"delay": 0.02}})", "late.json");
+  const PlanExecution uncompensated = execute_plan(scene, command, late);
+  const PlanExecution compensated = execute_plan(scene, command, late, 0, 0.02);
+  ASSERT_TRUE(on_time.run.ok && uncompensated.run.ok && compensated.run.ok);
+  const auto miss = [&](const PlanExecution& e) { return e.run.task[0].distance; };
+  std::printf("[lead] miss on time %.3e m, 20 ms late %.3e m, sent 20 ms early %.3e m\n", miss(on_time), miss(uncompensated),
+              miss(compensated));
+  // The plan's first 20 ms (the robot at rest, moving off with zero acceleration) are all the lead cannot give
+  // back: the hit within a tenth of a millimetre of the on-time one, where the delay moves it centimetres.
+  EXPECT_GT(std::abs(miss(uncompensated) - miss(on_time)), 1e-2);
+  EXPECT_LT(std::abs(miss(compensated) - miss(on_time)), 1e-4);
+  EXPECT_EQ(compensated.lead, 0.02);
+  // The model's prediction is the plan's own, whatever is sent.
+  EXPECT_EQ(compensated.model.task[0].distance, on_time.model.task[0].distance);
+  // advanced(): the samples after the lead, shifted; bad leads are errors naming the setting.
+  const CommandedTrajectory sent = advanced(command, 0.02);
+  ASSERT_EQ(sent.times.size() + 1, command.times.size());  // the pendulum's h is 1/90 s: one sample ≤ 20 ms
+  EXPECT_NEAR(sent.times.front(), command.times[1] - 0.02, 1e-15);
+  EXPECT_EQ(sent.positions.row(0), command.positions.row(1));
+  EXPECT_NE(error_of([&] { advanced(command, -0.01); }).find("lead"), std::string::npos);
+  EXPECT_NE(error_of([&] { advanced(command, 10.0); }).find("lead"), std::string::npos);
+}
+
 TEST(CorrectPlan, PendulumOnAMismatchedPlantReachesOneMillimetre) {
   const Scene& scene = pendulum();
   const MatX& U = pendulum_plan(scene);

@@ -81,6 +81,7 @@ void CorrectSettings::validate() const {
   FLING_CHECK(lambda_factor > 1 && std::isfinite(lambda_factor), "", "lambda_factor", std::to_string(lambda_factor), "must be > 1");
   FLING_CHECK(shrink > 0 && shrink < 1, "", "shrink", std::to_string(shrink), "must lie in (0, 1)");
   FLING_CHECK(tolerance >= 0 && std::isfinite(tolerance), "", "tolerance", std::to_string(tolerance), "must be >= 0 (m)");
+  FLING_CHECK(lead >= 0 && std::isfinite(lead), "", "lead", std::to_string(lead), "must be a finite time >= 0 s");
 }
 
 PlanCorrection correct_plan(const Scene& scene, const MatX& U0, const PlantSpec& plant_spec, const CorrectSettings& settings,
@@ -99,6 +100,7 @@ PlanCorrection correct_plan(const Scene& scene, const MatX& U0, const PlantSpec&
   FLING_CHECK(!c.observations.empty(), scene.spec.file, "/objective", "",
               "nothing to correct: the objective has no target, velocity target or placement");
   c.plant = build_plant(scene, plant_spec);
+  c.lead = settings.lead;
   const ControlLimits limits = controlled_limits(*scene.robot);
   const int n = problem.num_steps, nc = problem.num_controls();
 
@@ -107,7 +109,7 @@ PlanCorrection correct_plan(const Scene& scene, const MatX& U0, const PlantSpec&
     CorrectionTrial t;
     t.trial = k;
     t.controls = U;
-    t.run = run_plant(c.plant, c.observations, scene, commanded_from_controls(scene, U), k);
+    t.run = run_plant(c.plant, c.observations, scene, advanced(commanded_from_controls(scene, U), settings.lead), k);
     m = model_at(problem, c.observations, U);
     if (t.run.ok && m.ok) {
       t.measured_miss = misses(c.observations, t.run.residual);

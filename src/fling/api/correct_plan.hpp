@@ -25,6 +25,8 @@ struct CorrectSettings {
   double shrink = 0.25;
   /// Stop early once every target and placement miss measured is at most this (m); 0: run every trial.
   double tolerance = 0;
+  /// s ≥ 0: every trial's command goes to the plant this much early (advanced(): a known tracking delay).
+  double lead = 0;
   void validate() const;  ///< InputError naming the setting
 };
 
@@ -50,6 +52,7 @@ struct PlanCorrection {
   Plant plant;
   std::vector<CorrectionTrial> trials;
   int best_trial = 0;  ///< the last accepted trial: its plan is the corrected one
+  double lead = 0;     ///< CorrectSettings::lead
   double cpu_seconds = 0;
 };
 

@@ -63,6 +63,22 @@ MatX controls_at_steps(const Scene& scene, const CommandedTrajectory& command) {
                                 {VecX::Zero(nc), VecX::Zero(nc)}, step_times(scene.spec.time_step, scene.spec.steps));
 }
 
+CommandedTrajectory advanced(const CommandedTrajectory& command, double lead) {
+  FLING_CHECK(std::isfinite(lead) && lead >= 0, "", "lead", std::to_string(lead), "must be a finite time >= 0 s");
+  if (lead == 0) return command;
+  FLING_CHECK(!command.times.empty() && lead < command.times.back(), "", "lead", std::to_string(lead),
+              "must be shorter than the command (", command.times.empty() ? 0.0 : command.times.back(), " s)");
+  CommandedTrajectory sent;
+  std::vector<Eigen::Index> kept;
+  for (size_t k = 0; k < command.times.size(); ++k)
+    if (command.times[k] > lead) {
+      sent.times.push_back(command.times[k] - lead);
+      kept.push_back(static_cast<Eigen::Index>(k));
+    }
+  sent.positions = command.positions(kept, Eigen::placeholders::all);
+  return sent;
+}
+
 Plant build_plant(const Scene& model_scene, const PlantSpec& spec) {
   FLING_CHECK(model_scene.has_robot(), model_scene.spec.file, "/robot", "", "a plant runs a robot scene's joint trajectory");
   Plant p;
@@ -130,14 +146,16 @@ ModelPrediction predict(const Scene& scene, const std::vector<TaskObservation>& 
   return m;
 }
 
-PlanExecution execute_plan(const Scene& scene, const CommandedTrajectory& command, const PlantSpec& plant, int trial) {
+PlanExecution execute_plan(const Scene& scene, const CommandedTrajectory& command, const PlantSpec& plant, int trial,
+                           double lead) {
   FLING_CHECK(scene.spec.objective.has_value(), scene.spec.file, "/objective", "",
               "executing a plan reports its task: the scene needs an objective");
   const std::clock_t cpu = std::clock();
   PlanExecution e;
   e.observations = task_observations(scene);
   e.plant = build_plant(scene, plant);
-  e.run = run_plant(e.plant, e.observations, scene, command, trial);
+  e.lead = lead;
+  e.run = run_plant(e.plant, e.observations, scene, advanced(command, lead), trial);
   e.model = predict(scene, e.observations, command);
   e.cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
   return e;

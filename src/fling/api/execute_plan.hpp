@@ -31,6 +31,11 @@ CommandedTrajectory commanded_from_csv(const Scene& scene, const std::string& pa
 CommandedTrajectory commanded_from_controls(const Scene& scene, const MatX& controls);
 /// The command sampled at the scene's steps (linear interpolation): #steps × n_c.
 MatX controls_at_steps(const Scene& scene, const CommandedTrajectory& command);
+/// The command sent `lead` seconds early, q_sent(t) = q(t + lead): what compensates a robot's known tracking
+/// delay d (lead = d; the joints then follow q itself after t = d, and move towards it from the start before).
+/// The samples after `lead`, shifted; the robot ramps from its initial configuration to the first. InputError
+/// for a lead that is negative, not finite, or not before the command's last sample.
+CommandedTrajectory advanced(const CommandedTrajectory& command, double lead);
 
 /// The plant, built once: its scene (overrides, h/refine, its own initial equilibrium) and tracking.
 struct Plant {
@@ -76,14 +81,17 @@ struct PlanExecution {
   ModelPrediction model;
   /// A motion capture of the plant's run (capture_execution), for `fling identify`; empty: none.
   MotionData capture;
+  double lead = 0;  ///< s: the command went to the plant this much early (advanced())
   double cpu_seconds = 0;
 };
 
 /// Markers (a markers CSV) on the plant's motion at `rate` Hz with the plant's noise and seed, in the
 /// identification's format: execution.capture. InputError naming the file for a marker outside the mesh.
 void capture_execution(PlanExecution& execution, const std::string& markers_csv, double rate);
-/// The plan on the plant, and the model's prediction. InputError as build_plant's, or a scene without objective.
-PlanExecution execute_plan(const Scene& scene, const CommandedTrajectory& command, const PlantSpec& plant, int trial = 0);
+/// The plan on the plant (sent `lead` s early: advanced()), and the model's prediction of the plan itself.
+/// InputError as build_plant's and advanced()'s, or a scene without objective.
+PlanExecution execute_plan(const Scene& scene, const CommandedTrajectory& command, const PlantSpec& plant, int trial = 0,
+                           double lead = 0);
 
 /// The result folder of an execution: the plant's motion as a simulation's folder (mesh.pvd, states.csv,
 /// robot.pvd, controls.csv = the executed joints, index.html), the model's prediction beside it

@@ -124,6 +124,7 @@ std::string execution_summary_json(const Scene& scene, const PlanExecution& e, c
   s["task"] = metrics_json(e.run.task);
   s["measured"] = observations_json(e.observations, &e.run.measured, nullptr);
   s["model"] = {{"task", metrics_json(e.model.task)}, {"observed", observations_json(e.observations, &e.model.observed, nullptr)}};
+  s["lead"] = e.lead;
   s["plant_seconds"] = e.run.seconds;
   s["cpu_seconds"] = e.cpu_seconds;
   add_files(s, files);
@@ -148,6 +149,7 @@ std::string correction_summary_json(const Scene& scene, const PlanCorrection& c,
   }
   s["trials"] = trials;
   s["best_trial"] = c.best_trial;
+  s["lead"] = c.lead;
   s["status"] = "ok";
   s["cpu_seconds"] = c.cpu_seconds;
   add_files(s, files);
