@@ -6,10 +6,11 @@ by fitting two motions jointly.
 The truth is the sheet with η = 0.3 Pa·s (Kelvin–Voigt) and ζ = 0.5 1/s (mass-proportional), BDF2 at
 h = 2.5 ms, captured by 10 markers at 100 Hz with 1 mm noise. Motion A is the sheet's Table I plan; motion B
 the same plan with a wrist shake (it makes the sheet deform fast while it moves slowly, which is what tells
-the strain-rate damping from the drag); motion C, held out, a different shake. Every parameter starts 2×
-off; the fit runs at the truth's h.
+the strain-rate damping from the drag); motion C, held out, a different shake; motion D a flick of the wrist
+from the plan's start pose, then still (the sheet swings and flaps freely). Every parameter starts 2× off;
+the fit runs at the truth's h.
 
-    /usr/bin/python3 scripts/identify_cloth.py [--fling build/fling] [--out DIR] [--fits joint,a,b] [--seed 1]
+    /usr/bin/python3 scripts/identify_cloth.py [--fling build/fling] [--out DIR] [--fits a,joint,abd] [--seed 1]
 """
 import argparse
 import csv
@@ -67,6 +68,21 @@ def shaken(header, rows, shakes):
     return out
 
 
+def flicked(header, rows, joint, amplitude):
+    """The start of the plan's pose held, plus a quick flick (a smooth bump, 0.1 → 0.25 s) of one joint, then
+    still: the hanging sheet swings and flaps freely for the rest of the horizon, two modes decaying at the
+    rates the two dampings set differently (ζ for both alike, η much more for the faster bending)."""
+    initial = rows[0][1:]
+    out = []
+    for k in range(STEPS + 1):
+        t = k * H
+        u = list(initial)
+        if 0.1 <= t <= 0.25:
+            u[header.index(joint) - 1] += amplitude * math.sin(math.pi * (t - 0.1) / 0.15) ** 2
+        out.append([t] + u)
+    return out
+
+
 def write_controls(path, header, rows):
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
@@ -92,7 +108,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--fling", default=str(ROOT / "build" / "fling"))
     ap.add_argument("--out", default=str(ROOT / "out" / "identify_cloth"))
-    ap.add_argument("--fits", default="joint,a,b", help="which fits: joint (motions A and B), a (A alone), b (B alone)")
+    ap.add_argument("--fits", default="a,joint,abd",
+                    help="which fits: a, b, d alone, joint (A and B), ad, abd (A, B and D); C is held out")
     ap.add_argument("--seed", type=int, default=1, help="the noise seed of motion A (B and C: the next two)")
     a = ap.parse_args()
     out = Path(a.out)
@@ -102,12 +119,14 @@ def main():
 
     run([a.fling, "solve", ROOT / "scenes" / "cloth_toss_1arm.json", "--quiet", "--refine", "1", "--out", out / "plan"])
     header, plan = read_controls(out / "plan" / "controls.csv")
-    motions = {"a": [], "b": [("yumi_joint_6_l", 0.12, 4.0), ("yumi_joint_5_l", 0.08, 4.0)],
-               "c": [("yumi_joint_6_l", -0.10, 2.5), ("yumi_joint_4_l", 0.06, 3.0)]}
+    motions = {"a": shaken(header, plan, []),
+               "b": shaken(header, plan, [("yumi_joint_6_l", 0.12, 4.0), ("yumi_joint_5_l", 0.08, 4.0)]),
+               "c": shaken(header, plan, [("yumi_joint_6_l", -0.10, 2.5), ("yumi_joint_4_l", 0.06, 3.0)]),
+               "d": flicked(header, plan, "yumi_joint_6_l", 0.3)}
     data = {}
-    for seed, (m, shakes) in enumerate(motions.items(), start=a.seed):
+    for seed, (m, rows) in enumerate(motions.items(), start=a.seed):
         controls = out / f"controls_{m}.csv"
-        write_controls(controls, header, shaken(header, plan, shakes))
+        write_controls(controls, header, rows)
         truth = out / f"truth_{m}.json"
         truth.write_text(json.dumps(scene_for(base, f"cloth_truth_{m}", controls, True), indent=1))
         model = out / f"model_{m}.json"
@@ -118,7 +137,7 @@ def main():
 
     params = ",".join(TRUTH)
     init = ",".join(f"{k}={v}" for k, v in START.items())
-    fits = {"joint": ["a", "b"], "a": ["a"], "b": ["b"]}
+    fits = {"joint": ["a", "b"], "a": ["a"], "b": ["b"], "d": ["d"], "abd": ["a", "b", "d"], "ad": ["a", "d"]}
     rows = []
     for fit in a.fits.split(","):
         folder = out / f"fit_{fit}"

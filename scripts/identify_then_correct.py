@@ -26,6 +26,37 @@ def run(cmd, quiet=True):
     return subprocess.run([str(c) for c in cmd], check=True, capture_output=quiet, text=True).stdout
 
 
+def read_trajectory(path):
+    """A joint trajectory CSV: times and rows of joint values (the header's order)."""
+    with open(path) as f:
+        rows = [line.strip().split(",") for line in f if line.strip() and not line.startswith("#")]
+    return [float(r[0]) for r in rows[1:]], [[float(v) for v in r[1:]] for r in rows[1:]]
+
+
+def at(times, values, t):
+    """Linear interpolation; before the first sample the first value (the robot at rest)."""
+    if t <= times[0]:
+        return values[0]
+    for k in range(1, len(times)):
+        if t <= times[k]:
+            s = (t - times[k - 1]) / (times[k] - times[k - 1])
+            return [a + s * (b - a) for a, b in zip(values[k - 1], values[k])]
+    return values[-1]
+
+
+def tracking_delay(commanded, executed):
+    """The delay d that best explains the encoders: min over d of Σ_t ‖q_executed(t) − q_commanded(t − d)‖²
+    (a grid of 0.25 ms up to 100 ms, then a parabola through the best three)."""
+    ct, cv = read_trajectory(commanded)
+    et, ev = read_trajectory(executed)
+    grid = [0.00025 * k for k in range(401)]
+    cost = [sum(sum((a - b) ** 2 for a, b in zip(q, at(ct, cv, t - d))) for t, q in zip(et, ev)) for d in grid]
+    k = min(range(1, len(grid) - 1), key=lambda i: cost[i])
+    a, b, c = cost[k - 1], cost[k], cost[k + 1]
+    shift = 0.5 * (a - c) / (a - 2 * b + c) if a - 2 * b + c > 0 else 0.0
+    return grid[k] + shift * 0.00025
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--fling", default=str(ROOT / "build" / "fling"))
@@ -37,6 +68,9 @@ def main():
     ap.add_argument("--params", default="density,shear_modulus,bulk_modulus,damping",
                     help="what to identify (density matters through contact and the attachments' coupling)")
     ap.add_argument("--lambda", dest="lam", type=float, default=1e-8, help="the corrector's initial λ")
+    ap.add_argument("--lead", default="auto",
+                    help="send the re-planned throws this early, s: 'auto' estimates the robot's tracking delay from "
+                         "throw 0's encoders against its command; 'none' sends them on time")
     a = ap.parse_args()
     out = Path(a.out) if a.out else ROOT / "out" / "identify_then_correct" / a.scene
     out.mkdir(parents=True, exist_ok=True)
@@ -71,9 +105,14 @@ def main():
     # The same plant, relative to the identified model's file: absolute values, at its step.
     (out / "plant_fine.json").write_text(json.dumps(dict(plant, refine=1 if a.replan_step == "plant" else 4), indent=1))
     run([a.fling, "solve", identified_scene, "--quiet", "--refine", "1", "--out", out / "replanned"])
+    lead = {"none": 0.0, "auto": None}.get(a.lead)
+    if lead is None:
+        lead = float(a.lead) if a.lead != "auto" else tracking_delay(out / "nominal" / "controls.csv",
+                                                                   out / "trial_0" / "controls.csv")
+    print(f"lead: {lead * 1e3:.2f} ms (the plant's delay: {plant['tracking']['delay'] * 1e3:g} ms)")
     subprocess.run([a.fling, "correct", identified_scene, "--plan", out / "replanned", "--plant",
                           out / "plant_fine.json", "--trials", str(a.trials), "--lambda", str(a.lam),
-                          "--out", out / "corrected"],
+                          "--lead", str(lead), "--out", out / "corrected"],
                          check=True, capture_output=True, text=True)
     identified = json.loads((out / "identified" / "identified.json").read_text())["parameters"]
     t0 = json.loads((out / "trial_0" / "summary.json").read_text())
