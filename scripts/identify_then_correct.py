@@ -104,7 +104,17 @@ def main():
     identified_scene.write_text(json.dumps(fine, indent=1))
     # The same plant, relative to the identified model's file: absolute values, at its step.
     (out / "plant_fine.json").write_text(json.dumps(dict(plant, refine=1 if a.replan_step == "plant" else 4), indent=1))
-    run([a.fling, "solve", identified_scene, "--quiet", "--refine", "1", "--out", out / "replanned"])
+    if a.replan_step == "plant":
+        # At the scene's h first, then at the plant's step from that plan (the accuracy loop's way: from
+        # scratch at 160 steps the one-arm cloth's Newton crawled, 48 iterations without converging).
+        coarse = dict(fine, integrator=scene["integrator"], name=f"{a.scene}_identified_coarse")
+        coarse_scene = out / f"{a.scene}_identified_coarse.json"
+        coarse_scene.write_text(json.dumps(coarse, indent=1))
+        run([a.fling, "solve", coarse_scene, "--quiet", "--refine", "1", "--out", out / "replanned_coarse"])
+        run([a.fling, "solve", identified_scene, "--quiet", "--refine", "1", "--initial",
+             out / "replanned_coarse" / "controls.csv", "--out", out / "replanned"])
+    else:
+        run([a.fling, "solve", identified_scene, "--quiet", "--refine", "1", "--out", out / "replanned"])
     lead = {"none": 0.0, "auto": None}.get(a.lead)
     if lead is None:
         lead = float(a.lead) if a.lead != "auto" else tracking_delay(out / "nominal" / "controls.csv",
