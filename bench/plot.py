@@ -39,6 +39,12 @@ def sizes(r):
     return f"n_t={r['n_t']}, n_s={r['n_s']}, n_c={r['n_c']}, n_z={r['n_z']}"
 
 
+def failed(p):
+    """A point whose solver stopped on a failure (e.g. Ipopt's restoration): its time per iteration is not one."""
+    status = p.get("solver_status", "")
+    return "fail" in status.lower() or "FAILURE" in status
+
+
 def per_iteration_split(iterations):
     """Mean wall seconds per iteration (iterations >= 1) spent in rollouts (line search) and in the rest."""
     its = [r for r in iterations if int(r["iteration"]) >= 1]
@@ -50,7 +56,7 @@ def per_iteration_split(iterations):
 
 
 FIG3_TITLE = "Fig. 3: time per iteration vs horizon (same duration, h = T / n_t; ✗ = stopped)"
-KNOTS_TITLE = "Knots fixed (every 25 ms): time per iteration vs horizon (h = T / n_t; ✗ = stopped)"
+KNOTS_TITLE = "Knots every 25 ms: time per iteration vs n_t\n(h = T / n_t; ✗ = stopped or failed)"
 
 
 def fig3(d, points, iterations, md, figure="fig3", title=FIG3_TITLE):
@@ -71,14 +77,15 @@ def fig3(d, points, iterations, md, figure="fig3", title=FIG3_TITLE):
         for solver in dict.fromkeys(p["solver"] for p in pts if p["scene"] == scene):
             color, marker = SOLVER_STYLE.get(solver, ("k", "."))
             rows = [p for p in pts if p["scene"] == scene and p["solver"] == solver]
-            ok = [p for p in rows if fnum(p["cpu_per_iteration"]) > 0]
+            ok = [p for p in rows if fnum(p["cpu_per_iteration"]) > 0 and not failed(p)]
             xs = [int(p["n_t"]) for p in ok]
             ax.plot(xs, [fnum(p["cpu_per_iteration"]) for p in ok], color=color, marker=marker, label=f"{solver} (CPU)")
             ax.plot(xs, [fnum(p["wall_per_iteration"]) for p in ok], color=color, ls=":", label=f"{solver} (wall)")
             for p in rows:
-                if p["status"] != "finished":
+                if p["status"] != "finished" or failed(p):
                     y = fnum(p["cpu_per_iteration"])
-                    ax.annotate("✗ " + p["status"].split(":")[0], (int(p["n_t"]), y if y > 0 else ax.get_ylim()[1]),
+                    why = p["status"] if p["status"] != "finished" else p["solver_status"]
+                    ax.annotate("✗ " + why.split(":")[0].split(" ")[0], (int(p["n_t"]), y if y > 0 else ax.get_ylim()[1]),
                                 color=color, fontsize=7)
         ns = next((p for p in pts if p["scene"] == scene and p["n_s"]), None)
         sub = f"n_s={ns['n_s']}, n_c={ns['n_c']}" if ns else ""
@@ -94,12 +101,12 @@ def fig3(d, points, iterations, md, figure="fig3", title=FIG3_TITLE):
     for row in axes:
         row[0].set_ylabel("seconds per iteration")
     axes[0][0].legend(fontsize=7)
-    fig.suptitle(title, fontsize=10)
+    fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(d, f"{figure}.png"), dpi=110)
     plt.close(fig)
 
-    md.append(f"### {title.split(':')[0]}: seconds per iteration\n")
+    md.append(f"### {title.split(':')[0].splitlines()[0]}: seconds per iteration\n")
     md.append("| scene | n_t | n_s | n_c | n_z | knots | solver | status | its | CPU s/it | wall s/it | wall s/it in rollouts | wall s/it in derivatives + solve | peak RSS MB |")
     md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for p in pts:
@@ -136,7 +143,7 @@ def convergence(d, name, title, rows, key, ylabel, md_rows, x="iteration"):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=7)
     axes[0][0].set_ylabel(ylabel)
-    fig.suptitle(title, fontsize=10)
+    fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(d, name), dpi=110)
     plt.close(fig)
