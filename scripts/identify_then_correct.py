@@ -71,7 +71,11 @@ def main():
     ap.add_argument("--lead", default="auto",
                     help="send the re-planned throws this early, s: 'auto' estimates the robot's tracking delay from "
                          "throw 0's encoders against its command; 'none' sends them on time")
+    ap.add_argument("--report-only", action="store_true", help="run nothing: the table and plot of an earlier run's --out")
     a = ap.parse_args()
+    global run
+    if a.report_only:
+        run = lambda cmd: None  # noqa: E731  (every file is already there)
     out = Path(a.out) if a.out else ROOT / "out" / "identify_then_correct" / a.scene
     out.mkdir(parents=True, exist_ok=True)
     scene = json.loads(strip_comments((ROOT / "scenes" / f"{a.scene}.json").read_text()))
@@ -120,10 +124,8 @@ def main():
         lead = float(a.lead) if a.lead != "auto" else tracking_delay(out / "nominal" / "controls.csv",
                                                                    out / "trial_0" / "controls.csv")
     print(f"lead: {lead * 1e3:.2f} ms (the plant's delay: {plant['tracking']['delay'] * 1e3:g} ms)")
-    subprocess.run([a.fling, "correct", identified_scene, "--plan", out / "replanned", "--plant",
-                          out / "plant_fine.json", "--trials", str(a.trials), "--lambda", str(a.lam),
-                          "--lead", str(lead), "--out", out / "corrected"],
-                         check=True, capture_output=True, text=True)
+    run([a.fling, "correct", identified_scene, "--plan", out / "replanned", "--plant", out / "plant_fine.json",
+         "--trials", a.trials, "--lambda", a.lam, "--lead", lead, "--out", out / "corrected"])
     identified = json.loads((out / "identified" / "identified.json").read_text())["parameters"]
     t0 = json.loads((out / "trial_0" / "summary.json").read_text())
     c = json.loads((out / "corrected" / "summary.json").read_text())
@@ -146,6 +148,37 @@ def main():
         flag = "" if t["accepted"] else " (rejected)"
         miss = {m["name"]: m["miss"] for m in t["true"]}
         print(f"| {t['trial'] + 1} | {what}{flag} | " + " | ".join(f"{scale[n] * miss[n]:.2f}" for n in names) + " |")
+    plot(out, a.scene, names, unit, scale, true0, c["trials"])
+
+
+def plot(out, scene, names, unit, scale, true0, trials):
+    """miss_per_throw.png: every task term's true miss per throw (log scale), rejected throws hollow."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("no matplotlib (Debian's python3-matplotlib, for /usr/bin/python3): no plot", file=sys.stderr)
+        return
+    fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names), 3.2), squeeze=False)
+    for ax, n in zip(axes[0], names):
+        xs = [0] + [t["trial"] + 1 for t in trials]
+        ys = [scale[n] * true0[n]] + [scale[n] * {m["name"]: m["miss"] for m in t["true"]}[n] for t in trials]
+        accepted = [True] + [t["accepted"] for t in trials]
+        ax.semilogy(xs, ys, "-", color="tab:blue", lw=1)
+        ax.semilogy([x for x, k in zip(xs, accepted) if k], [y for y, k in zip(ys, accepted) if k], "o", color="tab:blue",
+                    label="accepted")
+        ax.semilogy([x for x, k in zip(xs, accepted) if not k], [y for y, k in zip(ys, accepted) if not k], "o",
+                    mfc="none", color="tab:blue", label="rejected")
+        ax.set_xticks(xs)
+        ax.set_xlabel("throw (0 nominal, 1 re-planned on the identified material, then corrections)", fontsize=7)
+        ax.set_ylabel(f"{n} miss, {unit[n]}")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle(f"{scene} on the mismatched plant: identify from throw 0, re-plan, correct", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "miss_per_throw.png", dpi=110)
+    print(f"wrote {out / 'miss_per_throw.png'}", file=sys.stderr)
 
 
 if __name__ == "__main__":
