@@ -12,6 +12,7 @@
 
 #include "support/cli_run.hpp"
 #include "support/mesh_checks.hpp"
+#include "support/timing.hpp"
 
 namespace {
 
@@ -19,6 +20,7 @@ using fling::testing::CliRun;
 using fling::testing::kScenes;
 using fling::testing::run_cli;
 using fling::testing::TempDir;
+using fling::testing::time_bound;
 
 std::string read(const std::string& path) {
   std::ifstream in(path);
@@ -46,7 +48,7 @@ TEST(CheckInput, SpecialFilesFailAtOnceWithTheirName) {
   for (const std::string name : {"zero.json", "dir.json", "a.json"}) {
     const auto start = std::chrono::steady_clock::now();
     const CliRun r = run_cli("check " + tmp.path(name));
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0) << name;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(5.0)) << name;
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("fling: error: " + tmp.path(name) + ": "), std::string::npos) << r.output;
   }
@@ -63,7 +65,7 @@ TEST(CheckInput, HugeSizesAreSizeErrorsWithoutWorkFirst) {
         {"box.json", box, "/object/mesh/box/nodes = [1000,1000,1000]: the number of nodes is 1000000000"}}) {
     const auto start = std::chrono::steady_clock::now();
     const CliRun r = run_cli("check " + tmp.write(name, text));
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0) << name;
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(2.0)) << name;
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("bad_alloc"), std::string::npos) << r.output;

@@ -11,6 +11,7 @@
 
 #include "fling/core/limits.hpp"
 #include "support/mesh_checks.hpp"
+#include "support/timing.hpp"
 
 namespace fling {
 namespace {
@@ -18,6 +19,7 @@ namespace {
 using testing::contains;
 using testing::input_error_of;
 using testing::TempDir;
+using testing::time_bound;
 
 TEST(InputFile, ReadsARegularFileWhole) {
   TempDir tmp;
@@ -50,7 +52,7 @@ TEST(InputFile, SymlinkToDevZeroIsRefusedAtOnce) {
   std::filesystem::create_symlink("/dev/zero", tmp.path("zero.json"));
   const auto start = std::chrono::steady_clock::now();
   const auto e = input_error_of([&] { read_input_file(tmp.path("zero.json"), "scene file", kMaxTextInputBytes); });
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(1.0));
   ASSERT_TRUE(e);
   EXPECT_TRUE(contains(e->what(), "zero.json: the scene file is a character device, not a regular file"));
   EXPECT_TRUE(contains(input_file_problem(tmp.path("zero.json")), "character device"));

@@ -10,6 +10,7 @@
 #include "fling/mesh/msh_reader.hpp"
 #include "fling/mesh/tetgen_reader.hpp"
 #include "support/mesh_checks.hpp"
+#include "support/timing.hpp"
 
 namespace fling {
 namespace {
@@ -17,6 +18,7 @@ namespace {
 using testing::contains;
 using testing::input_error_of;
 using testing::replaced;
+using testing::time_bound;
 
 // The unit corner tet and a fifth point: tets (0 1 2 3) and (1 2 3 4).
 std::string node_file(const std::string& header, const std::string& fifth = "4 1 1 1") {
@@ -54,7 +56,7 @@ TEST(MeshInputLimits, TetgenHeaderOf1e9PointsIsASizeErrorBeforeAllocating) {
   const auto tets = input_error_of([] { read_tetgen_text(node_file("5 3 0 0"), "1000000000 4 0\n", "m.node", "m.ele"); });
   ASSERT_TRUE(tets);
   EXPECT_TRUE(contains(tets->what(), "m.ele: header line 1 = 1000000000: the number of tetrahedra is 1000000000"));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(1.0));
   EXPECT_EQ(read_tetgen_text(node_file("5 3 0 0"), kEle, "m.node", "m.ele").num_tets(), 2);
 }
 

@@ -14,6 +14,7 @@
 #include "fling/scene/scene.hpp"
 #include "fling/scene/scene_spec.hpp"
 #include "support/mesh_checks.hpp"
+#include "support/timing.hpp"
 
 namespace fling {
 namespace {
@@ -21,6 +22,7 @@ namespace {
 using testing::contains;
 using testing::input_error_of;
 using testing::TempDir;
+using testing::time_bound;
 
 const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
 
@@ -119,7 +121,7 @@ TEST(SceneInputLimits, HugeStepCountIsASizeErrorAtOnce) {
     EXPECT_TRUE(contains(memory->what(), "/integrator/steps = 7000: a trajectory of 7000 steps of 100000 nodes "
                                          "needs about"));
   }
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(5.0));
 }
 
 TEST(SceneInputLimits, HugeBoxesAreSizeErrorsNotOverflowOrBadAlloc) {
@@ -137,7 +139,7 @@ TEST(SceneInputLimits, HugeBoxesAreSizeErrorsNotOverflowOrBadAlloc) {
   const auto direct = input_error_of([] { box_mesh(1 << 20, 1 << 20, 4, Vec3::Ones()); });
   ASSERT_TRUE(direct);
   EXPECT_TRUE(contains(direct->what(), "the number of nodes is 4398046511104"));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(5.0));
 }
 
 TEST(SceneInputLimits, InvalidUtf8InAShownValueIsReplacedNotAnInternalError) {
