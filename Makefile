@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps configure build build-demo demo test sanitize fuzz bench experiments install clean
+.PHONY: all deps configure build build-demo demo test sanitize-build sanitize sanitize-ci fuzz bench experiments install clean
 
 all: build
 
@@ -32,21 +32,34 @@ test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 # The whole test suite built with AddressSanitizer + UndefinedBehaviorSanitizer (g++, -O1, asserts on) in its
-# own build folder; benchmarks, the browser viewer and the Python module off.
+# own build folder; benchmarks, the browser viewer and the Python module off. SANITIZE_TESTS (a regex on the
+# paths under tests/) compiles only some of the test sources; empty: all (docs/reliability.md has the timings).
 SANITIZE_BUILD ?= build-sanitize
+SANITIZE_TESTS ?=
 SANITIZE_FLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
 # install_consumer links an unsanitized project against the sanitized libraries: not meaningful here.
 SANITIZE_CTEST_ARGS ?= -E install_consumer
-sanitize: deps
+sanitize-build: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$(SANITIZE_FLAGS)" \
 	  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-	  -DFLING_BUILD_BENCH=OFF -DFLING_BUILD_VIEWER=OFF -DFLING_BUILD_PYTHON=OFF $(CMAKE_ARGS) > $(SANITIZE_BUILD).configure.log 2>&1 \
+	  -DFLING_BUILD_BENCH=OFF -DFLING_BUILD_VIEWER=OFF -DFLING_BUILD_PYTHON=OFF -DFLING_TEST_SOURCES_REGEX='$(SANITIZE_TESTS)' \
+	  $(CMAKE_ARGS) > $(SANITIZE_BUILD).configure.log 2>&1 \
 	  || (cat $(SANITIZE_BUILD).configure.log; exit 1)
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+
+sanitize: sanitize-build
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp \
 	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
+
+# CI's share of it (.ci/run, after make test; the whole sanitized build alone is ~37 CPU minutes, more than CI
+# has): the same build in build-sanitize-ci/ with the input-facing tests only: the readers and their limits
+# (core, mesh, io/csv, URDF, scene JSON), the CLI's error paths, the derivative checks of the energies, the
+# kinematics and the control derivatives, small physics scenes, and the corpora replays (always built).
+SANITIZE_CI_TESTS = ^(core/|mesh/|io/(csv|robot_frames_csv)_|robot/(urdf_|robot_model_|kinematics_derivatives_)|scene/(scene|scene_input_limits|objective_spec)_test|apps/check_input_|physics/|sim/control_derivatives_|validation/(free_fall|momentum|pendulum_period)_)
+sanitize-ci:
+	@$(MAKE) --no-print-directory sanitize SANITIZE_BUILD=build-sanitize-ci SANITIZE_TESTS='$(SANITIZE_CI_TESTS)'
 
 # The fuzz targets (fuzz/, libFuzzer with clang-14, ASan + UBSan) in their own build folder, each run for
 # FUZZ_SECONDS from its committed seeds (fuzz/run.sh; FUZZ_TARGETS="msh urdf" for a subset; FUZZ_RUNS=N to stop
@@ -80,4 +93,4 @@ install: build
 	@bash scripts/python-path.sh $(PREFIX)
 
 clean:
-	rm -rf $(BUILD) $(BUILD).configure.log $(SANITIZE_BUILD) $(SANITIZE_BUILD).configure.log $(FUZZ_BUILD) $(FUZZ_BUILD).configure.log
+	rm -rf $(BUILD) $(BUILD).configure.log $(SANITIZE_BUILD) $(SANITIZE_BUILD).configure.log build-sanitize-ci build-sanitize-ci.configure.log $(FUZZ_BUILD) $(FUZZ_BUILD).configure.log

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages fling needs to build, test and benchmark (and, for `make fuzz`, clang-14 with
-# libFuzzer and the sanitizer runtimes, and clang's OpenMP).
+# libFuzzer and the sanitizer runtimes, and clang's OpenMP; for `make sanitize`, g++ 12's ASan and UBSan
+# runtimes, which build-essential already pulls in through libgcc-12-dev: named so that they are checked).
 # Does nothing when they are all present. Needs root (or sudo) only when something is missing.
 # The browser viewer (web/viewer) also needs Node.js and npm, which these machines already have (nodejs from
 # NodeSource, npm with it, not as Debian packages): they are checked, not installed. Its npm packages come
@@ -19,6 +20,7 @@ packages=(
   libopenblas0-pthread
   chromium
   clang-14 libclang-rt-14-dev libomp-14-dev
+  libasan8 libubsan1
 )
 
 for tool in node npm; do
