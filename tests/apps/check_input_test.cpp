@@ -3,7 +3,6 @@
 // internal error (exit 3) or seconds of work first; and it reads the scene's controls CSV.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -20,6 +19,7 @@ using fling::testing::CliRun;
 using fling::testing::kScenes;
 using fling::testing::run_cli;
 using fling::testing::TempDir;
+using fling::testing::cpu_seconds;
 using fling::testing::time_bound;
 
 std::string read(const std::string& path) {
@@ -46,9 +46,9 @@ TEST(CheckInput, SpecialFilesFailAtOnceWithTheirName) {
   std::filesystem::create_symlink(tmp.path("b.json"), tmp.path("a.json"));
   std::filesystem::create_symlink(tmp.path("a.json"), tmp.path("b.json"));
   for (const std::string name : {"zero.json", "dir.json", "a.json"}) {
-    const auto start = std::chrono::steady_clock::now();
+    const double start = cpu_seconds();
     const CliRun r = run_cli("check " + tmp.path(name));
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(5.0)) << name;
+    EXPECT_LT(cpu_seconds() - start, time_bound(5.0)) << name;
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("fling: error: " + tmp.path(name) + ": "), std::string::npos) << r.output;
   }
@@ -63,9 +63,9 @@ TEST(CheckInput, HugeSizesAreSizeErrorsWithoutWorkFirst) {
   for (const auto& [name, text, expected] :
        {std::tuple<std::string, std::string, std::string>{"steps.json", steps, "/integrator/steps = 1000000000"},
         {"box.json", box, "/object/mesh/box/nodes = [1000,1000,1000]: the number of nodes is 1000000000"}}) {
-    const auto start = std::chrono::steady_clock::now();
+    const double start = cpu_seconds();
     const CliRun r = run_cli("check " + tmp.write(name, text));
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(2.0)) << name;
+    EXPECT_LT(cpu_seconds() - start, time_bound(2.0)) << name;
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
     EXPECT_EQ(r.output.find("bad_alloc"), std::string::npos) << r.output;

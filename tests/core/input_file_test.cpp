@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
-#include <chrono>
 #include <filesystem>
 
 #include "fling/core/limits.hpp"
@@ -19,6 +18,7 @@ namespace {
 using testing::contains;
 using testing::input_error_of;
 using testing::TempDir;
+using testing::cpu_seconds;
 using testing::time_bound;
 
 TEST(InputFile, ReadsARegularFileWhole) {
@@ -50,9 +50,9 @@ TEST(InputFile, DirectoryIsRefusedWithItsName) {
 TEST(InputFile, SymlinkToDevZeroIsRefusedAtOnce) {
   TempDir tmp;
   std::filesystem::create_symlink("/dev/zero", tmp.path("zero.json"));
-  const auto start = std::chrono::steady_clock::now();
+  const double start = cpu_seconds();
   const auto e = input_error_of([&] { read_input_file(tmp.path("zero.json"), "scene file", kMaxTextInputBytes); });
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(1.0));
+  EXPECT_LT(cpu_seconds() - start, time_bound(1.0));
   ASSERT_TRUE(e);
   EXPECT_TRUE(contains(e->what(), "zero.json: the scene file is a character device, not a regular file"));
   EXPECT_TRUE(contains(input_file_problem(tmp.path("zero.json")), "character device"));

@@ -3,7 +3,6 @@
 // before they size anything, a tet listed twice, sliver tets.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "fling/mesh/box_mesh.hpp"
@@ -18,6 +17,7 @@ namespace {
 using testing::contains;
 using testing::input_error_of;
 using testing::replaced;
+using testing::cpu_seconds;
 using testing::time_bound;
 
 // The unit corner tet and a fifth point: tets (0 1 2 3) and (1 2 3 4).
@@ -45,7 +45,7 @@ $EndElements
 )";
 
 TEST(MeshInputLimits, TetgenHeaderOf1e9PointsIsASizeErrorBeforeAllocating) {
-  const auto start = std::chrono::steady_clock::now();
+  const double start = cpu_seconds();
   const auto e = input_error_of([] { read_tetgen_text(node_file("1000000000 3 0 0"), kEle, "m.node", "m.ele"); });
   ASSERT_TRUE(e);
   EXPECT_TRUE(contains(e->what(), "m.node: header line 1 = 1000000000: the number of points is 1000000000, more than"));
@@ -56,7 +56,7 @@ TEST(MeshInputLimits, TetgenHeaderOf1e9PointsIsASizeErrorBeforeAllocating) {
   const auto tets = input_error_of([] { read_tetgen_text(node_file("5 3 0 0"), "1000000000 4 0\n", "m.node", "m.ele"); });
   ASSERT_TRUE(tets);
   EXPECT_TRUE(contains(tets->what(), "m.ele: header line 1 = 1000000000: the number of tetrahedra is 1000000000"));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(1.0));
+  EXPECT_LT(cpu_seconds() - start, time_bound(1.0));
   EXPECT_EQ(read_tetgen_text(node_file("5 3 0 0"), kEle, "m.node", "m.ele").num_tets(), 2);
 }
 

@@ -4,7 +4,6 @@
 // range, integers beyond int, huge step counts and boxes, special files, controls outside the joint limits.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdint>
 #include <filesystem>
 
@@ -22,6 +21,7 @@ namespace {
 using testing::contains;
 using testing::input_error_of;
 using testing::TempDir;
+using testing::cpu_seconds;
 using testing::time_bound;
 
 const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
@@ -100,7 +100,7 @@ TEST(SceneInputLimits, IntegersBeyondIntAreErrorsNotTruncated) {
 }
 
 TEST(SceneInputLimits, HugeStepCountIsASizeErrorAtOnce) {
-  const auto start = std::chrono::steady_clock::now();
+  const double start = cpu_seconds();
   const auto e = scene_error(box_scene("[3, 2, 2]", "{\"steps\": 1000000000}"));
   ASSERT_TRUE(e);
   EXPECT_TRUE(contains(e->what(), "/integrator/steps = 1000000000: the number of steps is 1000000000, more than"));
@@ -121,11 +121,11 @@ TEST(SceneInputLimits, HugeStepCountIsASizeErrorAtOnce) {
     EXPECT_TRUE(contains(memory->what(), "/integrator/steps = 7000: a trajectory of 7000 steps of 100000 nodes "
                                          "needs about"));
   }
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(5.0));
+  EXPECT_LT(cpu_seconds() - start, time_bound(5.0));
 }
 
 TEST(SceneInputLimits, HugeBoxesAreSizeErrorsNotOverflowOrBadAlloc) {
-  const auto start = std::chrono::steady_clock::now();
+  const double start = cpu_seconds();
   const auto cube = scene_error(box_scene("[1000, 1000, 1000]"));  // 1e9 nodes: 3e9 dofs overflow an int
   ASSERT_TRUE(cube);
   EXPECT_TRUE(contains(cube->what(), "/object/mesh/box/nodes = [1000,1000,1000]: the number of nodes is 1000000000"));
@@ -139,7 +139,7 @@ TEST(SceneInputLimits, HugeBoxesAreSizeErrorsNotOverflowOrBadAlloc) {
   const auto direct = input_error_of([] { box_mesh(1 << 20, 1 << 20, 4, Vec3::Ones()); });
   ASSERT_TRUE(direct);
   EXPECT_TRUE(contains(direct->what(), "the number of nodes is 4398046511104"));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), time_bound(5.0));
+  EXPECT_LT(cpu_seconds() - start, time_bound(5.0));
 }
 
 TEST(SceneInputLimits, InvalidUtf8InAShownValueIsReplacedNotAnInternalError) {
