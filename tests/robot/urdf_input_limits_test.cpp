@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // URDF input that used to crash (issue #24): elements nested ~100k deep (TinyXML recurses per level), joint
-// cycles and joints off the tree (an unordered_map::at escaped as an internal error).
+// cycles and joints off the tree (an unordered_map::at escaped as an internal error), and text that is not
+// UTF-8 (TinyXML read past the end of a truncated sequence: fuzz_urdf under ASan,
+// fuzz/corpus/urdf/crash_truncated_utf8.urdf).
 #include <gtest/gtest.h>
 
 #include "fling/robot/urdf_loader.hpp"
@@ -62,6 +64,27 @@ TEST(UrdfInputLimits, CycleBesideTheTreeIsNamedNotAnInternalError) {
   const auto self = input_error_of([] { load_urdf_string(robot(link("a") + joint("j", "a", "a")), "self.urdf"); });
   ASSERT_TRUE(self);
   EXPECT_TRUE(contains(self->what(), "self.urdf: joint 'j' child = a: a joint cannot connect a link to itself"));
+}
+
+TEST(UrdfInputLimits, TextThatIsNotUtf8IsNamedBeforeTinyXmlReadsPastItsEnd) {
+  // The fuzzer's case: a lead byte of a two-byte sequence as the file's last byte, after a comment.
+  const std::string tree = robot(link("base") + link("a") + joint("j", "base", "a"));
+  const auto truncated = input_error_of([&] { load_urdf_string(tree + "\n<!-- end -->\xDA", "t.urdf"); });
+  ASSERT_TRUE(truncated);
+  EXPECT_TRUE(contains(truncated->what(), "t.urdf: line 2 = 0xDA: not valid UTF-8 at byte "));
+  // Inside a name, a continuation byte alone, an overlong '/', a surrogate, beyond U+10FFFF, a three-byte
+  // sequence cut by the end of the text.
+  for (const std::string bad : {"\xC3", "\x80", "\xC0\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80", "\xE2\x82"}) {
+    const auto e = input_error_of([&] { load_urdf_string(robot(link("b" + bad + "x")), "bad.urdf"); });
+    ASSERT_TRUE(e) << bad.size();
+    EXPECT_TRUE(contains(e->what(), "bad.urdf: line 1 = 0x")) << e->what();
+    EXPECT_TRUE(contains(e->what(), "not valid UTF-8")) << e->what();
+  }
+  // Well-formed UTF-8 of every length still loads: names, a comment, a byte-order mark.
+  const std::string names = "\xEF\xBB\xBF<!-- caf\xC3\xA9 \xE2\x82\xAC \xF0\x9F\x98\x80 -->" +
+                            robot(link("b\xC3\xA4se") + link("\xE2\x82\xAC") +
+                                  joint("j", "b\xC3\xA4se", "\xE2\x82\xAC"));
+  EXPECT_EQ(load_urdf_string(names, "ok.urdf").num_controlled(), 1);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "fling/core/error.hpp"
 #include "fling/core/input_file.hpp"
 #include "fling/robot/urdf_tree.hpp"
+#include "fling/robot/xml_encoding.hpp"
 #include "fling/robot/xml_nesting.hpp"
 
 namespace fling {
@@ -96,6 +97,7 @@ Joint convert_joint(const urdf::Joint& src, const std::string& file) {
 }  // namespace
 
 RobotModel load_urdf_string(const std::string& xml, const std::string& file) {
+  detail::check_xml_utf8(xml, file);     // before TinyXML reads past the end of a truncated UTF-8 sequence
   detail::check_xml_nesting(xml, file);  // before TinyXML's unbounded recursion
   detail::check_urdf_tree(xml, file);    // before urdfdom links a cycle into a model it then leaks
   std::string diagnostics;
