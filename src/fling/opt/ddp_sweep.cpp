@@ -107,6 +107,13 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
   return true;
 }
 
+void start_forward_pass(const Trajectory& nominal, int num_steps, Trajectory& new_traj) {
+  new_traj = Trajectory{};
+  new_traj.initial_history = nominal.initial_history;
+  new_traj.states.reserve(num_steps + 1);
+  new_traj.states.push_back(nominal.states[0]);
+}
+
 bool forward_step(const Problem& p, int i, const MatX& new_U, RobotPointsData& points, VecX& previous_anchors,
                   Trajectory& new_traj) {
   const int hist = p.model->scheme().history_size();
@@ -134,10 +141,7 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
                   double alpha, Trajectory& new_traj, MatX& new_U) {
   const int n = p.num_steps;
   new_U = U;
-  new_traj = Trajectory{};
-  new_traj.initial_history = traj.initial_history;
-  new_traj.states.reserve(n + 1);
-  new_traj.states.push_back(traj.states[0]);
+  start_forward_pass(traj, n, new_traj);
   RobotPointsData points(*p.points);
   VecX previous_anchors;  // the last step's: where a branch choice's half steps start (as in rollout())
   for (int i = 0; i < n; ++i) {

@@ -56,6 +56,9 @@ bool backward_pass(const Problem& problem, const StageLayout& layout, Trajectory
 bool forward_pass(const Problem& problem, const StageLayout& layout, const Trajectory& traj, const MatX& U,
                   const BackwardPass& bp, double alpha, Trajectory& new_traj, MatX& new_U);
 
+/// A forward pass's empty trajectory: the nominal's start (x_0 and the history before it), room for n steps.
+void start_forward_pass(const Trajectory& nominal, int num_steps, Trajectory& new_traj);
+
 /// One step of a forward pass: x_{i+1} from the history in new_traj and the control new_U.row(i), started as
 /// rollout() starts it (so unchanged controls reproduce the nominal trajectory bit for bit). False when the
 /// step fails (new_traj.failed_step set).

@@ -206,10 +206,7 @@ bool knot_forward_pass(const Problem& p, const StageLayout& L, const std::vector
   const int n = p.num_steps, nc = L.num_controls;
   new_U = U;
   new_K = K;
-  new_traj = Trajectory{};
-  new_traj.initial_history = traj.initial_history;
-  new_traj.states.reserve(n + 1);
-  new_traj.states.push_back(traj.states[0]);
+  start_forward_pass(traj, n, new_traj);
   RobotPointsData points(*p.points);
   VecX previous_anchors, dz;
   for (int i = 0; i < n; ++i) {
