@@ -10,6 +10,8 @@
 #include "fling/core/interrupt.hpp"
 #include "fling/opt/gauss_newton.hpp"
 #include "fling/opt/linearization.hpp"
+#include "fling/opt/terms/node_target_term.hpp"
+#include "fling/opt/terms/node_velocity_term.hpp"
 #include "support/pendulum_problem.hpp"
 #include "support/random.hpp"
 #include "support/whip_problem.hpp"
@@ -183,6 +185,61 @@ TEST(GaussNewton, FromTheRowsOfSEqualsTheFullProduct) {
       EXPECT_LT((S_rows.row(i) - S.row(rows[i])).norm(), 1e-10 * (1 + S.row(rows[i]).norm())) << scheme.name;
     const MatX full = gauss_newton_hessian(S, d), reduced = gauss_newton_hessian(S_rows, rows, d);
     EXPECT_LT((full - reduced).norm(), 1e-10 * full.norm()) << scheme.name;
+  }
+}
+
+TEST(GaussNewton, FromTheCurvaturesRangeEqualsTheFullProduct) {
+  // A node set's mean (target and velocity) has rank 3 per term on its 3·#nodes rows: Eq. 11 from the
+  // sensitivities of the range's combinations Qᵀ X_rows (fewer adjoint right-hand sides) is the same matrix.
+  const CarriedSystem c = yumi_gripped_bar();
+  const int steps = 4;
+  const int last = c.system.num_nodes() - 1;
+  const std::vector<int> tip = {last - 3, last - 2, last - 1, last};
+  for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+    Problem p = carried_problem(c, scheme, 0.01, steps);
+    Vec3 mean = Vec3::Zero();
+    for (int node : tip) mean += c.x0.segment<3>(3 * node) / 4.0;
+    p.terms.push_back(std::make_shared<NodeTargetTerm>(NodeTargetTerm::mean(tip, steps, mean + Vec3(0.02, 0, 0.01), 1e3)));
+    p.terms.push_back(std::make_shared<NodeVelocityTerm>(NodeVelocityTerm::towards(tip, steps, Vec3(0.5, 0, 0), 1.0)));
+    p.terms.push_back(test_node_term(1, 2, c.x0.segment<3>(3) + Vec3(0, 0.01, 0), 10, 0));  // per node: full rank
+    for (int k = 0; k < steps; ++k) p.terms.push_back(test_control_term(k, last, 1.0, 0.5));  // ∂²O/∂X∂U ≠ 0
+    const int nc = p.num_controls(), nx = p.num_dofs();
+    MatX U(steps, nc);
+    for (int k = 0; k < steps; ++k) U.row(k) = (c.u0 + uniform_vector(nc, -0.02, 0.02)).transpose();
+    Trajectory traj = simulate(p, U, true);
+    ASSERT_TRUE(traj.ok());
+    const ObjectiveDerivatives d = objective_derivatives(p, trajectory_ref(p, traj, U), true);
+    const TrajectoryLinearization lin = linearize(p, traj, U);
+    const ObjectiveCurvature curvature = objective_curvature(d);
+    const Eigen::Index m = static_cast<Eigen::Index>(curvature.rows.size()), r = curvature.basis.cols();
+    // Rows: the tip's 12 coordinates at steps n and n − 1, node 1's 3 at step 2, the mixed terms' x of the
+    // last node at steps 1 … n − 2 (those at n − 1, n are the tip's). Range: 6 (the two means) + 2 (the
+    // mixed terms' columns at steps n − 1, n, coupled to the tip's block) + 3 + 2.
+    EXPECT_EQ(m, 24 + 3 + 2) << scheme.name;
+    EXPECT_EQ(r, 13) << scheme.name;
+    EXPECT_LT((curvature.basis.transpose() * curvature.basis - MatX::Identity(r, r)).norm(), 1e-12) << scheme.name;
+
+    const MatX P = sensitivity_combinations(p, traj, lin, curvature.rows, curvature.basis);
+    const MatX S = sensitivity_matrix(p, traj, lin);
+    const MatX full = gauss_newton_hessian(S, d), projected = gauss_newton_hessian(P, curvature, d);
+    EXPECT_LT((full - projected).norm(), 1e-10 * full.norm()) << scheme.name;
+    const MatX S_rows = sensitivity_rows(p, traj, lin, curvature.rows);
+    EXPECT_LT((P - curvature.basis.transpose() * S_rows).norm(), 1e-10 * (1 + P.norm())) << scheme.name;
+
+    // P is the Jacobian of U ↦ Qᵀ X_rows(U): central differences of rollouts.
+    auto combinations = [&](const VecX& u) -> VecX {
+      MatX Uu(steps, nc);
+      for (int k = 0; k < steps; ++k) Uu.row(k) = u.segment(k * nc, nc).transpose();
+      const Trajectory tr = simulate(p, Uu, false);
+      EXPECT_TRUE(tr.ok());
+      VecX x_rows(m);
+      for (Eigen::Index i = 0; i < m; ++i) x_rows(i) = tr.states[curvature.rows[i] / nx + 1](curvature.rows[i] % nx);
+      return curvature.basis.transpose() * x_rows;
+    };
+    VecX u(steps * nc);
+    for (int k = 0; k < steps; ++k) u.segment(k * nc, nc) = U.row(k).transpose();
+    const FdReport report = check_jacobian(combinations, u, P, {.step = 1e-6});
+    EXPECT_TRUE(report.passes(1e-6)) << scheme.name << ": " << report.summary();
   }
 }
 

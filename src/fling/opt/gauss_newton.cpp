@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "fling/opt/gauss_newton.hpp"
 
+#include <Eigen/QR>
+#include <numeric>
+
 namespace fling {
 
 MatX gauss_newton_hessian(const MatX& S, const ObjectiveDerivatives& d) {
@@ -44,6 +47,93 @@ MatX gauss_newton_hessian(const MatX& S_rows, const std::vector<int>& rows, cons
   MatX H = S_rows.transpose() * OS;
   const MatX XUtS = Oxu.transpose() * S_rows;
   H += XUtS + XUtS.transpose();
+  H += d.d2O_dU2;
+  return 0.5 * (H + H.transpose());
+}
+
+namespace {
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+}  // namespace
+
+ObjectiveCurvature objective_curvature(const ObjectiveDerivatives& d) {
+  ObjectiveCurvature c;
+  c.rows = hessian_state_rows(d);
+  const Eigen::Index m = static_cast<Eigen::Index>(c.rows.size());
+  MatX Oxx, Oxu;
+  restricted_objective_hessian(c.rows, d, Oxx, Oxu);
+  // Connected components of the rows: two rows are coupled when a column of [Oxx Oxu] has both.
+  std::vector<int> parent(static_cast<size_t>(m));
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto join_column = [&](const MatX& A, Eigen::Index col) {
+    int first = -1;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      if (A(i, col) == 0.0) continue;
+      if (first < 0) first = find_root(parent, static_cast<int>(i));
+      else parent[find_root(parent, static_cast<int>(i))] = first = find_root(parent, first);
+    }
+  };
+  for (Eigen::Index col = 0; col < m; ++col) join_column(Oxx, col);
+  for (Eigen::Index col = 0; col < Oxu.cols(); ++col) join_column(Oxu, col);
+  std::vector<std::vector<int>> components;  // rows (local indices, ascending), by first row
+  std::vector<int> component_of(static_cast<size_t>(m), -1);
+  for (int i = 0; i < m; ++i) {
+    const int root = find_root(parent, i);
+    if (component_of[root] < 0) {
+      component_of[root] = static_cast<int>(components.size());
+      components.emplace_back();
+    }
+    components[component_of[root]].push_back(i);
+  }
+  // Each component's basis, side by side in Q (block diagonal up to the rows' order).
+  constexpr Eigen::Index kLargestDenseBlock = 2000;
+  std::vector<std::pair<const std::vector<int>*, MatX>> blocks;
+  Eigen::Index r = 0;
+  for (const std::vector<int>& rows : components) {
+    const Eigen::Index mc = static_cast<Eigen::Index>(rows.size());
+    MatX Q;
+    if (mc == 1 || mc > kLargestDenseBlock) {
+      Q = MatX::Identity(mc, mc);
+    } else {
+      std::vector<Eigen::Index> cols;  // the component's columns of Oxu
+      for (Eigen::Index col = 0; col < Oxu.cols(); ++col)
+        for (int i : rows)
+          if (Oxu(i, col) != 0.0) {
+            cols.push_back(col);
+            break;
+          }
+      MatX A(mc, mc + static_cast<Eigen::Index>(cols.size()));
+      for (Eigen::Index a = 0; a < mc; ++a) {
+        for (Eigen::Index b = 0; b < mc; ++b) A(a, b) = Oxx(rows[a], rows[b]);
+        for (size_t b = 0; b < cols.size(); ++b) A(a, mc + static_cast<Eigen::Index>(b)) = Oxu(rows[a], cols[b]);
+      }
+      const Eigen::ColPivHouseholderQR<MatX> qr(A);
+      const Eigen::Index rank = qr.rank();
+      Q = MatX(qr.householderQ()).leftCols(rank);
+    }
+    r += Q.cols();
+    blocks.emplace_back(&rows, std::move(Q));
+  }
+  c.basis = MatX::Zero(m, r);
+  Eigen::Index col = 0;
+  for (const auto& [rows, Q] : blocks) {
+    for (Eigen::Index a = 0; a < Q.rows(); ++a) c.basis.row((*rows)[a]).segment(col, Q.cols()) = Q.row(a);
+    col += Q.cols();
+  }
+  c.Oxx = c.basis.transpose() * Oxx * c.basis;
+  c.Oxu = c.basis.transpose() * Oxu;
+  return c;
+}
+
+MatX gauss_newton_hessian(const MatX& P, const ObjectiveCurvature& c, const ObjectiveDerivatives& d) {
+  const MatX OP = c.Oxx * P;
+  MatX H = P.transpose() * OP;
+  const MatX XUtP = c.Oxu.transpose() * P;
+  H += XUtP + XUtP.transpose();
   H += d.d2O_dU2;
   return 0.5 * (H + H.transpose());
 }

@@ -18,6 +18,25 @@ std::vector<int> hessian_state_rows(const ObjectiveDerivatives& d);
 /// the same matrix as gauss_newton_hessian, without forming S.
 MatX gauss_newton_hessian(const MatX& S_rows, const std::vector<int>& rows, const ObjectiveDerivatives& d);
 
+/// What Eq. 11 needs of the objective's curvature, in a basis Q of the range of [∂²O/∂X², ∂²O/∂X∂U] on its
+/// rows: ∂²O/∂X² = Q Oxx Qᵀ and ∂²O/∂X∂U = Q Oxu there, so Eq. 11 reads S only through Qᵀ S_rows
+/// (sensitivity_combinations: r adjoint right-hand sides instead of |rows|). A node set's mean (target,
+/// velocity) has rank 3 on its 3·#nodes rows: the whip's tip terms of a 10×10-node face are 600 rows, rank 6.
+/// Q is block diagonal over the connected components of the rows (rows coupled through a common column),
+/// each block from a column-pivoted QR (directions below round-off of the block's largest pivot dropped);
+/// blocks too large for a dense QR (over 2000 rows) keep all their rows.
+struct ObjectiveCurvature {
+  std::vector<int> rows;  ///< hessian_state_rows(d)
+  MatX basis;             ///< Q, |rows| × r, orthonormal columns (r ≤ |rows|)
+  MatX Oxx;               ///< Qᵀ ∂²O/∂X² Q, r × r
+  MatX Oxu;               ///< Qᵀ ∂²O/∂X∂U, r × n·n_c
+};
+ObjectiveCurvature objective_curvature(const ObjectiveDerivatives& d);
+
+/// Eq. 11 from P = Qᵀ S_rows (r × n·n_c; sensitivity_combinations(…, c.rows, c.basis)): the same matrix
+/// as gauss_newton_hessian(S, d) up to round-off.
+MatX gauss_newton_hessian(const MatX& P, const ObjectiveCurvature& c, const ObjectiveDerivatives& d);
+
 /// ∂²O/∂X² restricted to `rows` (|rows| square) and ∂²O/∂X∂U to those rows (|rows| × n·n_c), dense.
 void restricted_objective_hessian(const std::vector<int>& rows, const ObjectiveDerivatives& d, MatX& Oxx, MatX& Oxu);
 

@@ -79,6 +79,33 @@ MatX sensitivity_rows(const Problem& problem, Trajectory& traj, const Trajectory
   return out;
 }
 
+MatX sensitivity_combinations(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
+                              const std::vector<int>& rows, const MatX& W) {
+  const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
+  const int k = problem.model->scheme().history_size();
+  FLING_CHECK(W.rows() == static_cast<Eigen::Index>(rows.size()), "", "W", std::to_string(W.rows()),
+              "needs one row per state row");
+  const Eigen::Index r = W.cols();
+  MatX out = MatX::Zero(r, static_cast<Eigen::Index>(n) * nc);
+  if (r == 0) return out;
+  const StepModel& model = *problem.model;
+  // The adjoint pass of adjoint_gradient with ∂O/∂X = the columns of W at `rows`, all at once; Λ_j is
+  // needed by the k steps before it only (a ring of k + 1).
+  std::vector<MatX> ring(static_cast<size_t>(k + 1));
+  MatX rhs(nx, r);
+  for (int j = n - 1; j >= 0; --j) {
+    rhs.setZero();
+    for (size_t i = 0; i < rows.size(); ++i)
+      if (rows[i] / nx == j) rhs.row(rows[i] % nx) -= W.row(static_cast<Eigen::Index>(i));
+    for (int l = 1; l <= k && j + l < n; ++l)
+      model.add_lag_block_times(l, ring[static_cast<size_t>((j + l) % (k + 1))], -1.0, rhs);
+    MatX& Lambda = ring[static_cast<size_t>(j % (k + 1))];
+    traj.data[j].factor->solve(rhs, Lambda);
+    out.middleCols(static_cast<Eigen::Index>(j) * nc, nc) = Lambda.transpose() * lin.dg_du[j];
+  }
+  return out;
+}
+
 MatX sensitivity_matrix(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin) {
   const int n = problem.num_steps, nx = problem.num_dofs(), nc = problem.num_controls();
   const int k = problem.model->scheme().history_size();

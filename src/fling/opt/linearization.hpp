@@ -38,6 +38,14 @@ VecX total_gradient(const Problem& problem, Trajectory& traj, const MatX& U);
 MatX sensitivity_rows(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
                       const std::vector<int>& rows);
 
+/// Wᵀ S_rows for W (|rows| × r, row i weighting state row rows[i]): the sensitivities of the r combinations
+/// Wᵀ X_rows, by one adjoint pass with r right-hand sides (column c of W is ∂(w_cᵀ X_rows)/∂X_rows). When
+/// the objective's curvature has low rank on its rows (a node set's mean: rank 3 on 3·#nodes rows), this is
+/// what Gauss–Newton needs at |rows|/r times less than sensitivity_rows (gauss_newton.hpp,
+/// ObjectiveCurvature). r × n·n_c; W = I gives sensitivity_rows.
+MatX sensitivity_combinations(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin,
+                              const std::vector<int>& rows, const MatX& W);
+
 /// The sensitivity matrix S = dX/dU = −(∂g/∂X)⁻¹ ∂g/∂U (Eq. 9), dense n·#x × n·n_c, block lower
 /// triangular, by forward substitution over the steps with each step's kept factor.
 MatX sensitivity_matrix(const Problem& problem, Trajectory& traj, const TrajectoryLinearization& lin);

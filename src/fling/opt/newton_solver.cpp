@@ -47,12 +47,20 @@ MatX newton_hessian(const Problem& problem, const DecisionMap& map, const VecX& 
                     bool tensor, NewtonHessian hessian, double lambda, bool& exact) {
   exact = false;
   if (!tensor) {
-    // Gauss–Newton needs only the rows of S the objective's curvature touches (a few targets' nodes).
-    const std::vector<int> rows = hessian_state_rows(d);
-    const MatX S_rows = sensitivity_rows(problem, result.trajectory, lin, rows);
-    if (!map.is_spline()) return gauss_newton_hessian(S_rows, rows, d);
-    // In the knots: S_rows (B⊗I) first, nothing of size (n·n_c)² (cost linear in n).
-    MatX H = knot_gauss_newton_hessian(map.samples(), S_rows, rows, d);
+    // Gauss–Newton needs only the rows of S the objective's curvature touches (a few targets' nodes), and
+    // of those only the combinations in the range of that curvature (a node set's mean: 3 per term).
+    const ObjectiveCurvature c = objective_curvature(d);
+    if (c.basis.cols() == c.basis.rows()) {  // full rank: the rows themselves (as before)
+      const MatX S_rows = sensitivity_rows(problem, result.trajectory, lin, c.rows);
+      if (!map.is_spline()) return gauss_newton_hessian(S_rows, c.rows, d);
+      // In the knots: S_rows (B⊗I) first, nothing of size (n·n_c)² (cost linear in n).
+      MatX H = knot_gauss_newton_hessian(map.samples(), S_rows, c.rows, d);
+      map.add_spline_terms_hessian(v, H);
+      return H;
+    }
+    const MatX P = sensitivity_combinations(problem, result.trajectory, lin, c.rows, c.basis);
+    if (!map.is_spline()) return gauss_newton_hessian(P, c, d);
+    MatX H = knot_gauss_newton_hessian(map.samples(), P, c, d);
     map.add_spline_terms_hessian(v, H);
     return H;
   }

@@ -51,6 +51,12 @@ TEST(KnotHessian, PulledBackSensitivitiesGiveThePerStepHessiansInTheKnots) {
       ASSERT_EQ(gn.rows(), K.size());
       const double tol = 1e-10;
       EXPECT_LE((gn - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
+      // From the curvature's range (the tip's mean terms: fewer combinations than rows).
+      const ObjectiveCurvature curvature = objective_curvature(d);
+      EXPECT_LT(curvature.basis.cols(), curvature.basis.rows());
+      const MatX gn_projected = knot_gauss_newton_hessian(
+          map, sensitivity_combinations(p, traj, lin, curvature.rows, curvature.basis), curvature, d);
+      EXPECT_LE((gn_projected - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
       EXPECT_LE((k.gauss_newton - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
       EXPECT_LE((k.full - full_ref).norm(), tol * full_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
       EXPECT_GT((full_ref - gn_ref).norm(), 1e-6 * gn_ref.norm());  // the tensor terms are there

@@ -13,12 +13,11 @@ namespace {
 
 using RowSpMat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
-/// H_GN,K from S_rows already in the knots' columns (S_K at `rows`, |rows| × m·n_c).
-MatX gauss_newton_from_knot_rows(const SplineSamples& map, const MatX& SK_rows, const std::vector<int>& rows,
+/// H_GN,K from sensitivities already in the knots' columns (SK_rows, |rows| × m·n_c, or Qᵀ S_K at the rows)
+/// and the objective's curvature on them (Oxx, Oxu: restricted_objective_hessian's, or ObjectiveCurvature's).
+MatX gauss_newton_from_knot_rows(const SplineSamples& map, const MatX& SK_rows, const MatX& Oxx, const MatX& Oxu,
                                  const ObjectiveDerivatives& d) {
   const SpMat J = flattened_jacobian(map);  // B⊗I, n·n_c × m·n_c
-  MatX Oxx, Oxu;
-  restricted_objective_hessian(rows, d, Oxx, Oxu);
   const MatX OS = Oxx * SK_rows;
   MatX H = SK_rows.transpose() * OS;
   const MatX OxuJ = Oxu * J;
@@ -34,7 +33,15 @@ MatX gauss_newton_from_knot_rows(const SplineSamples& map, const MatX& SK_rows, 
 MatX knot_gauss_newton_hessian(const SplineSamples& map, const MatX& S_rows, const std::vector<int>& rows,
                                const ObjectiveDerivatives& d) {
   const MatX SK_rows = S_rows * flattened_jacobian(map);  // dense × sparse, linear in n
-  return gauss_newton_from_knot_rows(map, SK_rows, rows, d);
+  MatX Oxx, Oxu;
+  restricted_objective_hessian(rows, d, Oxx, Oxu);
+  return gauss_newton_from_knot_rows(map, SK_rows, Oxx, Oxu, d);
+}
+
+MatX knot_gauss_newton_hessian(const SplineSamples& map, const MatX& P, const ObjectiveCurvature& c,
+                               const ObjectiveDerivatives& d) {
+  const MatX PK = P * flattened_jacobian(map);
+  return gauss_newton_from_knot_rows(map, PK, c.Oxx, c.Oxu, d);
 }
 
 KnotHessians knot_newton_hessians(const Problem& problem, Trajectory& traj, const MatX& U,
@@ -92,7 +99,9 @@ KnotHessians knot_newton_hessians(const Problem& problem, Trajectory& traj, cons
   }
   assert(next_row == rows.size());
   KnotHessians out;
-  out.gauss_newton = gauss_newton_from_knot_rows(map, SK_rows, rows, d);
+  MatX Oxx, Oxu;
+  restricted_objective_hessian(rows, d, Oxx, Oxu);
+  out.gauss_newton = gauss_newton_from_knot_rows(map, SK_rows, Oxx, Oxu, d);
   out.full = out.gauss_newton + 0.5 * (H + H.transpose());
   return out;
 }

@@ -13,6 +13,7 @@
 /// The spline terms' own Hessian is not included (DecisionMap adds it).
 #include <vector>
 
+#include "fling/opt/gauss_newton.hpp"
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/objective_derivatives.hpp"
 #include "fling/opt/spline/spline_samples.hpp"
@@ -22,6 +23,11 @@ namespace fling {
 /// H_GN,K from the rows `rows` of S (S_rows = sensitivity_rows(…, rows), |rows| × n·n_c; rows from
 /// hessian_state_rows(d)). m·n_c square, symmetric. Equals (B⊗I)ᵀ gauss_newton_hessian(S_rows, rows, d) (B⊗I).
 MatX knot_gauss_newton_hessian(const SplineSamples& map, const MatX& S_rows, const std::vector<int>& rows,
+                               const ObjectiveDerivatives& d);
+
+/// The same from P = Qᵀ S_rows (sensitivity_combinations(…, c.rows, c.basis), r × n·n_c): (B⊗I)ᵀ
+/// gauss_newton_hessian(P, c, d) (B⊗I).
+MatX knot_gauss_newton_hessian(const SplineSamples& map, const MatX& P, const ObjectiveCurvature& c,
                                const ObjectiveDerivatives& d);
 
 struct KnotHessians {
