@@ -98,6 +98,14 @@ void GaussNewtonFromRowsOfS(benchmark::State& state) {
   }
   sizes(state, f);
 }
+void GaussNewtonFromCurvatureRange(benchmark::State& state) {  // what Newton does (the tip's means: rank 6)
+  WhipFixture& f = whip(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    const ObjectiveCurvature c = objective_curvature(f.d);
+    benchmark::DoNotOptimize(gauss_newton_hessian(sensitivity_combinations(f.problem, f.traj, f.lin, c.rows, c.basis), c, f.d));
+  }
+  sizes(state, f);
+}
 void TensorTerms(benchmark::State& state) {
   WhipFixture& f = whip(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(adjoint_tensor_terms(f.problem, f.traj, f.U, f.S, f.lambdas));
@@ -138,6 +146,7 @@ BENCHMARK(AdjointGradient)->FLING_WHIP_SIZES;
 BENCHMARK(SensitivityMatrix)->FLING_WHIP_SIZES;
 BENCHMARK(GaussNewtonFromFullS)->FLING_WHIP_SIZES;
 BENCHMARK(GaussNewtonFromRowsOfS)->FLING_WHIP_SIZES;
+BENCHMARK(GaussNewtonFromCurvatureRange)->FLING_WHIP_SIZES;
 BENCHMARK(TensorTerms)->FLING_WHIP_SIZES;
 BENCHMARK(StagewiseIteration)->ArgNames({"along", "ddp"})->Args({17, 0})->Args({17, 1})->UseManualTime()
     ->Iterations(3)->Unit(benchmark::kMillisecond);
