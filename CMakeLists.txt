@@ -16,6 +16,7 @@ option(FLING_BUILD_BENCH "Build the benchmarks" ON)
 option(FLING_BUILD_VIEWER "Bundle the browser viewer into fling (web/viewer; needs Node.js and npm)" ON)
 option(FLING_BUILD_PYTHON "Build the Python module fling (pybind11 and numpy from Debian)" ON)
 option(FLING_BUILD_FUZZ "Build the libFuzzer targets (fuzz/; needs clang; `make fuzz`)" OFF)
+option(FLING_NATIVE_ARCH "Compile for this machine's vector units (-march=native: AVX2/AVX-512 and FMA in Eigen's dense products, 2.6-3.8x SSE2's GEMM here); PUBLIC, so code built against fling sees the same Eigen alignment" ON)
 option(FLING_WITH_IPOPT "Build the direct-collocation solver on Ipopt (fling_ipopt, `fling solve --solver ipopt`)" ON)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
@@ -62,6 +63,19 @@ target_link_libraries(fling
           $<BUILD_INTERFACE:fling_warnings>)
 target_include_directories(fling SYSTEM PRIVATE ${FLING_TINYXML_INCLUDE_DIR})
 set_target_properties(fling PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(FLING_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native FLING_HAS_MARCH_NATIVE)
+  if(FLING_HAS_MARCH_NATIVE)
+    # Eigen's vector width and alignment follow these flags: everything linking fling must use them too.
+    target_compile_options(fling PUBLIC -march=native)
+    # GCC 12's AVX-512 intrinsics (_mm512_undefined_pd: `__Y = __Y`) trip -Wmaybe-uninitialized in every
+    # Eigen product: a false positive inside the compiler's own header.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(fling_warnings INTERFACE -Wno-maybe-uninitialized)
+    endif()
+  endif()
+endif()
 
 if(FLING_WITH_IPOPT)
   add_library(fling_ipopt ${FLING_IPOPT_SOURCES})
