@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "fling/core/finite_diff.hpp"
@@ -183,6 +184,40 @@ TEST(GaussNewton, FromTheRowsOfSEqualsTheFullProduct) {
       EXPECT_LT((S_rows.row(i) - S.row(rows[i])).norm(), 1e-10 * (1 + S.row(rows[i]).norm())) << scheme.name;
     const MatX full = gauss_newton_hessian(S, d), reduced = gauss_newton_hessian(S_rows, rows, d);
     EXPECT_LT((full - reduced).norm(), 1e-10 * full.norm()) << scheme.name;
+  }
+}
+
+}  // namespace
+}  // namespace fling::testing
+
+namespace fling::testing {
+namespace {
+
+TEST(NewtonSolver, AnAdaptiveSolveResumedAtEveryIterationRepeatsTheUninterruptedOne) {
+  // The adaptive Hessian's state (exact terms on, the wait after a rejected exact Hessian) must survive a
+  // checkpoint: resumed from any iteration's state, the solve takes the same steps to the last bit.
+  const Problem p = pendulum_problem(10, Vec3(0.02, -0.008, 0.006), 0.1, nullptr, 1e-3);
+  NewtonSolverOptions options;
+  options.hessian = NewtonHessian::adaptive;
+  std::vector<std::pair<MatX, SolverState>> iterates;
+  SolveHooks record;
+  record.on_iterate = [&](const SolveResult& best, const SolverState& s) { iterates.push_back({best.controls, s}); };
+  const SolveResult whole = solve_newton(p, hold_controls(p), options, {}, record);
+  ASSERT_GT(whole.iterations(), 4);
+  bool waited = false;
+  for (const auto& [U, s] : iterates) waited = waited || s.exact_wait > 0;
+  std::printf("[newton] adaptive: %d iterations, %d exact, a wait after a rejected exact Hessian: %s\n",
+              whole.iterations(),
+              static_cast<int>(std::count_if(whole.log.begin(), whole.log.end(), [](const IterationLog& l) { return l.exact_hessian; })),
+              waited ? "yes" : "no");
+  for (size_t k = 1; k + 1 < iterates.size(); ++k) {
+    SolveResume resume{iterates[k].second, std::vector<IterationLog>(whole.log.begin(), whole.log.begin() + k + 1)};
+    SolveHooks hooks;
+    hooks.resume = &resume;
+    const SolveResult resumed = solve_newton(p, iterates[k].first, options, {}, hooks);
+    EXPECT_EQ(resumed.iterations(), whole.iterations()) << "resumed at " << k;
+    EXPECT_EQ(resumed.objective, whole.objective) << "resumed at " << k;
+    EXPECT_EQ(resumed.status, whole.status) << "resumed at " << k;
   }
 }
 

@@ -77,7 +77,8 @@ void write_checkpoint(const std::string& path, const SolveCheckpoint& c) {
                   {"scene_file", c.scene_file},
                   {"settings", settings},
                   {"state", {{"iteration", st.iteration}, {"lambda", st.lambda}, {"exact_terms", st.exact_terms},
-                             {"full_step_seen", st.full_step_seen}}},
+                             {"full_step_seen", st.full_step_seen}, {"exact_wait", st.exact_wait},
+                             {"exact_backoff", st.exact_backoff}}},
                   {"decision", matrix_json(c.decision)},
                   {"log", log}};
   write_text_file(path, j.dump(1) + "\n");
@@ -109,6 +110,9 @@ SolveCheckpoint read_checkpoint(const std::string& path) {
   c.resume.state.lambda = get<double>(st, "lambda", path, "/state");
   c.resume.state.exact_terms = get<bool>(st, "exact_terms", path, "/state");
   c.resume.state.full_step_seen = get<bool>(st, "full_step_seen", path, "/state");
+  // Absent in checkpoints written before the adaptive Hessian's backoff: no wait then.
+  if (st.contains("exact_wait")) c.resume.state.exact_wait = get<int>(st, "exact_wait", path, "/state");
+  if (st.contains("exact_backoff")) c.resume.state.exact_backoff = get<int>(st, "exact_backoff", path, "/state");
   c.decision = matrix_of(j.at("decision"), path, "/decision");
   const json& log = j.at("log");
   FLING_CHECK(log.is_array() && !log.empty(), path, "/log", "", "expected the iterations so far");

@@ -87,6 +87,11 @@ MatX newton_hessian(const Problem& problem, const DecisionMap& map, const VecX& 
   return exact ? H_full : H;
 }
 
+/// The adaptive Hessian's wait after its exact Hessian was rejected: 1, 2, 4, 4, … iterations of
+/// Gauss–Newton before the next attempt (the indefinite stretch of a solve lasts tens of iterations on the
+/// cloths; a longer wait would delay the quadratic tail where the exact Hessian turns positive definite).
+constexpr int kMaxExactWait = 4;
+
 /// The next λ after an accepted step: smaller after a full step, larger after a damped one (the quadratic
 /// model overshot: contact, or curvature Gauss–Newton does not see), by √factor after a half step and by the
 /// factor after a shorter one. Left unchanged after half steps, λ froze and every step was a half step: the
@@ -114,12 +119,15 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
   const double factor = options.lambda_factor;
   Damping damping;
   bool exact_terms = options.hessian == NewtonHessian::full || options.hessian == NewtonHessian::hybrid;
+  int exact_wait = 0, exact_backoff = 0;  // adaptive: see kMaxExactWait
   int first_iteration = 0;
   if (hooks.resume) {
     const SolverState& s = hooks.resume->state;
     result.log = hooks.resume->log;
     damping.lambda = s.lambda;
     exact_terms = exact_terms || s.exact_terms;
+    exact_wait = s.exact_wait;
+    exact_backoff = s.exact_backoff;
     first_iteration = s.iteration;
     if (!result.log.empty()) start = started_seconds_ago(result.log.back().seconds);
   }
@@ -129,7 +137,9 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     const TrajectoryRef t = trajectory_ref(problem, result.trajectory, result.controls);
     const ObjectiveDerivatives d = objective_derivatives(problem, t, true);
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
-    const bool tensor = exact_terms;
+    const bool adaptive = options.hessian == NewtonHessian::adaptive;
+    const int wait_at_start = exact_wait, backoff_at_start = exact_backoff;  // a resume repeats this iteration
+    const bool tensor = exact_terms && !(adaptive && exact_wait > 0);
     std::vector<VecX> lambdas;
     const VecX u = map.flatten(map.is_spline() ? result.knots : result.controls);
     const VecX gradient =
@@ -137,6 +147,11 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     bool exact = false;
     const MatX H =
         newton_hessian(problem, map, u, result, lin, d, lambdas, tensor, options.hessian, damping.lambda, exact);
+    if (adaptive && exact_terms) {
+      if (!tensor) --exact_wait;
+      else if (exact) exact_backoff = 0;
+      else exact_wait = exact_backoff = std::min(std::max(1, 2 * exact_backoff), kMaxExactWait);
+    }
     log.derivative_seconds = seconds_since(t0);
     log.iteration = iteration;
     log.objective = result.objective;
@@ -149,7 +164,8 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       result.log.push_back(log);
       if (on_iteration) on_iteration(log);
     }
-    if (hooks.on_iterate) hooks.on_iterate(result, SolverState{iteration, damping.lambda, exact_terms, false});
+    if (hooks.on_iterate)
+      hooks.on_iterate(result, SolverState{iteration, damping.lambda, exact_terms, false, wait_at_start, backoff_at_start});
     if (log.gradient_norm <= options.gradient_tolerance) {
       result.status = SolveStatus::converged_gradient;
       return result;

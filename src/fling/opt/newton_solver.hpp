@@ -25,6 +25,8 @@ enum class NewtonHessian {
   /// Gauss–Newton (only the rows of S its curvature needs: cheap) while its steps are long; hybrid from the
   /// first accepted step with α ≤ 1/4 on — where Gauss–Newton's model has stopped predicting the objective
   /// (measured: the pendulum stays Gauss–Newton, 6 iterations; the cloth stalls at α = 1/256 without it).
+  /// An exact Hessian found indefinite is not computed again for 1, 2, 4, then 4 iterations after each
+  /// rejection in a row (it costs all of S and the tensor terms, several rollouts, to be dropped).
   adaptive,
 };
 

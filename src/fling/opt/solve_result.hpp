@@ -73,6 +73,9 @@ struct SolverState {
   double lambda = 0;            ///< the λ its next step starts from
   bool exact_terms = false;     ///< Newton: the exact Hessian's tensor terms are on; DDP: its tensor terms are
   bool full_step_seen = false;  ///< DDP: a full step has been accepted (its tensor terms may start)
+  /// Newton, adaptive Hessian: iterations left before the exact Hessian is tried again, and the wait the
+  /// next rejection sets (both 0 while it is accepted).
+  int exact_wait = 0, exact_backoff = 0;
 };
 
 /// Where a solve continues (a checkpoint): the state and the log so far, its last entry the iterate's own.
