@@ -50,6 +50,24 @@ void stage_cost_derivatives(const Problem& p, const StageLayout& L, const Trajec
   }
 }
 
+void symmetrize(MatX& A) {
+  constexpr Eigen::Index kTile = 32;
+  const Eigen::Index n = A.rows();
+  Eigen::Matrix<double, kTile, kTile> mean;
+  for (Eigen::Index j = 0; j < n; j += kTile) {
+    const Eigen::Index nj = std::min(kTile, n - j);
+    for (Eigen::Index i = j; i < n; i += kTile) {
+      const Eigen::Index ni = std::min(kTile, n - i);
+      auto lower = A.block(i, j, ni, nj);
+      auto upper = A.block(j, i, nj, ni);
+      auto m = mean.topLeftCorner(ni, nj);
+      m = 0.5 * (lower + upper.transpose());
+      lower = m;
+      upper = m.transpose();
+    }
+  }
+}
+
 std::vector<StageTransition> all_stage_transitions(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin) {
   std::vector<StageTransition> transitions(p.num_steps);
 #pragma omp parallel for schedule(dynamic) if (p.num_dofs() >= 96)
@@ -77,7 +95,7 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     w.Qz = w.g.head(nz) + w.Fz_t_v;
     w.Qu = w.g.tail(nc) + w.Fu_t_v;
     // DDP adds V'_x · f_ww through the implicit function theorem.
-    if (second_order) w.H += implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs));
+    if (second_order) add_implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs), w.H);
     w.Qzz = w.H.topLeftCorner(nz, nz) + w.products.FzVFz;
     w.Quu = w.H.bottomRightCorner(nc, nc) + w.products.FuVFu;
     w.Quz = w.H.bottomLeftCorner(nc, nz) + w.products.FuVFz;
@@ -101,8 +119,7 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     w.Vzz.noalias() += K.transpose() * w.QuuK;
     w.Vzz += w.KtQuz;
     w.Vzz += w.KtQuz.transpose();
-    w.Vzz_t = w.Vzz.transpose();  // keep V exactly symmetric against round-off drift over the stages
-    w.Vzz = 0.5 * (w.Vzz + w.Vzz_t);
+    symmetrize(w.Vzz);  // V exactly symmetric against round-off drift over the stages
   }
   return true;
 }

@@ -35,10 +35,14 @@ struct BackwardPass {
 /// the rod: reallocating them per stage cost more in page faults than the products themselves).
 struct SweepWorkspace {
   VecX g, Vz, Qz, Qu, Fz_t_v, Fu_t_v;
-  MatX H, Vzz, Qzz, Quu, Quz, Quu_reg, QuuK, KtQuz, Vzz_t;
+  MatX H, Vzz, Qzz, Quu, Quz, Quu_reg, QuuK, KtQuz;
   RiccatiProducts products;
   Eigen::LLT<MatX> llt;
 };
+
+/// A := (A + Aᵀ)/2 in place, tile by tile (one pass; a sweep keeps V exactly symmetric with it against the
+/// round-off drift of its products, where a transposed copy cost two strided passes over #z² per stage).
+void symmetrize(MatX& A);
 
 /// f_z, f_u of every stage (Eq. 30), independent of λ and of V: computed once per linearization, the stages
 /// in parallel (each step has its own factor) when they are big enough to pay for waking the threads.

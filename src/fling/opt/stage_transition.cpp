@@ -104,10 +104,10 @@ void riccati_products(const Problem& p, const StageLayout& L, int i, const Stage
   }
 }
 
-MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
-                                   const StageTransition& t, const VecX& v) {
+void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
+                                       const StageTransition& t, const VecX& v, MatX& H) {
   const StageShape from = L.at(i);
-  const int nx = L.num_dofs, nc = L.num_controls, nz = from.size(), nw = nz + nc;
+  const int nx = L.num_dofs, nc = L.num_controls, nz = from.size();
   const int hist = p.model->scheme().history_size();
   VecX lambda;
   traj.data[i].factor->solve(v, lambda);
@@ -124,35 +124,49 @@ MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Traje
   AssemblyScratch scratch;
   assemble_hessian_directional(p.model->system(), p.model->pattern(), x, points.a, lambda, T, scratch);
   // G's x rows: ∂x_{i+1}/∂w = [−c_1 P, …, −c_k P, 0 …, X_u]. Every lag shares P, so Gᵀ T G needs only
-  // PᵀTP, PᵀT X_u and X_uᵀ T X_u (one #x³ product instead of a (#z + n_c)² · #x one).
+  // PᵀTP, PᵀT X_u and X_uᵀ T X_u (one #x³ product instead of a (#z + n_c)² · #x one). The #x-square pieces are
+  // symmetrized before they are added, so H stays exactly symmetric without a pass over all of it.
   const std::vector<double>& c = p.model->scheme().c;
   const MatX TP = T * t.P, TXu = T * t.Xu;
-  const MatX PtTP = t.P.transpose() * TP, PtTXu = t.P.transpose() * TXu, XutTXu = t.Xu.transpose() * TXu;
-  const MatX Pt_d2g_xu = t.P.transpose() * cd.d2g_xu, Xut_d2g_xu = t.Xu.transpose() * cd.d2g_xu;
-  MatX C = MatX::Zero(nw, nw);
+  MatX PtTP = t.P.transpose() * TP;
+  PtTP = 0.5 * (PtTP + PtTP.transpose()).eval();
+  const MatX xu = t.P.transpose() * (TXu + cd.d2g_xu);  // the x–u block seen through G, and T's
+  const MatX Xut_d2g_xu = t.Xu.transpose() * cd.d2g_xu;
+  MatX uu = t.Xu.transpose() * TXu + Xut_d2g_xu + Xut_d2g_xu.transpose() + cd.d2g_uu;
   for (int l = 1; l <= hist; ++l) {
     const int ol = from.state_offset(l - 1);
-    for (int m = 1; m <= hist; ++m) C.block(ol, from.state_offset(m - 1), nx, nx) = (c[l] * c[m]) * PtTP;
-    C.block(ol, nz, nx, nc) = -c[l] * (PtTXu + Pt_d2g_xu);  // the x–u block seen through G, and T's
+    for (int m = 1; m <= hist; ++m) H.block(ol, from.state_offset(m - 1), nx, nx) += (c[l] * c[m]) * PtTP;
+    H.block(ol, nz, nx, nc) -= c[l] * xu;
+    H.block(nz, ol, nc, nx) -= c[l] * xu.transpose();
   }
   if (t.Q.size() > 0) {
     // Viscous damping: lag l's x rows are −Y_l = −(c_l P + w_l Q), so Y_lᵀTY_m gains the Q products.
     const MatX TQ = T * t.Q;
-    const MatX PtTQ = t.P.transpose() * TQ, QtTQ = t.Q.transpose() * TQ;
+    const MatX PtTQ = t.P.transpose() * TQ;
+    MatX QtTQ = t.Q.transpose() * TQ;
+    QtTQ = 0.5 * (QtTQ + QtTQ.transpose()).eval();
     const MatX Qt_xu = t.Q.transpose() * (TXu + cd.d2g_xu);
     for (int l = 1; l <= hist; ++l) {
       const int ol = from.state_offset(l - 1);
       const double wl = p.model->viscous_weight(l);
       for (int m = 1; m <= hist; ++m) {
         const double wm = p.model->viscous_weight(m);
-        C.block(ol, from.state_offset(m - 1), nx, nx) += (c[l] * wm) * PtTQ + (wl * c[m]) * PtTQ.transpose() + (wl * wm) * QtTQ;
+        H.block(ol, from.state_offset(m - 1), nx, nx) +=
+            (c[l] * wm) * PtTQ + (wl * c[m]) * PtTQ.transpose() + (wl * wm) * QtTQ;
       }
-      C.block(ol, nz, nx, nc) -= wl * Qt_xu;
+      H.block(ol, nz, nx, nc) -= wl * Qt_xu;
+      H.block(nz, ol, nc, nx) -= wl * Qt_xu.transpose();
     }
   }
-  C.bottomRightCorner(nc, nc) = XutTXu + Xut_d2g_xu + Xut_d2g_xu.transpose() + cd.d2g_uu;
-  C.bottomLeftCorner(nc, nz) = C.topRightCorner(nz, nc).transpose();
-  return 0.5 * (C + C.transpose());
+  H.block(nz, nz, nc, nc) += 0.5 * (uu + uu.transpose());
+}
+
+MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
+                                   const StageTransition& t, const VecX& v) {
+  const int nw = L.size(i) + L.num_controls;
+  MatX C = MatX::Zero(nw, nw);
+  add_implicit_transition_curvature(p, L, traj, U, i, t, v, C);
+  return C;
 }
 
 }  // namespace fling

@@ -53,5 +53,8 @@ void riccati_products(const Problem& problem, const StageLayout& layout, int i, 
 /// (g is linear in the lagged states). (#z_i + n_c) square.
 MatX implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
                                    const MatX& U, int i, const StageTransition& t, const VecX& v);
+/// H += implicit_transition_curvature(…), without the (#z + n_c)-square temporary; H stays exactly symmetric.
+void add_implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
+                                       const MatX& U, int i, const StageTransition& t, const VecX& v, MatX& H);
 
 }  // namespace fling

@@ -118,7 +118,7 @@ bool knot_backward_pass(const Problem& p, const StageLayout& L, const std::vecto
     const StageTransition& f = transitions[i];
     const int ns = L.size(i), nz = ns + nW;
     stage_cost_derivatives(p, L, t, i, w.g, w.H);
-    if (second_order) w.H += implicit_transition_curvature(p, L, traj, U, i, f, Vs.head(L.num_dofs));
+    if (second_order) add_implicit_transition_curvature(p, L, traj, U, i, f, Vs.head(L.num_dofs), w.H);
     riccati_products(p, L, i, f, w.Vzz, w.products);
     transition_transpose_times(p, L, i, f, Vs, w.Fz_t_v, w.Fu_t_v);
     FzT_VsW.resize(ns, nW);
@@ -191,8 +191,7 @@ bool knot_backward_pass(const Problem& p, const StageLayout& L, const std::vecto
       VWW.noalias() += KW.transpose() * QuuK.rightCols(nW);
       VWW += KWtQvW + KWtQvW.transpose();
     }
-    w.Vzz_t = w.Vzz.transpose();  // keep V exactly symmetric against round-off drift over the stages
-    w.Vzz = 0.5 * (w.Vzz + w.Vzz_t);
+    symmetrize(w.Vzz);  // V exactly symmetric against round-off drift over the stages
     const MatX VWW_t = VWW.transpose();
     VWW = 0.5 * (VWW + VWW_t);
   }
