@@ -194,7 +194,8 @@ PYBIND11_MODULE(_fling, m) {
         [](ScenePtr scene, const std::string& solver, std::optional<std::string> hessian, std::optional<int> max_iterations,
            std::optional<MatX> initial, const std::string& initial_csv, int refine, std::vector<std::string> ipopt_options,
            bool ipopt_gradient_scaling, std::optional<double> ipopt_proximal, std::optional<double> knot_spacing,
-           std::optional<double> accuracy, std::optional<double> export_rate, py::object callback) {
+           std::optional<double> accuracy, std::optional<int> accuracy_levels, std::optional<double> export_rate,
+           py::object callback) {
           SolveSettings s;
           s.solver = parse_solver(solver, scene->spec.file, "solver");
           s.hessian = std::move(hessian);
@@ -207,6 +208,7 @@ PYBIND11_MODULE(_fling, m) {
           s.ipopt_proximal = ipopt_proximal;
           s.knot_spacing = knot_spacing;
           s.accuracy = accuracy;
+          s.accuracy_levels = accuracy_levels;
           s.export_rate = export_rate;
           GuardedCallback guard{std::move(callback), {}, false};
           auto plan = std::make_shared<ScenePlan>();
@@ -226,8 +228,8 @@ PYBIND11_MODULE(_fling, m) {
         },
         py::arg("scene"), py::arg("solver"), py::arg("hessian"), py::arg("max_iterations"), py::arg("initial"),
         py::arg("initial_csv"), py::arg("refine"), py::arg("ipopt_options"), py::arg("ipopt_gradient_scaling"),
-        py::arg("ipopt_proximal"), py::arg("knot_spacing"), py::arg("accuracy"), py::arg("export_rate"),
-        py::arg("callback"));
+        py::arg("ipopt_proximal"), py::arg("knot_spacing"), py::arg("accuracy"), py::arg("accuracy_levels"),
+        py::arg("export_rate"), py::arg("callback"));
   m.def("_solve_summary", [](const ScenePlan& plan) { return solve_summary_json(plan); });
   m.def("_write_solve_folder", [](const std::string& dir, const ScenePlan& plan, int every) {
     py::gil_scoped_release release;

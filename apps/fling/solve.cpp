@@ -30,6 +30,7 @@ struct SolveArgs {
   std::optional<double> ipopt_proximal;  ///< else the scene's solver/ipopt_proximal
   int refine = 2;  ///< also roll the plan out at h/refine (≤ 1: not)
   std::optional<double> accuracy;      ///< else the scene's solver/accuracy; unset: one solve at the scene's h
+  std::optional<int> accuracy_levels;  ///< else the scene's solver/accuracy_levels, else 6
   std::optional<double> export_rate;   ///< Hz, else the scene's solver/export_rate, else 10 per knot interval
   std::optional<double> knot_spacing;  ///< s: spline controls with this spacing (wins over the scene's)
   std::string resume;  ///< a result folder holding a checkpoint.json
@@ -48,6 +49,7 @@ SolveSettings settings_of(const SolveArgs& args) {
   s.initial_csv = args.initial;
   s.refine = args.refine;
   s.accuracy = args.accuracy;
+  s.accuracy_levels = args.accuracy_levels;
   s.export_rate = args.export_rate;
   s.knot_spacing = args.knot_spacing;
   return s;
@@ -250,6 +252,9 @@ void add_solve(CLI::App& app) {
                   "halve h until every task metric of the plan at h and at h/2 agrees within TOL (m; velocities 10*TOL "
                   "m/s), each level from the previous knots (default: the scene's \"solver\": {\"accuracy\": TOL}, else "
                   "one solve at the scene's h)");
+  cmd->add_option("--accuracy-levels", args->accuracy_levels,
+                  "the accuracy loop's most levels: h, h/2, ..., h/2^(N-1) (default: the scene's solver/accuracy_levels, "
+                  "else 6)");
   cmd->add_option("--export-rate", args->export_rate,
                   "spline controls: write controls.csv and joint_trajectory.json at HZ, positions, velocities and "
                   "accelerations exact from the spline (default: the scene's solver/export_rate, else 10 samples per knot "

@@ -149,14 +149,15 @@ def solve(scene: Scene, solver: str = "newton", *, hessian: str | None = None, m
           initial: np.ndarray | str | os.PathLike | None = None, refine: int = 2,
           ipopt_options: Sequence[str] | Mapping[str, Any] = (), ipopt_gradient_scaling: bool = False,
           ipopt_proximal: float | None = None, knot_spacing: float | None = None, accuracy: float | None = None,
-          export_rate: float | None = None, callback: Callable[[IterationLog], None] | None = None) -> Plan:
+          accuracy_levels: int | None = None, export_rate: float | None = None, callback: Callable[[IterationLog], None] | None = None) -> Plan:
     """Optimizes the robot's joint trajectory for the scene's objective, as ``fling solve``.
 
     ``solver``: newton, ilqr, ddp or ipopt. ``hessian``: Newton's gauss_newton, full, hybrid or adaptive (default),
     Ipopt's gauss_newton or full. ``initial``: the initial guess (steps × joints, or a CSV; default the scene's
     controls, or hold). ``refine``: also roll the plan out at h/refine (1: not). ``knot_spacing``: spline controls
     (a cubic B-spline with knots every that many seconds); ``accuracy``: halve h until the plan's task metrics at h
-    and h/2 agree within it (m; velocities 10× in m/s); ``export_rate``: a spline plan's joint trajectory sampled
+    and h/2 agree within it (m; velocities 10× in m/s), at most ``accuracy_levels`` levels (default the scene's, else
+    6); ``export_rate``: a spline plan's joint trajectory sampled
     at that rate (Hz) in ``write()``. ``callback`` is called after every
     iteration with its :class:`IterationLog`. The GIL is released while solving; Ctrl-C (KeyboardInterrupt) ends
     the solve after the current iteration with the best iterate and status "interrupted"; an exception raised by
@@ -167,7 +168,8 @@ def solve(scene: Scene, solver: str = "newton", *, hessian: str | None = None, m
     given = None if initial is None or isinstance(initial, (str, os.PathLike)) else _controls(scene, initial)
     csv = os.fspath(initial) if isinstance(initial, (str, os.PathLike)) else ""
     native = _fling._solve(scene, solver, hessian, max_iterations, given, csv, refine, list(ipopt_options),
-                           ipopt_gradient_scaling, ipopt_proximal, knot_spacing, accuracy, export_rate, callback)
+                           ipopt_gradient_scaling, ipopt_proximal, knot_spacing, accuracy, accuracy_levels,
+                           export_rate, callback)
     return Plan(native)
 
 

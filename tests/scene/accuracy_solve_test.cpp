@@ -104,9 +104,11 @@ TEST(AccuracySolve, VelocityMetricsAreTheSchemesVelocityWithSplinesAndTheBackwar
   const Trajectory& traj = t;
   std::vector<double> values;
   objective_value(p, trajectory_ref(p, traj, U), &values);
-  for (size_t i = 0; i < names.size(); ++i)
-    if (names[i] == spec.objective->velocities[0].name)
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == spec.objective->velocities[0].name) {
       EXPECT_NEAR(values[i], 0.5 * w * (bdf2 - target).squaredNorm(), 1e-12 * (1 + values[i]));
+    }
+  }
 }
 
 TEST(AccuracySolve, ExtrapolationReadsTheFineRolloutAtTheSameTimeForStepNumberedTargets) {
@@ -188,6 +190,8 @@ TEST(AccuracySolve, CommandLineRejectsBadAccuracyExportRateAndKnotSpacing) {
   for (const Bad& b : {Bad{"--knot-spacing 0.025 --accuracy 0", "--accuracy", "must be > 0"},
                        Bad{"--knot-spacing 0.025 --accuracy -0.001", "--accuracy", "must be > 0"},
                        Bad{"--knot-spacing 0.025 --export-rate 0", "--export-rate", "must be > 0"},
+                       Bad{"--knot-spacing 0.025 --accuracy 1e-4 --accuracy-levels 0", "--accuracy-levels",
+                           "at least 1 level"},
                        Bad{"--export-rate 100", "--export-rate", "needs spline controls"},
                        Bad{"--knot-spacing 0", "--knot-spacing", "must be > 0"},
                        Bad{"--knot-spacing 0.3", "--knot-spacing", "needs at least 4"}}) {
@@ -218,6 +222,19 @@ TEST(AccuracySolve, CommandLineWritesLevelsAndAnExactRobotRateExport) {
   // Starts at rest: exact zero velocity and acceleration at t = 0.
   for (const double v : jt["points"][0]["velocities"]) EXPECT_NEAR(v, 0.0, 1e-12);
   for (const double a : jt["points"][0]["accelerations"]) EXPECT_NEAR(a, 0.0, 1e-9);
+}
+
+TEST(AccuracySolve, TheLevelCapStopsTheLoopUnreached) {
+  // pendulum_hit_1 needs two levels for 0.1 mm (the test above); capped at one it stops there, unreached.
+  const std::string out = (std::filesystem::temp_directory_path() / ("fling_accuracy_cap_" + std::to_string(::getpid()))).string();
+  const testing::CliRun r = testing::run_cli("solve " + testing::kScenes +
+                                             "pendulum_hit_1.json --quiet --knot-spacing 0.025 --accuracy 1e-4 "
+                                             "--accuracy-levels 1 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  nlohmann::json s;
+  std::ifstream(out + "/summary.json") >> s;
+  EXPECT_EQ(s["accuracy"]["levels"].size(), 1u);
+  EXPECT_FALSE(s["accuracy"]["reached"].get<bool>());
 }
 
 }  // namespace

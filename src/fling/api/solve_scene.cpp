@@ -89,6 +89,10 @@ std::optional<AccuracyOptions> accuracy_options(const Scene& scene, const SolveS
   if (!settings.accuracy && !scene.spec.solver.accuracy) return std::nullopt;
   AccuracyOptions o;
   o.tolerance = settings.accuracy.value_or(scene.spec.solver.accuracy.value_or(0));
+  if (settings.accuracy_levels) o.max_levels = *settings.accuracy_levels;
+  else if (scene.spec.solver.accuracy_levels) o.max_levels = *scene.spec.solver.accuracy_levels;
+  FLING_CHECK(o.max_levels >= 1, scene.spec.file, settings.accuracy_levels ? "--accuracy-levels" : "/solver/accuracy_levels",
+              std::to_string(o.max_levels), "the accuracy loop needs at least 1 level");
   o.validate(scene.spec.file, settings.accuracy ? "--accuracy" : "/solver/accuracy");
   FLING_CHECK(settings.solver != SolverKind::ipopt, scene.spec.file, "--accuracy", std::to_string(o.tolerance),
               "accuracy-controlled solves run Newton, iLQR or DDP");

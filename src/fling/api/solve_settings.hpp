@@ -44,6 +44,8 @@ struct SolveSettings {
   /// Accuracy-controlled solve (scene/accuracy_solve.hpp): halve h until the plan's task metrics at h and h/2
   /// agree within this (m; velocities 10× in m/s). Else the scene's solver/accuracy; unset: one solve.
   std::optional<double> accuracy;
+  /// The accuracy loop's most levels (≥ 1). Else the scene's solver/accuracy_levels, else 6.
+  std::optional<int> accuracy_levels;
   /// Spline controls: controls.csv and joint_trajectory.json sampled exactly at this rate (Hz). Else the
   /// scene's solver/export_rate, else 10 samples per knot interval.
   std::optional<double> export_rate;

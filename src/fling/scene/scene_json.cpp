@@ -280,6 +280,10 @@ SolverSpec read_solver(const JsonObject& o) {
     spec.accuracy = o.number("accuracy");
     if (!(*spec.accuracy > 0)) throw o.error("accuracy", "the accuracy tolerance must be > 0 (m; m/s for velocities)");
   }
+  if (o.has("accuracy_levels")) {
+    spec.accuracy_levels = o.integer("accuracy_levels");
+    if (*spec.accuracy_levels < 1) throw o.error("accuracy_levels", "the accuracy loop needs at least 1 level");
+  }
   if (o.has("export_rate")) {
     spec.export_rate = o.number("export_rate");
     if (!(*spec.export_rate > 0)) throw o.error("export_rate", "the export rate must be > 0 (Hz)");

@@ -108,6 +108,8 @@ struct SolverSpec {
   /// `fling solve --accuracy`: halve h until every task metric of the plan at h and at h/2 agrees within this
   /// (m; m/s for velocities), > 0.
   std::optional<double> accuracy;
+  /// The accuracy loop's most levels (h, h/2, …, h/2^(levels−1)), ≥ 1; unset: AccuracyOptions' 6.
+  std::optional<int> accuracy_levels;
   /// Rate of the exported joint trajectory (spline controls), Hz, > 0; unset: 10 samples per knot interval.
   std::optional<double> export_rate;
   /// Ipopt's own options for `fling solve --solver ipopt` (validated against Ipopt's registry there).
