@@ -34,8 +34,8 @@ std::vector<std::string> split(const std::string& text, char separator) {
 /// "FILE" or "FILE@SCENE".
 MotionSource motion_source(const std::string& text) {
   const auto at = text.rfind('@');
-  if (at == std::string::npos) return {text, ""};
-  return {text.substr(0, at), text.substr(at + 1)};
+  if (at == std::string::npos) return {text, "", ""};
+  return {text.substr(0, at), text.substr(at + 1), ""};
 }
 
 double number(const std::string& text, const std::string& option) {

@@ -66,7 +66,7 @@ struct Fixture {
     IdentifySettings s;
     s.params = std::move(params);
     s.markers_csv = markers;
-    s.data = {{data, ""}};
+    s.data = {{data, "", ""}};
     return s;
   }
 };

@@ -75,7 +75,7 @@ CommandedTrajectory advanced(const CommandedTrajectory& command, double lead) {
       sent.times.push_back(command.times[k] - lead);
       kept.push_back(static_cast<Eigen::Index>(k));
     }
-  sent.positions = command.positions(kept, Eigen::placeholders::all);
+  sent.positions = command.positions(kept, Eigen::all);
   return sent;
 }
 
