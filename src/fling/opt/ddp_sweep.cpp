@@ -25,9 +25,17 @@ VecX stage_state(const StageLayout& L, const Trajectory& traj, const MatX& U, co
 }
 
 void stage_cost_derivatives(const Problem& p, const StageLayout& L, const TrajectoryRef& t, int i, VecX& g, MatX& H) {
+  Triplets entries;
+  stage_cost_entries(p, L, t, i, g, entries);
+  const int nw = L.size(i) + L.num_controls;
+  H.setZero(nw, nw);
+  for (const Triplet& e : entries) H(e.row(), e.col()) += e.value();
+}
+
+void stage_cost_entries(const Problem& p, const StageLayout& L, const TrajectoryRef& t, int i, VecX& g, Triplets& H) {
   const int nw = L.size(i) + L.num_controls;
   g.setZero(nw);
-  H.setZero(nw, nw);
+  H.clear();
   VecX gl;
   Triplets hl;
   for (int term : L.stage_terms[i]) {
@@ -46,7 +54,7 @@ void stage_cost_derivatives(const Problem& p, const StageLayout& L, const Trajec
     for (size_t b = 0; b < offsets.size(); ++b) g.segment(offsets[b], sizes[b]) += gl.segment(local_start[b], sizes[b]);
     hl.clear();
     p.terms[term]->hessian(t, hl);
-    for (const Triplet& e : hl) H(to_stage(e.row()), to_stage(e.col())) += e.value();
+    for (const Triplet& e : hl) H.emplace_back(to_stage(e.row()), to_stage(e.col()), e.value());
   }
 }
 
@@ -89,16 +97,22 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
   for (int i = n - 1; i >= 0; --i) {
     const StageTransition& f = transitions[i];
     const int nz = L.size(i);
-    stage_cost_derivatives(p, L, t, i, w.g, w.H);
+    stage_cost_entries(p, L, t, i, w.g, w.cost_entries);
     riccati_products(p, L, i, f, w.Vzz, w.products);
     transition_transpose_times(p, L, i, f, w.Vz, w.Fz_t_v, w.Fu_t_v);
     w.Qz = w.g.head(nz) + w.Fz_t_v;
     w.Qu = w.g.tail(nc) + w.Fu_t_v;
+    // Q = the stage cost's few entries + Fᵀ V F (taken over, not copied: riccati_products refills it).
+    std::swap(w.Qzz, w.products.FzVFz);
+    w.Quu = w.products.FuVFu;
+    w.Quz = w.products.FuVFz;
+    for (const Triplet& e : w.cost_entries) {
+      if (e.row() < nz && e.col() < nz) w.Qzz(e.row(), e.col()) += e.value();
+      else if (e.row() >= nz && e.col() >= nz) w.Quu(e.row() - nz, e.col() - nz) += e.value();
+      else if (e.row() >= nz) w.Quz(e.row() - nz, e.col()) += e.value();  // the (z, u) triangle is Q_uzᵀ
+    }
     // DDP adds V'_x · f_ww through the implicit function theorem.
-    if (second_order) add_implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs), w.H);
-    w.Qzz = w.H.topLeftCorner(nz, nz) + w.products.FzVFz;
-    w.Quu = w.H.bottomRightCorner(nc, nc) + w.products.FuVFu;
-    w.Quz = w.H.bottomLeftCorner(nc, nz) + w.products.FuVFz;
+    if (second_order) add_implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs), w.Qzz, w.Quz, w.Quu);
     w.Quu_reg = w.Quu;
     w.Quu_reg.diagonal().array() += lambda;
     w.llt.compute(w.Quu_reg);
@@ -115,11 +129,10 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     w.Vz.noalias() += w.Quz.transpose() * k;
     w.QuuK.noalias() = w.Quu * K;
     w.KtQuz.noalias() = K.transpose() * w.Quz;
-    w.Vzz = w.Qzz;
+    std::swap(w.Vzz, w.Qzz);  // V_{i+1} is spent; V_i = Q_zz + KᵀQ_uu K + KᵀQ_uz + Q_uzᵀK
     w.Vzz.noalias() += K.transpose() * w.QuuK;
-    w.Vzz += w.KtQuz;
-    w.Vzz += w.KtQuz.transpose();
-    symmetrize(w.Vzz);  // V exactly symmetric against round-off drift over the stages
+    w.Vzz += 2.0 * w.KtQuz;
+    symmetrize(w.Vzz);  // (KᵀQ_uz + its transpose, in the same pass) and V exactly symmetric against round-off drift
   }
   return true;
 }

@@ -22,6 +22,10 @@ VecX stage_state(const StageLayout& layout, const Trajectory& traj, const MatX& 
 /// Gradient and Hessian of stage i's cost over w = (z_i, u_i).
 void stage_cost_derivatives(const Problem& problem, const StageLayout& layout, const TrajectoryRef& t, int i, VecX& g,
                             MatX& H);
+/// The same with the Hessian as its few entries (row, column in w; both triangles), not a zeroed dense
+/// (#z + n_c)-square matrix.
+void stage_cost_entries(const Problem& problem, const StageLayout& layout, const TrajectoryRef& t, int i, VecX& g,
+                        Triplets& H);
 
 /// A sweep's result: per stage the step k_i and the gains K_i (with spline controls, empty at the stages
 /// that choose no knot).
@@ -35,6 +39,7 @@ struct BackwardPass {
 /// the rod: reallocating them per stage cost more in page faults than the products themselves).
 struct SweepWorkspace {
   VecX g, Vz, Qz, Qu, Fz_t_v, Fu_t_v;
+  Triplets cost_entries;
   MatX H, Vzz, Qzz, Quu, Quz, Quu_reg, QuuK, KtQuz;
   RiccatiProducts products;
   Eigen::LLT<MatX> llt;

@@ -105,9 +105,10 @@ void riccati_products(const Problem& p, const StageLayout& L, int i, const Stage
 }
 
 void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
-                                       const StageTransition& t, const VecX& v, MatX& H) {
+                                       const StageTransition& t, const VecX& v, Eigen::Ref<MatX> zz,
+                                       Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu) {
   const StageShape from = L.at(i);
-  const int nx = L.num_dofs, nc = L.num_controls, nz = from.size();
+  const int nx = L.num_dofs;
   const int hist = p.model->scheme().history_size();
   VecX lambda;
   traj.data[i].factor->solve(v, lambda);
@@ -125,19 +126,18 @@ void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, T
   assemble_hessian_directional(p.model->system(), p.model->pattern(), x, points.a, lambda, T, scratch);
   // G's x rows: ∂x_{i+1}/∂w = [−c_1 P, …, −c_k P, 0 …, X_u]. Every lag shares P, so Gᵀ T G needs only
   // PᵀTP, PᵀT X_u and X_uᵀ T X_u (one #x³ product instead of a (#z + n_c)² · #x one). The #x-square pieces are
-  // symmetrized before they are added, so H stays exactly symmetric without a pass over all of it.
+  // symmetrized before they are added, so Q_zz stays exactly symmetric without a pass over all of it.
   const std::vector<double>& c = p.model->scheme().c;
   const MatX TP = T * t.P, TXu = T * t.Xu;
   MatX PtTP = t.P.transpose() * TP;
   PtTP = 0.5 * (PtTP + PtTP.transpose()).eval();
   const MatX xu = t.P.transpose() * (TXu + cd.d2g_xu);  // the x–u block seen through G, and T's
   const MatX Xut_d2g_xu = t.Xu.transpose() * cd.d2g_xu;
-  MatX uu = t.Xu.transpose() * TXu + Xut_d2g_xu + Xut_d2g_xu.transpose() + cd.d2g_uu;
+  const MatX u2 = t.Xu.transpose() * TXu + Xut_d2g_xu + Xut_d2g_xu.transpose() + cd.d2g_uu;
   for (int l = 1; l <= hist; ++l) {
     const int ol = from.state_offset(l - 1);
-    for (int m = 1; m <= hist; ++m) H.block(ol, from.state_offset(m - 1), nx, nx) += (c[l] * c[m]) * PtTP;
-    H.block(ol, nz, nx, nc) -= c[l] * xu;
-    H.block(nz, ol, nc, nx) -= c[l] * xu.transpose();
+    for (int m = 1; m <= hist; ++m) zz.block(ol, from.state_offset(m - 1), nx, nx) += (c[l] * c[m]) * PtTP;
+    uz.middleCols(ol, nx) -= c[l] * xu.transpose();
   }
   if (t.Q.size() > 0) {
     // Viscous damping: lag l's x rows are −Y_l = −(c_l P + w_l Q), so Y_lᵀTY_m gains the Q products.
@@ -151,14 +151,22 @@ void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, T
       const double wl = p.model->viscous_weight(l);
       for (int m = 1; m <= hist; ++m) {
         const double wm = p.model->viscous_weight(m);
-        H.block(ol, from.state_offset(m - 1), nx, nx) +=
+        zz.block(ol, from.state_offset(m - 1), nx, nx) +=
             (c[l] * wm) * PtTQ + (wl * c[m]) * PtTQ.transpose() + (wl * wm) * QtTQ;
       }
-      H.block(ol, nz, nx, nc) -= wl * Qt_xu;
-      H.block(nz, ol, nc, nx) -= wl * Qt_xu.transpose();
+      uz.middleCols(ol, nx) -= wl * Qt_xu.transpose();
     }
   }
-  H.block(nz, nz, nc, nc) += 0.5 * (uu + uu.transpose());
+  uu += 0.5 * (u2 + u2.transpose());
+}
+
+void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
+                                       const StageTransition& t, const VecX& v, MatX& H) {
+  const int nz = L.size(i), nc = L.num_controls;
+  MatX uz = MatX::Zero(nc, nz);
+  add_implicit_transition_curvature(p, L, traj, U, i, t, v, H.topLeftCorner(nz, nz), uz, H.bottomRightCorner(nc, nc));
+  H.bottomLeftCorner(nc, nz) += uz;
+  H.topRightCorner(nz, nc) += uz.transpose();
 }
 
 MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,

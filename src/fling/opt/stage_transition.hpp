@@ -56,5 +56,9 @@ MatX implicit_transition_curvature(const Problem& problem, const StageLayout& la
 /// H += implicit_transition_curvature(…), without the (#z + n_c)-square temporary; H stays exactly symmetric.
 void add_implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
                                        const MatX& U, int i, const StageTransition& t, const VecX& v, MatX& H);
+/// The same, block by block into Q_zz (#z square, exactly symmetric), Q_uz (n_c × #z) and Q_uu.
+void add_implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
+                                       const MatX& U, int i, const StageTransition& t, const VecX& v,
+                                       Eigen::Ref<MatX> zz, Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu);
 
 }  // namespace fling
