@@ -76,6 +76,8 @@ def main():
                 if subprocess.run(cmd).returncode != 0:
                     print(f"  {' '.join(cmd)} failed", file=sys.stderr)
                     continue
+            elif not os.path.exists(os.path.join(folder, "summary.json")):
+                continue  # not solved with this solver
             results[(scene, solver)] = iteration_cost(folder)
 
     head = ("| scene | solver | status | iterations | one rollout (s) | rollouts per line search | derivatives "
