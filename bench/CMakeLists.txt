@@ -15,3 +15,9 @@ if(FLING_WITH_IPOPT)  # the option of the top-level CMakeLists (the target may b
   target_link_libraries(fling_sweep PRIVATE fling_ipopt)
 endif()
 target_compile_definitions(fling_sweep PRIVATE FLING_BUILD_TYPE="${CMAKE_BUILD_TYPE}" FLING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Issue #25's ratio to DiffPD: only against an external DiffPD build (bench/diffpd/README.md).
+set(FLING_DIFFPD_DIR "" CACHE PATH "DiffPD source tree with a built core library (optional; bench/diffpd/)")
+if(FLING_DIFFPD_DIR)
+  add_subdirectory(diffpd)
+endif()

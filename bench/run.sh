@@ -11,6 +11,10 @@
 #   bash bench/run.sh BUILD_DIR --full   everything, up to the 10k-node rollouts of every backend and
 #                                        scheme and the long sweeps (hours on 2 cores)
 #
+# When BUILD_DIR has bench/diffpd/diffpd_rollout (an optional target against an external DiffPD build,
+# bench/diffpd/README.md), the ratio of DiffPD's forward + backward to fling's rollout is printed too (68 and
+# 1025 nodes; 5100 with --full); without it that part is skipped.
+#
 # The sweep writes bench/results/<stamp>-<mode>-sweep/ (points.csv, fig3/5/8/9.csv, knots.csv, the PNGs,
 # tables.md).
 #
@@ -90,6 +94,21 @@ run bench_solvers solvers_1k 1 'along:41/'
 echo "loadavg_end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$base.machine.txt"
 python3 "$here/summarize.py" "$base.csv" "${runs[@]}"
 echo "wrote $base.csv and $base.machine.txt"
+
+# Issue #25's ratio to DiffPD, only when the build has diffpd_rollout (configured with -DFLING_DIFFPD_DIR=...,
+# bench/diffpd/README.md): DiffPD's forward + backward against RolloutFloor/plain/chord, CPU seconds.
+diffpd=$build/bench/diffpd/diffpd_rollout
+if [[ -x $diffpd ]]; then
+  : > "$base.diffpd.txt"
+  for size in "17 2 2 $reps" "41 5 5 1" $([[ $mode == full ]] && echo "51_10_10_1"); do
+    read -r nx ny nz n <<< "${size//_/ }"
+    echo "== diffpd_rollout $nx $ny $nz (repetitions $n)" >&2
+    "$diffpd" "$nx" "$ny" "$nz" --reps "$n" | tee -a "$base.diffpd.txt" >&2
+  done
+  python3 "$here/diffpd/ratio.py" "$base.diffpd.txt" "${runs[@]}"
+else
+  echo "(no $diffpd: the ratio to DiffPD is skipped; bench/diffpd/README.md builds it)"
+fi
 fi
 
 figures=${FIGURES-fig3,fig5,fig8,fig9,knots}
