@@ -7,13 +7,17 @@ import sys
 
 
 def main():
-    fling = {}
+    fling, medians = {}, {}  # single runs; the median aggregates of repeated ones (run.sh reports only those)
     for path in sys.argv[2:]:
         for b in json.load(open(path)).get("benchmarks", []):
             name = b.get("run_name", b["name"])
-            if name.startswith("RolloutFloor/plain/chord/") and b.get("run_type") == "iteration" \
-                    and "rollout_cpu_s" in b:
+            if not name.startswith("RolloutFloor/plain/chord/") or "rollout_cpu_s" not in b:
+                continue
+            if b.get("run_type") == "iteration":
                 fling.setdefault(int(b["nodes"]), []).append((b["rollout_cpu_s"], b["rollout_s"]))
+            elif b.get("aggregate_name") == "median":
+                medians[int(b["nodes"])] = [(b["rollout_cpu_s"], b["rollout_s"])]
+    fling.update(medians)
     print(f"{'nodes':>6}  {'fling CPU s (wall)':>20}  {'DiffPD fwd + bwd CPU s (wall)':>32}  {'DiffPD / fling CPU':>18}")
     for line in open(sys.argv[1]):
         if not line.startswith("RESULT "):
