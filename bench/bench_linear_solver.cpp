@@ -31,6 +31,7 @@ fling::SpMat step_matrix(BarSize size) {
 void counters(benchmark::State& state, const fling::SpMat& A) {
   state.counters["dofs"] = static_cast<double>(A.rows());
   state.counters["nnz"] = static_cast<double>(A.nonZeros());
+  state.counters["flops"] = fling::factorization_flops(A);
 }
 
 void BM_Analyze(benchmark::State& state, BarSize size, fling::LinearSolverKind kind) {
@@ -64,7 +65,10 @@ void BM_Solve(benchmark::State& state, BarSize size, fling::LinearSolverKind kin
 }
 
 void register_all() {
-  for (const BarSize size : {fling::bench::kRod68, fling::bench::kBar1k, fling::bench::kBar5k, fling::bench::kBar10k})
+  // Between the rod and the 1k bar: where `automatic` switches from Eigen's LDLᵀ to CHOLMOD supernodal.
+  constexpr BarSize kBar189{21, 3, 3}, kBar279{31, 3, 3}, kBar496{31, 4, 4};
+  for (const BarSize size :
+       {fling::bench::kRod68, kBar189, kBar279, kBar496, fling::bench::kBar1k, fling::bench::kBar5k, fling::bench::kBar10k})
     for (const auto kind : {fling::LinearSolverKind::eigen_ldlt, fling::LinearSolverKind::cholmod_simplicial,
                             fling::LinearSolverKind::cholmod_supernodal}) {
       const std::string suffix = std::string("/").append(fling::to_string(kind)).append("/").append(size.label());

@@ -3,6 +3,7 @@
 
 #include <cholmod.h>
 #include <dlfcn.h>
+#include <omp.h>
 
 #include <Eigen/SparseCholesky>
 #include <stdexcept>
@@ -94,16 +95,16 @@ struct CholmodSymbolic {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
   /// Below this many flops per factorization (the benchmark bars up to 10k nodes) the supernodes are small
-  /// and BLAS threads did not pay (docs/benchmarks.md, "Rollout floor"); above it, where bigger supernodes
-  /// may let them pay (not measured), the caller's BLAS threads are kept.
-  static constexpr double kSingleThreadedBlasFlops = 1e10;
-  bool single_threaded_blas = true;
+  /// and neither BLAS threads nor CHOLMOD's OpenMP teams paid (docs/benchmarks.md, "Rollout floor"); above
+  /// it, where bigger supernodes may let them pay (not measured), the caller's threads are kept.
+  static constexpr double kSingleThreadedFlops = 1e10;
+  bool single_threaded = true;
   CholmodSymbolic(const SpMat& pattern, bool supernodal) {
     configure(common, supernodal);
     cholmod_sparse A = view(pattern);
     factor = cholmod_analyze(&A, &common);
     if (!factor) throw std::runtime_error("CHOLMOD symbolic analysis failed");
-    single_threaded_blas = common.fl < kSingleThreadedBlasFlops;
+    single_threaded = common.fl < kSingleThreadedFlops;
   }
   ~CholmodSymbolic() {
     cholmod_free_factor(&factor, &common);
@@ -149,6 +150,26 @@ class SingleThreadedBlas {
   int previous_ = 1;
 };
 
+/// While alive (and `active`), parallel regions started on the calling thread run on it alone.
+/// CHOLMOD 3's supernodal numeric factorization opens OpenMP loops with a team size compiled into the
+/// library (4), whatever OMP_NUM_THREADS says; on small supernodes the team's hand-offs cost more than the
+/// loops (1025-node bar: 3.5 ms per factorization without, 35 ms wall with; docs/benchmarks.md). libgomp
+/// keeps max-active-levels per thread, so other threads are not affected; the caller's value is restored.
+class NoOpenMpTeams {
+ public:
+  explicit NoOpenMpTeams(bool active) : previous_(active ? omp_get_max_active_levels() : -1) {
+    if (active) omp_set_max_active_levels(0);
+  }
+  ~NoOpenMpTeams() {
+    if (previous_ >= 0) omp_set_max_active_levels(previous_);
+  }
+  NoOpenMpTeams(const NoOpenMpTeams&) = delete;
+  NoOpenMpTeams& operator=(const NoOpenMpTeams&) = delete;
+
+ private:
+  int previous_;
+};
+
 /// CHOLMOD: each object owns a copy of the shared symbolic factor and factorizes numerically into it.
 class Cholmod final : public SpdFactorization {
  public:
@@ -170,7 +191,8 @@ class Cholmod final : public SpdFactorization {
   std::string_view name() const override { return supernodal_ ? "cholmod_supernodal" : "cholmod_simplicial"; }
   bool factorize(const SpMat& A) override {
     cholmod_sparse view_A = view(A);
-    const SingleThreadedBlas single_thread(symbolic_->single_threaded_blas);
+    const SingleThreadedBlas single_thread(symbolic_->single_threaded);
+    const NoOpenMpTeams no_teams(symbolic_->single_threaded);
     const int ok = cholmod_factorize(&view_A, factor_, &common_);
     if (!ok || common_.status != CHOLMOD_OK || factor_->minor != factor_->n) return false;
     if (factor_->is_super || factor_->is_ll) return true;  // a Cholesky factor exists only for SPD matrices
@@ -183,7 +205,7 @@ class Cholmod final : public SpdFactorization {
   }
   void solve(const VecX& b, VecX& x) override {
     x.resize(b.size());
-    const SingleThreadedBlas single_thread(symbolic_->single_threaded_blas);  // one right-hand side
+    const SingleThreadedBlas single_thread(symbolic_->single_threaded);  // one right-hand side
     solve_into(b.data(), x.data(), b.size(), 1);
   }
   void solve(const MatX& B, MatX& X) override {
@@ -212,27 +234,31 @@ class Cholmod final : public SpdFactorization {
   cholmod_dense* e_ = nullptr;
 };
 
-
 /// Whether the supernodal factorization pays: decided from the symbolic analysis' flop count (fill-in, not
-/// size). Measured on bars (docs/benchmarks.md): below ~1e8 flops Eigen's simplicial LDLᵀ is fastest (13 ms
-/// vs 19 ms at 2.6e7 flops, 3k dofs); from ~1e8 on CHOLMOD supernodal ties and then wins (4× at 1.75e9
-/// flops, 15k dofs, with OpenBLAS). CHOLMOD's own switch (flops per nonzero of L ≥ 40) goes supernodal too
-/// early for these meshes.
+/// size). Measured on bars, one thread (docs/benchmarks.md, "Which backend automatic picks"): Eigen's
+/// simplicial LDLᵀ is faster up to ~1e6 flops (0.31 vs 0.58 ms at 7.8e5), CHOLMOD supernodal from a few 1e6
+/// on (1.2 vs 2.0 ms at 5.2e6, 3.5 vs 9.5 ms at 2.5e7, 93 vs 920 ms at 1.75e9).
 bool supernodal_pays(const SpMat& pattern) {
-  constexpr double kSupernodalFlops = 1e8;
+  constexpr double kSupernodalFlops = 2e6;
+  return factorization_flops(pattern) >= kSupernodalFlops;
+}
+
+}  // namespace
+
+double factorization_flops(const SpMat& pattern) {
   cholmod_common c{};
   cholmod_start(&c);
   c.supernodal = CHOLMOD_SIMPLICIAL;
   c.print = 0;
   cholmod_sparse A = view(pattern);
   cholmod_factor* L = cholmod_analyze(&A, &c);
-  const bool pays = L && c.fl >= kSupernodalFlops;
+  const bool analysed = L != nullptr;
+  const double flops = c.fl;
   cholmod_free_factor(&L, &c);
   cholmod_finish(&c);
-  return pays;
+  if (!analysed) throw std::runtime_error("CHOLMOD symbolic analysis failed");
+  return flops;
 }
-
-}  // namespace
 
 std::unique_ptr<SpdFactorization> make_factorization(LinearSolverKind kind, const SpMat& pattern) {
   if (kind == LinearSolverKind::automatic)

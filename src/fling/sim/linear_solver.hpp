@@ -36,6 +36,10 @@ class SpdFactorization {
   virtual std::unique_ptr<SpdFactorization> clone_symbolic() const = 0;
 };
 
+/// Floating-point operations of one numeric factorization of `pattern` (CHOLMOD's simplicial analysis with
+/// its default ordering): the measure of fill-in `automatic` decides by.
+double factorization_flops(const SpMat& pattern);
+
 /// Analyses `pattern` (square, symmetric structure, full storage) once for the chosen backend.
 std::unique_ptr<SpdFactorization> make_factorization(LinearSolverKind kind, const SpMat& pattern);
 
