@@ -115,22 +115,27 @@ double process_cpu_seconds() {  // every thread of the process: OpenMP and BLAS 
 
 /// Issue #25's rollout floor: a 40-step BDF1 rollout of the bar with default options (automatic backend,
 /// chord Newton) or plain Newton (chord_contraction 0: a factorization every iteration), as a simulation
-/// ("plain") or keeping each step's exact factorization (an optimizer's rollout, "kept"). Counters: process
-/// CPU and wall seconds per rollout, factorizations and Newton iterations (chord ones included) per step.
-void BM_RolloutFloor(benchmark::State& state, BarSize size, bool keep, bool chord) {
+/// ("plain") or keeping each step's exact factorization (an optimizer's rollout, "kept"; "recycled": in the
+/// step data of the previous rollout, as Newton's line search does). Counters: process CPU and wall seconds
+/// per rollout, factorizations and Newton iterations (chord ones included) per step.
+enum class Keep { plain, kept, recycled };
+
+void BM_RolloutFloor(benchmark::State& state, BarSize size, Keep keep, bool chord) {
   const BarCase& c = bar_case(size);
   fling::NewtonOptions newton;
   if (!chord) newton.chord_contraction = 0.0;
   const fling::StepModel model(c.bar.system, fling::BdfScheme::bdf1(), kTimeStep, newton);
   const fling::History start = fling::history_at_rest(c.bar.x0, model.scheme());
   fling::RolloutOptions options;
-  options.keep_step_data = keep;
+  options.keep_step_data = keep != Keep::plain;
+  std::vector<fling::StepData> spare;
+  if (keep == Keep::recycled) options.recycled = &spare;
   double wall = 0.0, cpu = 0.0;
   int iterations = 0, factorizations = 0, steps = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = process_cpu_seconds();
-    const fling::Trajectory traj = fling::rollout(model, start, c.path, options);
+    fling::Trajectory traj = fling::rollout(model, start, c.path, options);
     cpu += process_cpu_seconds() - c0;
     wall += seconds_since(t0);
     if (!traj.ok()) {
@@ -139,6 +144,7 @@ void BM_RolloutFloor(benchmark::State& state, BarSize size, bool keep, bool chor
     }
     for (const fling::StepRecord& r : traj.steps) iterations += r.iterations, factorizations += r.factorizations;
     steps += traj.num_steps();
+    if (keep == Keep::recycled) fling::recycle_step_data(traj, spare);
   }
   if (steps == 0) return;
   const double n = static_cast<double>(state.iterations());
@@ -151,10 +157,11 @@ void BM_RolloutFloor(benchmark::State& state, BarSize size, bool keep, bool chor
 
 void register_all() {
   for (const BarSize size : {fling::bench::kRod68, fling::bench::kBar1k, fling::bench::kBar5k})
-    for (const bool keep : {false, true})
+    for (const Keep keep : {Keep::plain, Keep::kept, Keep::recycled})
       for (const bool chord : {true, false}) {
-        const std::string name = "RolloutFloor/" + std::string(keep ? "kept" : "plain") + "/" +
-                                 (chord ? "chord" : "newton") + "/" + size.label();
+        if (keep == Keep::recycled && !chord) continue;
+        const char* kind = keep == Keep::plain ? "plain" : keep == Keep::kept ? "kept" : "recycled";
+        const std::string name = "RolloutFloor/" + std::string(kind) + "/" + (chord ? "chord" : "newton") + "/" + size.label();
         auto* b = benchmark::RegisterBenchmark(name.c_str(), BM_RolloutFloor, size, keep, chord)
                       ->UseRealTime()
                       ->Unit(benchmark::kMillisecond);

@@ -273,5 +273,67 @@ TEST(Step, ChordNewtonReachesTheSameStatesAndKeepsTheExactFactor) {
   EXPECT_THROW(bad.validate(), InputError);
 }
 
+// A kept rollout in recycled step data (RolloutOptions::recycled, what Newton's line search passes) is the
+// fresh one bit for bit, reuses the buffers it was given (the same factor objects), keeps the exact factor at
+// each step's solution, and never takes data of another model.
+TEST(Step, ARolloutInRecycledStepDataIsTheFreshOneAndReusesIt) {
+  SmallBar s;
+  for (const auto kind : {LinearSolverKind::eigen_ldlt, LinearSolverKind::cholmod_supernodal}) {
+    NewtonOptions options;
+    options.linear_solver = kind;
+    const StepModel model(elastic_body(s.mesh, s.spec), BdfScheme::bdf2(), 0.025, options);
+    const StepModel other(elastic_body(s.mesh, s.spec), BdfScheme::bdf2(), 0.025, options);
+    const VecX x0 = flatten(s.mesh.rest);
+    const History start = history_at_rest(x0, model.scheme());
+    std::vector<VecX> anchors, other_anchors;
+    for (int i = 0; i < 8; ++i) {
+      anchors.push_back(rest_anchors(s.mesh, s.spec) + VecX::Constant(3 * s.spec.clamped.size(), 0.004 * (i + 1)));
+      other_anchors.push_back(rest_anchors(s.mesh, s.spec) - VecX::Constant(3 * s.spec.clamped.size(), 0.003 * (i + 1)));
+    }
+    RolloutOptions keep;
+    keep.keep_step_data = true;
+    const Trajectory fresh = rollout(model, start, anchors, keep);
+    ASSERT_TRUE(fresh.ok());
+
+    std::vector<StepData> pool;
+    Trajectory earlier = rollout(model, start, other_anchors, keep);  // other states: every buffer is overwritten
+    ASSERT_TRUE(earlier.ok());
+    std::vector<const SpdFactorization*> factors;
+    for (const StepData& d : earlier.data) factors.push_back(d.factor.get());
+    recycle_step_data(earlier, pool);
+    EXPECT_TRUE(earlier.data.empty());
+    EXPECT_EQ(earlier.states.size(), anchors.size() + 1);  // the states stay
+    ASSERT_EQ(pool.size(), anchors.size());
+
+    RolloutOptions recycled = keep;
+    recycled.recycled = &pool;
+    const Trajectory again = rollout(model, start, anchors, recycled);
+    ASSERT_TRUE(again.ok());
+    EXPECT_TRUE(pool.empty());
+    for (size_t i = 0; i < anchors.size(); ++i) {
+      EXPECT_EQ(again.states[i + 1], fresh.states[i + 1]) << model.linear_solver_name() << " step " << i;
+      EXPECT_EQ(again.steps[i].iterations, fresh.steps[i].iterations);
+      const StepData& d = again.data[i];
+      EXPECT_EQ(d.factor.get(), factors[anchors.size() - 1 - i]);  // taken from the back
+      ASSERT_TRUE(d.factor_exact_at_x);
+      EXPECT_EQ(MatX(d.dg_dx), MatX(fresh.data[i].dg_dx));
+      const VecX rhs = VecX::LinSpaced(d.x.size(), -1.0, 2.0);
+      VecX y, y_fresh;
+      d.factor->solve(rhs, y);
+      fresh.data[i].factor->solve(rhs, y_fresh);
+      EXPECT_EQ(y, y_fresh) << model.linear_solver_name() << " step " << i;
+    }
+
+    Trajectory spent = rollout(model, start, anchors, keep);
+    recycle_step_data(spent, pool);
+    RolloutOptions elsewhere = keep;
+    elsewhere.recycled = &pool;
+    const Trajectory t = rollout(other, start, anchors, elsewhere);  // another model: fresh data, pool untouched
+    ASSERT_TRUE(t.ok());
+    EXPECT_EQ(pool.size(), anchors.size());
+    for (size_t i = 0; i < anchors.size(); ++i) EXPECT_EQ(t.data[i].model, &other);
+  }
+}
+
 }  // namespace
 }  // namespace fling::testing

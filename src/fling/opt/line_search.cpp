@@ -28,12 +28,14 @@ bool Damping::grow(double by) {
 }
 
 LineSearchStep backtracking_line_search(const Problem& problem, int halvings, const CandidateMaker& make,
-                                        const DecreaseTest& sufficient, SolveResult& result) {
+                                        const DecreaseTest& sufficient, SolveResult& result,
+                                        std::vector<StepData>* recycled) {
   LineSearchStep step;
   Candidate candidate;
   double alpha = 1.0;
   for (int halving = 0; halving < halvings; ++halving, alpha *= 0.5) {
     ++step.rollouts;
+    if (recycled) recycle_step_data(candidate.trajectory, *recycled);
     if (!make(alpha, candidate)) continue;
     std::vector<double> terms;
     double value = objective_value(problem, trajectory_ref(problem, candidate.trajectory, candidate.controls), &terms);
@@ -48,7 +50,8 @@ LineSearchStep backtracking_line_search(const Problem& problem, int halvings, co
     step.previous_objective = result.objective;
     result.controls = std::move(candidate.controls);
     if (problem.spline) result.knots = std::move(candidate.knots);
-    result.trajectory = std::move(candidate.trajectory);
+    std::swap(result.trajectory, candidate.trajectory);
+    if (recycled) recycle_step_data(candidate.trajectory, *recycled);
     result.objective = value;
     result.term_values = std::move(terms);
     break;

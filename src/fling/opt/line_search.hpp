@@ -53,9 +53,12 @@ using CandidateMaker = std::function<bool(double alpha, Candidate& candidate)>;
 using DecreaseTest = std::function<bool(double alpha, double objective)>;
 
 /// Tries α = 1, ½, ¼, … (`halvings` candidates); the first candidate that `sufficient` accepts becomes
-/// result's iterate (controls, knots, trajectory, objective, term values).
+/// result's iterate (controls, knots, trajectory, objective, term values). With `recycled`, the step data of
+/// each rejected candidate and of the iterate an accepted one replaces go there, for `make`'s next rollouts
+/// (RolloutOptions::recycled).
 LineSearchStep backtracking_line_search(const Problem& problem, int halvings, const CandidateMaker& make,
-                                        const DecreaseTest& sufficient, SolveResult& result);
+                                        const DecreaseTest& sufficient, SolveResult& result,
+                                        std::vector<StepData>* recycled = nullptr);
 
 /// The log entry of an accepted step (the iterate's own fields — objective, gradient — come later).
 IterationLog accepted_step_log(double lambda, double alpha, bool exact_hessian, int rollouts, double solve_seconds,

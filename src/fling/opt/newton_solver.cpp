@@ -139,6 +139,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
     first_iteration = s.iteration;
     if (!result.log.empty()) start = started_seconds_ago(result.log.back().seconds);
   }
+  std::vector<StepData> spare_step_data;  // the rejected candidates' and replaced iterates', for the next rollouts
   for (int iteration = first_iteration;; ++iteration) {
     // Derivatives at the current (best) iterate.
     auto t0 = Clock::now();
@@ -228,11 +229,11 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
             const VecX v = u + alpha * direction;
             c.controls = map.controls(v);
             if (map.is_spline()) c.knots = map.unflatten(v);
-            c.trajectory = simulate(problem, c.controls, true);
+            c.trajectory = simulate(problem, c.controls, true, &spare_step_data);
             return c.trajectory.ok();
           },
           [&](double alpha, double value) { return value <= result.objective + options.armijo * alpha * slope; },
-          result);
+          result, &spare_step_data);
       rollouts += step.rollouts;
       if (step.accepted) {
         const double alpha = step.alpha;

@@ -13,9 +13,10 @@ std::vector<VecX> control_anchors(const Problem& problem, const MatX& U) {
   return anchors;
 }
 
-Trajectory simulate(const Problem& problem, const MatX& U, bool keep_step_data) {
+Trajectory simulate(const Problem& problem, const MatX& U, bool keep_step_data, std::vector<StepData>* recycled) {
   RolloutOptions options;
   options.keep_step_data = keep_step_data;
+  options.recycled = recycled;
   return rollout(*problem.model, problem.initial_history, control_anchors(problem, U), options);
 }
 

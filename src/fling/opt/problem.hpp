@@ -41,8 +41,10 @@ struct Problem {
 std::vector<VecX> control_anchors(const Problem& problem, const MatX& U);
 
 /// The rollout for controls U; with `keep_step_data`, each step keeps its factorization of the exact
-/// ∂g/∂x_{i+1} at its solution, for the derivatives.
-Trajectory simulate(const Problem& problem, const MatX& U, bool keep_step_data);
+/// ∂g/∂x_{i+1} at its solution, for the derivatives, in step data taken from `recycled` where it has some
+/// (RolloutOptions::recycled).
+Trajectory simulate(const Problem& problem, const MatX& U, bool keep_step_data,
+                    std::vector<StepData>* recycled = nullptr);
 
 /// What objective terms read of (trajectory, U). Valid while `traj` and `U` live.
 TrajectoryRef trajectory_ref(const Problem& problem, const Trajectory& traj, const MatX& U);

@@ -24,6 +24,24 @@ std::string Trajectory::failure_message(double h) const {
   return buffer;
 }
 
+void recycle_step_data(Trajectory& trajectory, std::vector<StepData>& pool) {
+  for (StepData& data : trajectory.data) pool.push_back(std::move(data));
+  trajectory.data.clear();
+}
+
+namespace {
+
+void add_step_data(const StepModel& model, std::vector<StepData>* recycled, std::vector<StepData>& data) {
+  if (recycled && !recycled->empty() && recycled->back().model == &model) {
+    data.push_back(std::move(recycled->back()));
+    recycled->pop_back();
+  } else {
+    data.emplace_back(model);
+  }
+}
+
+}  // namespace
+
 Trajectory rollout(const StepModel& model, const History& initial_history, const std::vector<VecX>& anchors,
                    const RolloutOptions& options) {
   const int k = model.scheme().history_size();
@@ -40,7 +58,7 @@ Trajectory rollout(const StepModel& model, const History& initial_history, const
   for (size_t i = 0; i < anchors.size(); ++i) {
     const int step = static_cast<int>(i);
     for (int j = 0; j < k; ++j) history[j] = &traj.state(step - j);
-    if (options.keep_step_data) traj.data.emplace_back(model);
+    if (options.keep_step_data) add_step_data(model, options.recycled, traj.data);
     StepData& data = options.keep_step_data ? traj.data.back() : scratch;
     solve_step(model, history, anchors[i], data, options.keep_step_data, nullptr, i > 0 ? &anchors[i - 1] : nullptr);
     traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status, data.factorizations});

@@ -21,6 +21,10 @@ struct RolloutOptions {
   /// Keep every step's data, with the factorization of the exact ∂g/∂x_{i+1} at its solution, for the
   /// implicit-function-theorem derivatives (memory: one factor per step).
   bool keep_step_data = false;
+  /// With `keep_step_data`: step data of earlier rollouts (`recycle_step_data`), reused from the back instead
+  /// of allocated — no fresh factor, scratch and matrix per step, and for Eigen's LDLᵀ no repeated symbolic
+  /// analysis. Entries of another model are left alone.
+  std::vector<StepData>* recycled = nullptr;
   /// Called after every step (converged or not) with its index i (x_i → x_{i+1}) and data: for progress.
   std::function<void(int step, const StepData& data)> on_step;
 };
@@ -47,6 +51,10 @@ struct Trajectory {
   /// One line: "step 17 (t = 0.450 s): line_search_failed, ‖g‖ = …" or "ok".
   std::string failure_message(double time_step) const;
 };
+
+/// Moves `trajectory`'s step data (if any) to the back of `pool`, for a later rollout's
+/// RolloutOptions::recycled; the trajectory keeps its states.
+void recycle_step_data(Trajectory& trajectory, std::vector<StepData>& pool);
 
 /// Runs anchors.size() steps. Stops at the first step whose Newton solve does not converge (recorded in
 /// failed_step; the states up to it are kept).

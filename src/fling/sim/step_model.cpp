@@ -74,7 +74,8 @@ void StepModel::step_jacobian(const VecX& x, const VecX& anchors, SpMat& matrix,
 }
 
 StepData::StepData(const StepModel& model)
-    : x(VecX::Zero(model.system().num_dofs())),
+    : model(&model),
+      x(VecX::Zero(model.system().num_dofs())),
       g(VecX::Zero(model.system().num_dofs())),
       dg_dx(model.pattern().hessian_structure()),
       factor(model.new_factorization()) {}

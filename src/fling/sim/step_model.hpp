@@ -80,6 +80,8 @@ class StepModel {
 struct StepData {
   explicit StepData(const StepModel& model);
 
+  const StepModel* model;  ///< whose pattern and symbolic analysis the buffers and `factor` belong to
+
   VecX x;      ///< x_{i+1}: the solution on return (the best iterate when not converged)
   VecX g;      ///< g at x
   SpMat dg_dx;  ///< ∂g/∂x_{i+1} as last assembled
