@@ -45,6 +45,42 @@ TEST_P(LinearSolverBackends, SolvesSpdSystemsAndClonesShareTheAnalysis) {
   EXPECT_LT((A * x - b).norm(), 1e-10 * b.norm());
 }
 
+/// A 2D grid Laplacian (k × k unknowns) plus a diagonal: fill-in and a fill-reducing permutation that moves.
+SpMat grid_laplacian(int k, double diagonal) {
+  Triplets t;
+  const auto at = [k](int i, int j) { return i * k + j; };
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j) {
+      t.emplace_back(at(i, j), at(i, j), 4.0 + diagonal);
+      if (i > 0) t.emplace_back(at(i, j), at(i - 1, j), -1.0), t.emplace_back(at(i - 1, j), at(i, j), -1.0);
+      if (j > 0) t.emplace_back(at(i, j), at(i, j - 1), -1.0), t.emplace_back(at(i, j - 1), at(i, j), -1.0);
+    }
+  SpMat A(k * k, k * k);
+  A.setFromTriplets(t.begin(), t.end());
+  A.makeCompressed();
+  return A;
+}
+
+// Many right-hand sides at once (the LDLᵀ backend then solves across them) give each column's own solve.
+TEST_P(LinearSolverBackends, ManyRightHandSidesMatchOneAtATime) {
+  const SpMat A = grid_laplacian(9, 0.3);
+  auto solver = make_factorization(GetParam(), A);
+  ASSERT_TRUE(solver->factorize(A));
+  for (const int columns : {3, 40}) {
+    const MatX B = MatX::Random(A.rows(), columns);
+    MatX X;
+    solver->solve(B, X);
+    ASSERT_EQ(X.rows(), A.rows());
+    ASSERT_EQ(X.cols(), columns);
+    EXPECT_LT((A * X - B).norm(), 1e-12 * B.norm());
+    VecX x;
+    for (int c = 0; c < columns; ++c) {
+      solver->solve(VecX(B.col(c)), x);
+      EXPECT_LT((X.col(c) - x).norm(), 1e-14 * x.norm()) << columns << " columns, column " << c;
+    }
+  }
+}
+
 TEST_P(LinearSolverBackends, ReportsIndefiniteMatrices) {
   const SpMat A = laplacian(20, -2.5);  // eigenvalues 2 − 2cos(kπ/21) − 2.5 < 0 for small k
   auto solver = make_factorization(GetParam(), A);

@@ -76,6 +76,20 @@ void symmetrize(MatX& A) {
   }
 }
 
+void mirror_lower(MatX& A) {
+  // Raw indices, tile by tile: each tile's strided reads stay in L1, and the plain loop is what the compiler
+  // turns into straight loads and stores (Eigen's transposed block assignment ran at ~3 ns per entry).
+  constexpr Eigen::Index kTile = 32;
+  const Eigen::Index n = A.rows();
+  double* a = A.data();
+  for (Eigen::Index jb = 0; jb < n; jb += kTile)
+    for (Eigen::Index ib = jb; ib < n; ib += kTile) {
+      const Eigen::Index ie = std::min(ib + kTile, n), je = std::min(jb + kTile, n);
+      for (Eigen::Index r = ib; r < ie; ++r)  // A(c, r) := A(r, c) for the tile's c < r
+        for (Eigen::Index c = jb, ce = std::min(je, r); c < ce; ++c) a[r * n + c] = a[c * n + r];
+    }
+}
+
 std::vector<StageTransition> all_stage_transitions(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin) {
   std::vector<StageTransition> transitions(p.num_steps);
 #pragma omp parallel for schedule(dynamic) if (p.num_dofs() >= 96)
@@ -102,7 +116,8 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     transition_transpose_times(p, L, i, f, w.Vz, w.Fz_t_v, w.Fu_t_v);
     w.Qz = w.g.head(nz) + w.Fz_t_v;
     w.Qu = w.g.tail(nc) + w.Fu_t_v;
-    // Q = the stage cost's few entries + Fᵀ V F (taken over, not copied: riccati_products refills it).
+    // Q = the stage cost's few entries + Fᵀ V F (taken over, not copied: riccati_products refills it). Q_zz
+    // and V are made on and below the diagonal only; V is mirrored at the end of the stage.
     std::swap(w.Qzz, w.products.FzVFz);
     w.Quu = w.products.FuVFu;
     w.Quz = w.products.FuVFz;
@@ -112,7 +127,8 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
       else if (e.row() >= nz) w.Quz(e.row() - nz, e.col()) += e.value();  // the (z, u) triangle is Q_uzᵀ
     }
     // DDP adds V'_x · f_ww through the implicit function theorem.
-    if (second_order) add_implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs), w.Qzz, w.Quz, w.Quu);
+    if (second_order)
+      add_implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs), w.Qzz, w.Quz, w.Quu, w.curvature);
     w.Quu_reg = w.Quu;
     w.Quu_reg.diagonal().array() += lambda;
     w.llt.compute(w.Quu_reg);
@@ -127,12 +143,18 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     w.Vz.noalias() += K.transpose() * (w.Quu * k);
     w.Vz.noalias() += K.transpose() * w.Qu;
     w.Vz.noalias() += w.Quz.transpose() * k;
-    w.QuuK.noalias() = w.Quu * K;
-    w.KtQuz.noalias() = K.transpose() * w.Quz;
-    std::swap(w.Vzz, w.Qzz);  // V_{i+1} is spent; V_i = Q_zz + KᵀQ_uu K + KᵀQ_uz + Q_uzᵀK
-    w.Vzz.noalias() += K.transpose() * w.QuuK;
-    w.Vzz += 2.0 * w.KtQuz;
-    symmetrize(w.Vzz);  // (KᵀQ_uz + its transpose, in the same pass) and V exactly symmetric against round-off drift
+    // V_i = Q_zz + KᵀQ_uuK + KᵀQ_uz + Q_uzᵀK = Q_zz + KᵀW + WᵀK with W = ½Q_uuK + Q_uz: one rank-2n_c product
+    // [Kᵀ Wᵀ][W; K], its lower triangle only.
+    w.KW_right.resize(2 * nc, nz);
+    w.KW_right.topRows(nc).noalias() = 0.5 * (w.Quu * K);
+    w.KW_right.topRows(nc) += w.Quz;
+    w.KW_right.bottomRows(nc) = K;
+    w.KW_left.resize(nz, 2 * nc);
+    w.KW_left.leftCols(nc) = K.transpose();
+    w.KW_left.rightCols(nc) = w.KW_right.topRows(nc).transpose();
+    std::swap(w.Vzz, w.Qzz);  // V_{i+1} is spent
+    w.Vzz.triangularView<Eigen::Lower>() += w.KW_left * w.KW_right;
+    mirror_lower(w.Vzz);  // V exactly symmetric (its upper triangle was never computed)
   }
   return true;
 }

@@ -41,13 +41,18 @@ struct SweepWorkspace {
   VecX g, Vz, Qz, Qu, Fz_t_v, Fu_t_v;
   Triplets cost_entries;
   MatX H, Vzz, Qzz, Quu, Quz, Quu_reg, QuuK, KtQuz;
+  MatX KW_left, KW_right;  ///< [Kᵀ Wᵀ] and [W; K] of V's update (backward_pass)
   RiccatiProducts products;
+  CurvatureWorkspace curvature;
   Eigen::LLT<MatX> llt;
 };
 
 /// A := (A + Aᵀ)/2 in place, tile by tile (one pass; a sweep keeps V exactly symmetric with it against the
 /// round-off drift of its products, where a transposed copy cost two strided passes over #z² per stage).
 void symmetrize(MatX& A);
+/// The strict upper triangle of A := the transpose of its lower one, tile by tile (a sweep that computes only
+/// V's lower triangle makes it whole with it).
+void mirror_lower(MatX& A);
 
 /// f_z, f_u of every stage (Eq. 30), independent of λ and of V: computed once per linearization, the stages
 /// in parallel (each step has its own factor) when they are big enough to pay for waking the threads.

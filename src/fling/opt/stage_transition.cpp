@@ -6,6 +6,16 @@
 
 namespace fling {
 
+namespace {
+
+/// A := (A + Aᵀ)/2 for an #x-square piece (exactly symmetric, so the blocks it is added to stay so).
+void symmetrize_small(MatX& A) {
+  for (Eigen::Index j = 0; j < A.cols(); ++j)
+    for (Eigen::Index i = j + 1; i < A.rows(); ++i) A(i, j) = A(j, i) = 0.5 * (A(i, j) + A(j, i));
+}
+
+}  // namespace
+
 void stage_transition_blocks(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin, int i,
                              StageTransition& out) {
   const MatX mass_over_h2 = p.model->mass_over_h2().asDiagonal();
@@ -63,117 +73,163 @@ void transition_transpose_times(const Problem& p, const StageLayout& L, int i, c
 void riccati_products(const Problem& p, const StageLayout& L, int i, const StageTransition& t, const MatX& V,
                       RiccatiProducts& out) {
   const StageShape from = L.at(i), to = L.at(i + 1);
-  const int nx = L.num_dofs, nc = L.num_controls, nz = from.size(), nz_next = to.size();
+  const int nx = L.num_dofs, nc = L.num_controls, nz = from.size();
   const int hist = p.model->scheme().history_size();
   const std::vector<double>& c = p.model->scheme().c;
   const bool control_shift = to.control_blocks > 0;
-  // V F_z: the dense block row (−c_l V_{:,x} P for lag l), then the shifts (column block l−1 of F_z picks
-  // row block l of z_{i+1}).
-  out.VP.noalias() = V.leftCols(nx) * t.P;
-  out.VFz.setZero(nz_next, nz);
-  for (int l = 1; l <= hist; ++l) out.VFz.middleCols(from.state_offset(l - 1), nx) = -c[l] * out.VP;
   const bool viscous = t.Q.size() > 0;
+  const auto weight = [&](int lag) { return viscous ? p.model->viscous_weight(lag) : 0.0; };
+  // The dense products: V's x columns through P (and Q), their x rows through Pᵀ (Qᵀ) and X_uᵀ. The u_i row
+  // of F_u (a shift) adds V's u_i rows to the X_uᵀ ones: F_uᵀ V A_l = −(c_l XutVP + w_l XutVQ).
+  out.VP.noalias() = V.leftCols(nx) * t.P;
+  out.PtVP.noalias() = t.P.transpose() * out.VP.topRows(nx);
+  out.XutVP.noalias() = t.Xu.transpose() * out.VP.topRows(nx);
+  if (control_shift) out.XutVP += out.VP.middleRows(to.control_offset(0), nc);
   if (viscous) {
     out.VQ.noalias() = V.leftCols(nx) * t.Q;
-    for (int l = 1; l <= hist; ++l) out.VFz.middleCols(from.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * out.VQ;
+    out.PtVQ.noalias() = t.P.transpose() * out.VQ.topRows(nx);
+    out.QtVQ.noalias() = t.Q.transpose() * out.VQ.topRows(nx);
+    out.XutVQ.noalias() = t.Xu.transpose() * out.VQ.topRows(nx);
+    if (control_shift) out.XutVQ += out.VQ.middleRows(to.control_offset(0), nc);
   }
-  for (int l = 1; l < to.state_blocks; ++l) out.VFz.middleCols(from.state_offset(l - 1), nx) += V.middleCols(to.state_offset(l), nx);
-  for (int m = 1; m < to.control_blocks; ++m)
-    out.VFz.middleCols(from.control_offset(m - 1), nc) += V.middleCols(to.control_offset(m), nc);
   out.VFu.noalias() = V.leftCols(nx) * t.Xu;
   if (control_shift) out.VFu += V.middleCols(to.control_offset(0), nc);
-  // F_zᵀ (V F_z): the same structure on the rows.
-  out.PtVFz.noalias() = t.P.transpose() * out.VFz.topRows(nx);
-  out.FzVFz.setZero(nz, nz);
-  for (int l = 1; l <= hist; ++l) out.FzVFz.middleRows(from.state_offset(l - 1), nx) = -c[l] * out.PtVFz;
-  if (viscous) {
-    out.QtVFz.noalias() = t.Q.transpose() * out.VFz.topRows(nx);
-    for (int l = 1; l <= hist; ++l)
-      out.FzVFz.middleRows(from.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * out.QtVFz;
-  }
-  for (int l = 1; l < to.state_blocks; ++l)
-    out.FzVFz.middleRows(from.state_offset(l - 1), nx) += out.VFz.middleRows(to.state_offset(l), nx);
-  for (int m = 1; m < to.control_blocks; ++m)
-    out.FzVFz.middleRows(from.control_offset(m - 1), nc) += out.VFz.middleRows(to.control_offset(m), nc);
-  // F_uᵀ (V F_z) and F_uᵀ (V F_u).
-  out.FuVFz.noalias() = t.Xu.transpose() * out.VFz.topRows(nx);
   out.FuVFu.noalias() = t.Xu.transpose() * out.VFu.topRows(nx);
-  if (control_shift) {
-    out.FuVFz += out.VFz.middleRows(to.control_offset(0), nc);
-    out.FuVFu += out.VFu.middleRows(to.control_offset(0), nc);
+  if (control_shift) out.FuVFu += out.VFu.middleRows(to.control_offset(0), nc);
+
+  out.blocks.clear();
+  for (int l = 0; l < from.state_blocks; ++l)
+    out.blocks.push_back({from.state_offset(l), nx, l < hist ? l + 1 : 0, l + 1 < to.state_blocks ? to.state_offset(l + 1) : -1});
+  for (int m = 0; m < from.control_blocks; ++m)
+    out.blocks.push_back({from.control_offset(m), nc, 0, m + 1 < to.control_blocks ? to.control_offset(m + 1) : -1});
+  out.FzVFz.resize(nz, nz);
+  out.FuVFz.resize(nc, nz);
+  for (size_t bi = 0; bi < out.blocks.size(); ++bi) {
+    const TransitionBlock& b = out.blocks[bi];
+    const double cb = b.lag > 0 ? c[b.lag] : 0.0, wb = b.lag > 0 ? weight(b.lag) : 0.0;
+    // F_uᵀ V F_z's columns b: F_uᵀ V A_b + (V F_u)_{shift b}ᵀ.
+    auto fu = out.FuVFz.middleCols(b.offset, b.size);
+    if (b.lag > 0) {
+      fu = -cb * out.XutVP;
+      if (viscous) fu -= wb * out.XutVQ;
+      if (b.shift >= 0) fu += out.VFu.middleRows(b.shift, b.size).transpose();
+    } else if (b.shift >= 0) {
+      fu = out.VFu.middleRows(b.shift, b.size).transpose();
+    } else {
+      fu.setZero();
+    }
+    // F_zᵀ V F_z's block (a, b) for a ≥ b: V_{SS} + V_{S,x}A_b + A_aᵀV_{x,S} + A_aᵀV_xxA_b, each where it exists.
+    for (size_t ai = bi; ai < out.blocks.size(); ++ai) {
+      const TransitionBlock& a = out.blocks[ai];
+      const double ca = a.lag > 0 ? c[a.lag] : 0.0, wa = a.lag > 0 ? weight(a.lag) : 0.0;
+      auto E = out.FzVFz.block(a.offset, b.offset, a.size, b.size);
+      bool written = false;
+      const auto add = [&](const auto& term) {
+        if (written) E += term;
+        else E = term;
+        written = true;
+      };
+      if (a.shift >= 0 && b.shift >= 0) add(V.block(a.shift, b.shift, a.size, b.size));
+      if (a.shift >= 0 && b.lag > 0) {
+        add(-cb * out.VP.middleRows(a.shift, a.size));
+        if (viscous) add(-wb * out.VQ.middleRows(a.shift, a.size));
+      }
+      if (a.lag > 0 && b.shift >= 0) {
+        add(-ca * out.VP.middleRows(b.shift, b.size).transpose());
+        if (viscous) add(-wa * out.VQ.middleRows(b.shift, b.size).transpose());
+      }
+      if (a.lag > 0 && b.lag > 0) {
+        add((ca * cb) * out.PtVP);
+        if (viscous) {
+          add((ca * wb) * out.PtVQ);
+          add((wa * cb) * out.PtVQ.transpose());
+          add((wa * wb) * out.QtVQ);
+        }
+      }
+      if (!written) E.setZero();
+    }
   }
 }
 
 void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
                                        const StageTransition& t, const VecX& v, Eigen::Ref<MatX> zz,
-                                       Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu) {
+                                       Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu, CurvatureWorkspace& w) {
   const StageShape from = L.at(i);
   const int nx = L.num_dofs;
   const int hist = p.model->scheme().history_size();
-  VecX lambda;
-  traj.data[i].factor->solve(v, lambda);
-  lambda = -lambda;
+  if (w.model != p.model.get()) {
+    w.points.emplace(*p.points);
+    w.control.emplace(*p.model, *p.points);
+    w.T = p.model->pattern().hessian_structure();
+    w.model = p.model.get();
+  }
+  RobotPointsData& points = *w.points;
+  ControlDerivativesData& cd = *w.control;
+  traj.data[i].factor->solve(v, w.lambda);
+  w.lambda = -w.lambda;
   const VecX& x = traj.states[i + 1];
   // ∂²(λᵀg)/∂x² = T(λ); the u-parts through the coupling and the kinematics.
-  RobotPointsData points(*p.points);
   robot_points_forward(*p.points, U.row(i).transpose(), points);
   robot_points_jacobian(*p.points, points);
-  ControlDerivativesData cd(*p.model, *p.points);
   control_jacobian(*p.model, x, points, cd);
-  control_second_derivatives(*p.model, *p.points, x, lambda, points, cd);
-  SpMat T = p.model->pattern().hessian_structure();
-  AssemblyScratch scratch;
-  assemble_hessian_directional(p.model->system(), p.model->pattern(), x, points.a, lambda, T, scratch);
+  control_second_derivatives(*p.model, *p.points, x, w.lambda, points, cd);
+  assemble_hessian_directional(p.model->system(), p.model->pattern(), x, points.a, w.lambda, w.T, w.scratch);
   // G's x rows: ∂x_{i+1}/∂w = [−c_1 P, …, −c_k P, 0 …, X_u]. Every lag shares P, so Gᵀ T G needs only
   // PᵀTP, PᵀT X_u and X_uᵀ T X_u (one #x³ product instead of a (#z + n_c)² · #x one). The #x-square pieces are
   // symmetrized before they are added, so Q_zz stays exactly symmetric without a pass over all of it.
   const std::vector<double>& c = p.model->scheme().c;
-  const MatX TP = T * t.P, TXu = T * t.Xu;
-  MatX PtTP = t.P.transpose() * TP;
-  PtTP = 0.5 * (PtTP + PtTP.transpose()).eval();
-  const MatX xu = t.P.transpose() * (TXu + cd.d2g_xu);  // the x–u block seen through G, and T's
-  const MatX Xut_d2g_xu = t.Xu.transpose() * cd.d2g_xu;
-  const MatX u2 = t.Xu.transpose() * TXu + Xut_d2g_xu + Xut_d2g_xu.transpose() + cd.d2g_uu;
+  w.TP.noalias() = w.T * t.P;
+  w.TXu.noalias() = w.T * t.Xu;
+  w.PtTP.noalias() = t.P.transpose() * w.TP;
+  symmetrize_small(w.PtTP);
+  w.TXu += cd.d2g_xu;  // from here T X_u + d2g_xu: the x–u block seen through G
+  w.xu.noalias() = t.P.transpose() * w.TXu;
+  w.Xut_d2g_xu.noalias() = t.Xu.transpose() * cd.d2g_xu;
+  // X_uᵀ(T X_u + d2g_xu) + d2g_xuᵀ X_u + d2g_uu = X_uᵀTX_u + X_uᵀd2g_xu + its transpose + d2g_uu
+  w.u2.noalias() = t.Xu.transpose() * w.TXu;
+  w.u2 += w.Xut_d2g_xu.transpose();
+  w.u2 += cd.d2g_uu;
   for (int l = 1; l <= hist; ++l) {
     const int ol = from.state_offset(l - 1);
-    for (int m = 1; m <= hist; ++m) zz.block(ol, from.state_offset(m - 1), nx, nx) += (c[l] * c[m]) * PtTP;
-    uz.middleCols(ol, nx) -= c[l] * xu.transpose();
+    for (int m = 1; m <= hist; ++m) zz.block(ol, from.state_offset(m - 1), nx, nx) += (c[l] * c[m]) * w.PtTP;
+    uz.middleCols(ol, nx) -= c[l] * w.xu.transpose();
   }
   if (t.Q.size() > 0) {
     // Viscous damping: lag l's x rows are −Y_l = −(c_l P + w_l Q), so Y_lᵀTY_m gains the Q products.
-    const MatX TQ = T * t.Q;
-    const MatX PtTQ = t.P.transpose() * TQ;
-    MatX QtTQ = t.Q.transpose() * TQ;
-    QtTQ = 0.5 * (QtTQ + QtTQ.transpose()).eval();
-    const MatX Qt_xu = t.Q.transpose() * (TXu + cd.d2g_xu);
+    w.TQ.noalias() = w.T * t.Q;
+    w.PtTQ.noalias() = t.P.transpose() * w.TQ;
+    w.QtTQ.noalias() = t.Q.transpose() * w.TQ;
+    symmetrize_small(w.QtTQ);
+    w.Qt_xu.noalias() = t.Q.transpose() * w.TXu;
     for (int l = 1; l <= hist; ++l) {
       const int ol = from.state_offset(l - 1);
       const double wl = p.model->viscous_weight(l);
       for (int m = 1; m <= hist; ++m) {
         const double wm = p.model->viscous_weight(m);
         zz.block(ol, from.state_offset(m - 1), nx, nx) +=
-            (c[l] * wm) * PtTQ + (wl * c[m]) * PtTQ.transpose() + (wl * wm) * QtTQ;
+            (c[l] * wm) * w.PtTQ + (wl * c[m]) * w.PtTQ.transpose() + (wl * wm) * w.QtTQ;
       }
-      uz.middleCols(ol, nx) -= wl * Qt_xu.transpose();
+      uz.middleCols(ol, nx) -= wl * w.Qt_xu.transpose();
     }
   }
-  uu += 0.5 * (u2 + u2.transpose());
+  uu += 0.5 * (w.u2 + w.u2.transpose());
 }
 
 void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
-                                       const StageTransition& t, const VecX& v, MatX& H) {
+                                       const StageTransition& t, const VecX& v, MatX& H, CurvatureWorkspace& w) {
   const int nz = L.size(i), nc = L.num_controls;
-  MatX uz = MatX::Zero(nc, nz);
-  add_implicit_transition_curvature(p, L, traj, U, i, t, v, H.topLeftCorner(nz, nz), uz, H.bottomRightCorner(nc, nc));
-  H.bottomLeftCorner(nc, nz) += uz;
-  H.topRightCorner(nz, nc) += uz.transpose();
+  w.uz.setZero(nc, nz);
+  add_implicit_transition_curvature(p, L, traj, U, i, t, v, H.topLeftCorner(nz, nz), w.uz, H.bottomRightCorner(nc, nc), w);
+  H.bottomLeftCorner(nc, nz) += w.uz;
+  H.topRightCorner(nz, nc) += w.uz.transpose();
 }
 
 MatX implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
                                    const StageTransition& t, const VecX& v) {
   const int nw = L.size(i) + L.num_controls;
   MatX C = MatX::Zero(nw, nw);
-  add_implicit_transition_curvature(p, L, traj, U, i, t, v, C);
+  CurvatureWorkspace w;
+  add_implicit_transition_curvature(p, L, traj, U, i, t, v, C, w);
   return C;
 }
 

@@ -9,8 +9,13 @@
 ///   X_u = −(∂g_i/∂x_{i+1})⁻¹ ∂g_i/∂u_i   (#x × n_c; the x_{i+1} rows of F_u)
 /// from the step's kept factor by multi right-hand-side solves (no refactorization). The Riccati sweep
 /// works on these blocks and never forms F_z.
+#include <optional>
+#include <vector>
+
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/stage_layout.hpp"
+#include "fling/physics/assembly.hpp"
+#include "fling/sim/control_derivatives.hpp"
 
 namespace fling {
 
@@ -34,14 +39,22 @@ void transition_transpose_times(const Problem& problem, const StageLayout& layou
                                 const VecX& v, VecX& Fz_t_v, VecX& Fu_t_v);
 
 /// The products of stage i's Riccati sweep, F_zᵀ V F_z, F_uᵀ V F_z, F_uᵀ V F_u (V symmetric, #z_{i+1} square),
-/// from the blocks: two #z × #x × #x products instead of dense #z³ ones. Buffers are reused between calls.
+/// from the blocks, never forming V F_z: F_z is the x_{i+1} block row A = [−(c_l P + w_l Q)]_l plus a shift S,
+/// so F_zᵀVF_z = AᵀV_xxA + AᵀV_{x,S} + V_{S,x}A + V_{S,S}: one #z_{i+1} × #x × #x product (V_{:,x}P) and one #x³
+/// (PᵀV_xxP); the rest are copies of V's blocks. Buffers are reused between calls.
+/// One block of z_i as F_z sees it: read by x_{i+1}'s row through lag `lag` ≥ 1 (0: not read), and shifted to
+/// offset `shift` of z_{i+1} (−1: dropped).
+struct TransitionBlock {
+  int offset, size, lag, shift;
+};
+
 struct RiccatiProducts {
-  MatX VFz;    ///< V F_z, #z_{i+1} × #z_i
+  MatX FzVFz;  ///< F_zᵀ V F_z: only its blocks on and below the block diagonal (the sweep mirrors them)
   MatX VFu;    ///< V F_u, #z_{i+1} × n_c
-  MatX FzVFz;  ///< F_zᵀ V F_z
   MatX FuVFz;  ///< F_uᵀ V F_z, n_c × #z
   MatX FuVFu;  ///< F_uᵀ V F_u
-  MatX VP, PtVFz, VQ, QtVFz;  ///< scratch
+  MatX VP, PtVP, VQ, PtVQ, QtVQ, XutVP, XutVQ;  ///< scratch
+  std::vector<TransitionBlock> blocks;         ///< z_i's blocks, scratch
 };
 void riccati_products(const Problem& problem, const StageLayout& layout, int i, const StageTransition& t,
                       const MatX& V, RiccatiProducts& out);
@@ -53,12 +66,27 @@ void riccati_products(const Problem& problem, const StageLayout& layout, int i, 
 /// (g is linear in the lagged states). (#z_i + n_c) square.
 MatX implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
                                    const MatX& U, int i, const StageTransition& t, const VecX& v);
+/// Every buffer of the curvature's evaluation, made at its first use and reused by the stages after it (the
+/// robot's kinematic data, the control derivatives', T's pattern copy and the #x-square products were built
+/// per stage before).
+struct CurvatureWorkspace {
+  const StepModel* model = nullptr;  ///< the model the buffers were made for
+  std::optional<RobotPointsData> points;
+  std::optional<ControlDerivativesData> control;
+  SpMat T;
+  AssemblyScratch scratch;
+  VecX lambda;
+  MatX TP, TXu, PtTP, xu, Xut_d2g_xu, u2, TQ, PtTQ, QtTQ, Qt_xu, uz;
+};
+
 /// H += implicit_transition_curvature(…), without the (#z + n_c)-square temporary; H stays exactly symmetric.
 void add_implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
-                                       const MatX& U, int i, const StageTransition& t, const VecX& v, MatX& H);
+                                       const MatX& U, int i, const StageTransition& t, const VecX& v, MatX& H,
+                                       CurvatureWorkspace& w);
 /// The same, block by block into Q_zz (#z square, exactly symmetric), Q_uz (n_c × #z) and Q_uu.
 void add_implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
                                        const MatX& U, int i, const StageTransition& t, const VecX& v,
-                                       Eigen::Ref<MatX> zz, Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu);
+                                       Eigen::Ref<MatX> zz, Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu,
+                                       CurvatureWorkspace& w);
 
 }  // namespace fling

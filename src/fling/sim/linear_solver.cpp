@@ -44,10 +44,41 @@ class EigenLdlt final : public SpdFactorization {
     return ldlt_.info() == Eigen::Success && (ldlt_.vectorD().array() > 0.0).all();
   }
   void solve(const VecX& b, VecX& x) override { x = ldlt_.solve(b); }
-  void solve(const MatX& B, MatX& X) override { X = ldlt_.solve(B); }
+  void solve(const MatX& B, MatX& X) override {
+    if (B.cols() < kColumnsAcross) X = ldlt_.solve(B);
+    else solve_across(B, X);
+  }
   std::unique_ptr<SpdFactorization> clone_symbolic() const override { return std::make_unique<EigenLdlt>(pattern_); }
 
  private:
+  /// From this many right-hand sides on, the triangular solves run across them (solve_across).
+  static constexpr Eigen::Index kColumnsAcross = 16;
+
+  /// X ← A⁻¹B with the right-hand sides side by side: each entry of L then updates one contiguous row of all
+  /// of them (a vectorized axpy), where Eigen's solve walks L's indices once per right-hand side with scalar
+  /// updates (DDP's transitions solve #x + n_c of them per step). The same operations in the same order per
+  /// right-hand side as Eigen's (P, L, D⁻¹, Lᵀ, P⁻¹), so the same values up to contraction into FMAs.
+  void solve_across(const MatX& B, MatX& X) {
+    const SpMat& L = ldlt_.matrixL().nestedExpression();  // strictly lower (LDLᵀ keeps D apart), column-major
+    const Eigen::Index n = B.rows(), m = B.cols();
+    // Y = (P B)ᵀ, one column per unknown. Per thread (stages solve in parallel), so its pages are kept.
+    thread_local MatX Y;
+    Y.resize(m, n);
+    const auto& perm = ldlt_.permutationP().indices();
+    for (Eigen::Index i = 0; i < n; ++i) Y.col(perm(i)) = B.row(i).transpose();
+    for (Eigen::Index j = 0; j < n; ++j)  // L y = b: column j of L scatters y_j
+      for (SpMat::InnerIterator it(L, j); it; ++it)
+        if (it.index() > j) Y.col(it.index()) -= it.value() * Y.col(j);
+    const VecX& d = ldlt_.vectorD();
+    for (Eigen::Index j = 0; j < n; ++j) Y.col(j) *= 1.0 / d(j);
+    for (Eigen::Index j = n - 1; j >= 0; --j)  // Lᵀ x = y: column j of L gathers into x_j
+      for (SpMat::InnerIterator it(L, j); it; ++it)
+        if (it.index() > j) Y.col(j) -= it.value() * Y.col(it.index());
+    X.resize(n, m);
+    const auto& inverse = ldlt_.permutationPinv().indices();
+    for (Eigen::Index i = 0; i < n; ++i) X.row(inverse(i)) = Y.col(i).transpose();
+  }
+
   std::shared_ptr<const SpMat> pattern_;
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
 };

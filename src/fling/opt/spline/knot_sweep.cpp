@@ -118,8 +118,9 @@ bool knot_backward_pass(const Problem& p, const StageLayout& L, const std::vecto
     const StageTransition& f = transitions[i];
     const int ns = L.size(i), nz = ns + nW;
     stage_cost_derivatives(p, L, t, i, w.g, w.H);
-    if (second_order) add_implicit_transition_curvature(p, L, traj, U, i, f, Vs.head(L.num_dofs), w.H);
+    if (second_order) add_implicit_transition_curvature(p, L, traj, U, i, f, Vs.head(L.num_dofs), w.H, w.curvature);
     riccati_products(p, L, i, f, w.Vzz, w.products);
+    mirror_lower(w.products.FzVFz);
     transition_transpose_times(p, L, i, f, Vs, w.Fz_t_v, w.Fu_t_v);
     FzT_VsW.resize(ns, nW);
     for (int c = 0; c < nW; ++c) {
