@@ -10,7 +10,6 @@
 #include "fling/opt/newton_solver.hpp"
 #include "fling/core/finite_diff.hpp"
 #include "fling/core/interrupt.hpp"
-#include "fling/opt/ddp_sweep.hpp"
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/stage_layout.hpp"
 #include "fling/opt/stage_transition.hpp"

@@ -76,20 +76,6 @@ void symmetrize(MatX& A) {
   }
 }
 
-void mirror_lower(MatX& A) {
-  // Raw indices, tile by tile: each tile's strided reads stay in L1, and the plain loop is what the compiler
-  // turns into straight loads and stores (Eigen's transposed block assignment ran at ~3 ns per entry).
-  constexpr Eigen::Index kTile = 32;
-  const Eigen::Index n = A.rows();
-  double* a = A.data();
-  for (Eigen::Index jb = 0; jb < n; jb += kTile)
-    for (Eigen::Index ib = jb; ib < n; ib += kTile) {
-      const Eigen::Index ie = std::min(ib + kTile, n), je = std::min(jb + kTile, n);
-      for (Eigen::Index r = ib; r < ie; ++r)  // A(c, r) := A(r, c) for the tile's c < r
-        for (Eigen::Index c = jb, ce = std::min(je, r); c < ce; ++c) a[r * n + c] = a[c * n + r];
-    }
-}
-
 std::vector<StageTransition> all_stage_transitions(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin) {
   std::vector<StageTransition> transitions(p.num_steps);
 #pragma omp parallel for schedule(dynamic) if (p.num_dofs() >= 96)
@@ -117,7 +103,7 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     w.Qz = w.g.head(nz) + w.Fz_t_v;
     w.Qu = w.g.tail(nc) + w.Fu_t_v;
     // Q = the stage cost's few entries + Fᵀ V F (taken over, not copied: riccati_products refills it). Q_zz
-    // and V are made on and below the diagonal only; V is mirrored at the end of the stage.
+    // and V are made on and below the diagonal only (their upper triangles hold stale values, never read).
     std::swap(w.Qzz, w.products.FzVFz);
     w.Quu = w.products.FuVFu;
     w.Quz = w.products.FuVFz;
@@ -153,8 +139,7 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     w.KW_left.leftCols(nc) = K.transpose();
     w.KW_left.rightCols(nc) = w.KW_right.topRows(nc).transpose();
     std::swap(w.Vzz, w.Qzz);  // V_{i+1} is spent
-    w.Vzz.triangularView<Eigen::Lower>() += w.KW_left * w.KW_right;
-    mirror_lower(w.Vzz);  // V exactly symmetric (its upper triangle was never computed)
+    w.Vzz.triangularView<Eigen::Lower>() += w.KW_left * w.KW_right;  // riccati_products reads no more of V
   }
   return true;
 }

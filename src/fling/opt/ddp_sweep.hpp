@@ -50,9 +50,6 @@ struct SweepWorkspace {
 /// A := (A + Aᵀ)/2 in place, tile by tile (one pass; a sweep keeps V exactly symmetric with it against the
 /// round-off drift of its products, where a transposed copy cost two strided passes over #z² per stage).
 void symmetrize(MatX& A);
-/// The strict upper triangle of A := the transpose of its lower one, tile by tile (a sweep that computes only
-/// V's lower triangle makes it whole with it).
-void mirror_lower(MatX& A);
 
 /// f_z, f_u of every stage (Eq. 30), independent of λ and of V: computed once per linearization, the stages
 /// in parallel (each step has its own factor) when they are big enough to pay for waking the threads.

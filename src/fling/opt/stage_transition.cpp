@@ -6,15 +6,6 @@
 
 namespace fling {
 
-namespace {
-
-/// A := (A + Aᵀ)/2 for an #x-square piece (exactly symmetric, so the blocks it is added to stay so).
-void symmetrize_small(MatX& A) {
-  for (Eigen::Index j = 0; j < A.cols(); ++j)
-    for (Eigen::Index i = j + 1; i < A.rows(); ++i) A(i, j) = A(j, i) = 0.5 * (A(i, j) + A(j, i));
-}
-
-}  // namespace
 
 void stage_transition_blocks(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin, int i,
                              StageTransition& out) {
@@ -70,6 +61,20 @@ void transition_transpose_times(const Problem& p, const StageLayout& L, int i, c
   if (to.control_blocks > 0) Fu_t_v += v.segment(to.control_offset(0), nc);
 }
 
+void mirror_lower(MatX& A) {
+  // Raw indices, tile by tile: each tile's strided reads stay in L1, and the plain loop compiles to straight
+  // loads and stores (Eigen's transposed block assignment does not).
+  constexpr Eigen::Index kTile = 32;
+  const Eigen::Index n = A.rows();
+  double* a = A.data();
+  for (Eigen::Index jb = 0; jb < n; jb += kTile)
+    for (Eigen::Index ib = jb; ib < n; ib += kTile) {
+      const Eigen::Index ie = std::min(ib + kTile, n), je = std::min(jb + kTile, n);
+      for (Eigen::Index r = ib; r < ie; ++r)  // A(c, r) := A(r, c) for the tile's c < r
+        for (Eigen::Index c = jb, ce = std::min(je, r); c < ce; ++c) a[r * n + c] = a[c * n + r];
+    }
+}
+
 void riccati_products(const Problem& p, const StageLayout& L, int i, const StageTransition& t, const MatX& V,
                       RiccatiProducts& out) {
   const StageShape from = L.at(i), to = L.at(i + 1);
@@ -81,19 +86,39 @@ void riccati_products(const Problem& p, const StageLayout& L, int i, const Stage
   const auto weight = [&](int lag) { return viscous ? p.model->viscous_weight(lag) : 0.0; };
   // The dense products: V's x columns through P (and Q), their x rows through Pᵀ (Qᵀ) and X_uᵀ. The u_i row
   // of F_u (a shift) adds V's u_i rows to the X_uᵀ ones: F_uᵀ V A_l = −(c_l XutVP + w_l XutVQ).
-  out.VP.noalias() = V.leftCols(nx) * t.P;
-  out.PtVP.noalias() = t.P.transpose() * out.VP.topRows(nx);
+  // V is read on and below its diagonal only (the sweep never fills the upper triangle): its x columns are
+  // the symmetric V_xx above the rest of the column block.
+  const int below = to.size() - nx;
+  const auto Vxx = V.topLeftCorner(nx, nx).selfadjointView<Eigen::Lower>();
+  out.VP.resize(to.size(), nx);
+  out.VP.topRows(nx).noalias() = Vxx * t.P;
+  out.VP.bottomRows(below).noalias() = V.bottomLeftCorner(below, nx) * t.P;
+  // PᵀV_xxP is symmetric: its lower triangle from the product, the upper mirrored (half the #x³ flops).
+  out.PtVP.resize(nx, nx);
+  out.PtVP.triangularView<Eigen::Lower>() = t.P.transpose() * out.VP.topRows(nx);
+  mirror_lower(out.PtVP);
   out.XutVP.noalias() = t.Xu.transpose() * out.VP.topRows(nx);
   if (control_shift) out.XutVP += out.VP.middleRows(to.control_offset(0), nc);
   if (viscous) {
-    out.VQ.noalias() = V.leftCols(nx) * t.Q;
+    out.VQ.resize(to.size(), nx);
+    out.VQ.topRows(nx).noalias() = Vxx * t.Q;
+    out.VQ.bottomRows(below).noalias() = V.bottomLeftCorner(below, nx) * t.Q;
     out.PtVQ.noalias() = t.P.transpose() * out.VQ.topRows(nx);
-    out.QtVQ.noalias() = t.Q.transpose() * out.VQ.topRows(nx);
+    out.QtVQ.resize(nx, nx);
+    out.QtVQ.triangularView<Eigen::Lower>() = t.Q.transpose() * out.VQ.topRows(nx);
+    mirror_lower(out.QtVQ);
     out.XutVQ.noalias() = t.Xu.transpose() * out.VQ.topRows(nx);
     if (control_shift) out.XutVQ += out.VQ.middleRows(to.control_offset(0), nc);
   }
-  out.VFu.noalias() = V.leftCols(nx) * t.Xu;
-  if (control_shift) out.VFu += V.middleCols(to.control_offset(0), nc);
+  out.VFu.resize(to.size(), nc);
+  out.VFu.topRows(nx).noalias() = Vxx * t.Xu;
+  out.VFu.bottomRows(below).noalias() = V.bottomLeftCorner(below, nx) * t.Xu;
+  if (control_shift) {  // V's u_i columns: above the diagonal block as the transpose of its u_i rows
+    const int u = to.control_offset(0), after = to.size() - u - nc;
+    out.VFu.topRows(u) += V.block(u, 0, nc, u).transpose();
+    out.VFu.middleRows(u, nc) += V.block(u, u, nc, nc).selfadjointView<Eigen::Lower>().toDenseMatrix();
+    out.VFu.bottomRows(after) += V.block(u + nc, u, after, nc);
+  }
   out.FuVFu.noalias() = t.Xu.transpose() * out.VFu.topRows(nx);
   if (control_shift) out.FuVFu += out.VFu.middleRows(to.control_offset(0), nc);
 
@@ -118,14 +143,19 @@ void riccati_products(const Problem& p, const StageLayout& L, int i, const Stage
     } else {
       fu.setZero();
     }
-    // F_zᵀ V F_z's block (a, b) for a ≥ b: V_{SS} + V_{S,x}A_b + A_aᵀV_{x,S} + A_aᵀV_xxA_b, each where it exists.
+    // F_zᵀ V F_z's block (a, b) for a ≥ b: V_{SS} + V_{S,x}A_b + A_aᵀV_{x,S} + A_aᵀV_xxA_b, each where it exists
+    // (the shift is monotone, so V_{SS} lies on or below V's diagonal).
     for (size_t ai = bi; ai < out.blocks.size(); ++ai) {
       const TransitionBlock& a = out.blocks[ai];
       const double ca = a.lag > 0 ? c[a.lag] : 0.0, wa = a.lag > 0 ? weight(a.lag) : 0.0;
+      // Its lower triangle only on the diagonal (it reads V_{SS}'s), the whole block below.
       auto E = out.FzVFz.block(a.offset, b.offset, a.size, b.size);
+      const bool diagonal = ai == bi;
       bool written = false;
       const auto add = [&](const auto& term) {
-        if (written) E += term;
+        if (diagonal && written) E.template triangularView<Eigen::Lower>() += term;
+        else if (diagonal) E.template triangularView<Eigen::Lower>() = term;
+        else if (written) E += term;
         else E = term;
         written = true;
       };
@@ -180,8 +210,9 @@ void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, T
   const std::vector<double>& c = p.model->scheme().c;
   w.TP.noalias() = w.T * t.P;
   w.TXu.noalias() = w.T * t.Xu;
-  w.PtTP.noalias() = t.P.transpose() * w.TP;
-  symmetrize_small(w.PtTP);
+  w.PtTP.resize(nx, nx);  // symmetric: the lower triangle from the product, the upper mirrored
+  w.PtTP.triangularView<Eigen::Lower>() = t.P.transpose() * w.TP;
+  mirror_lower(w.PtTP);
   w.TXu += cd.d2g_xu;  // from here T X_u + d2g_xu: the x–u block seen through G
   w.xu.noalias() = t.P.transpose() * w.TXu;
   w.Xut_d2g_xu.noalias() = t.Xu.transpose() * cd.d2g_xu;
@@ -198,8 +229,9 @@ void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, T
     // Viscous damping: lag l's x rows are −Y_l = −(c_l P + w_l Q), so Y_lᵀTY_m gains the Q products.
     w.TQ.noalias() = w.T * t.Q;
     w.PtTQ.noalias() = t.P.transpose() * w.TQ;
-    w.QtTQ.noalias() = t.Q.transpose() * w.TQ;
-    symmetrize_small(w.QtTQ);
+    w.QtTQ.resize(nx, nx);
+    w.QtTQ.triangularView<Eigen::Lower>() = t.Q.transpose() * w.TQ;
+    mirror_lower(w.QtTQ);
     w.Qt_xu.noalias() = t.Q.transpose() * w.TXu;
     for (int l = 1; l <= hist; ++l) {
       const int ol = from.state_offset(l - 1);

@@ -41,7 +41,11 @@ void transition_transpose_times(const Problem& problem, const StageLayout& layou
 /// The products of stage i's Riccati sweep, F_zᵀ V F_z, F_uᵀ V F_z, F_uᵀ V F_u (V symmetric, #z_{i+1} square),
 /// from the blocks, never forming V F_z: F_z is the x_{i+1} block row A = [−(c_l P + w_l Q)]_l plus a shift S,
 /// so F_zᵀVF_z = AᵀV_xxA + AᵀV_{x,S} + V_{S,x}A + V_{S,S}: one #z_{i+1} × #x × #x product (V_{:,x}P) and one #x³
-/// (PᵀV_xxP); the rest are copies of V's blocks. Buffers are reused between calls.
+/// (PᵀV_xxP); the rest are copies of V's blocks. Reads V on and below its diagonal only. Buffers are reused
+/// between calls.
+/// The strict upper triangle of the square A := the transpose of its lower one, tile by tile.
+void mirror_lower(MatX& A);
+
 /// One block of z_i as F_z sees it: read by x_{i+1}'s row through lag `lag` ≥ 1 (0: not read), and shifted to
 /// offset `shift` of z_{i+1} (−1: dropped).
 struct TransitionBlock {
