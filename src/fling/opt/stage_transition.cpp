@@ -9,16 +9,20 @@ namespace fling {
 
 void stage_transition_blocks(const Problem& p, Trajectory& traj, const TrajectoryLinearization& lin, int i,
                              StageTransition& out) {
-  const MatX mass_over_h2 = p.model->mass_over_h2().asDiagonal();
-  traj.data[i].factor->solve(mass_over_h2, out.P);
+  // M/h² and ∂g_i/∂u_i side by side: one solve of #x + n_c right-hand sides.
+  const int nx = p.num_dofs(), nc = static_cast<int>(lin.dg_du[i].cols());
+  MatX B(nx, nx + nc), X;
+  B.leftCols(nx) = p.model->mass_over_h2().asDiagonal();
+  B.rightCols(nc) = lin.dg_du[i];
+  traj.data[i].factor->solve(B, X);
+  out.P = X.leftCols(nx);
+  out.Xu = -X.rightCols(nc);
   if (p.model->has_viscosity()) {
     const MatX D = p.model->viscous_matrix();
     traj.data[i].factor->solve(D, out.Q);
   } else {
     out.Q.resize(0, 0);
   }
-  traj.data[i].factor->solve(lin.dg_du[i], out.Xu);
-  out.Xu = -out.Xu;
 }
 
 void stage_transition(const Problem& p, const StageLayout& L, Trajectory& traj, const TrajectoryLinearization& lin,
@@ -181,6 +185,19 @@ void riccati_products(const Problem& p, const StageLayout& L, int i, const Stage
   }
 }
 
+namespace {
+
+/// out = Aᵀ T for a sparse T: T's column j gathers contiguous columns of Aᵀ (vectorized axpys, where T * A
+/// walks T's indices once per column of A with scalar updates).
+void transpose_times_sparse(const MatX& A, const SpMat& T, MatX& At, MatX& out) {
+  At = A.transpose();
+  out.setZero(A.cols(), T.cols());
+  for (Eigen::Index j = 0; j < T.outerSize(); ++j)
+    for (SpMat::InnerIterator it(T, j); it; ++it) out.col(j) += it.value() * At.col(it.index());
+}
+
+}  // namespace
+
 void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
                                        const StageTransition& t, const VecX& v, Eigen::Ref<MatX> zz,
                                        Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu, CurvatureWorkspace& w) {
@@ -208,10 +225,10 @@ void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, T
   // PᵀTP, PᵀT X_u and X_uᵀ T X_u (one #x³ product instead of a (#z + n_c)² · #x one). The #x-square pieces are
   // symmetrized before they are added, so Q_zz stays exactly symmetric without a pass over all of it.
   const std::vector<double>& c = p.model->scheme().c;
-  w.TP.noalias() = w.T * t.P;
+  transpose_times_sparse(t.P, w.T, w.At, w.PtT);
   w.TXu.noalias() = w.T * t.Xu;
   w.PtTP.resize(nx, nx);  // symmetric: the lower triangle from the product, the upper mirrored
-  w.PtTP.triangularView<Eigen::Lower>() = t.P.transpose() * w.TP;
+  w.PtTP.triangularView<Eigen::Lower>() = w.PtT * t.P;
   mirror_lower(w.PtTP);
   w.TXu += cd.d2g_xu;  // from here T X_u + d2g_xu: the x–u block seen through G
   w.xu.noalias() = t.P.transpose() * w.TXu;
@@ -227,10 +244,10 @@ void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, T
   }
   if (t.Q.size() > 0) {
     // Viscous damping: lag l's x rows are −Y_l = −(c_l P + w_l Q), so Y_lᵀTY_m gains the Q products.
-    w.TQ.noalias() = w.T * t.Q;
-    w.PtTQ.noalias() = t.P.transpose() * w.TQ;
+    transpose_times_sparse(t.Q, w.T, w.At, w.QtT);
+    w.PtTQ.noalias() = w.PtT * t.Q;
     w.QtTQ.resize(nx, nx);
-    w.QtTQ.triangularView<Eigen::Lower>() = t.Q.transpose() * w.TQ;
+    w.QtTQ.triangularView<Eigen::Lower>() = w.QtT * t.Q;
     mirror_lower(w.QtTQ);
     w.Qt_xu.noalias() = t.Q.transpose() * w.TXu;
     for (int l = 1; l <= hist; ++l) {

@@ -80,7 +80,7 @@ struct CurvatureWorkspace {
   SpMat T;
   AssemblyScratch scratch;
   VecX lambda;
-  MatX TP, TXu, PtTP, xu, Xut_d2g_xu, u2, TQ, PtTQ, QtTQ, Qt_xu, uz;
+  MatX At, PtT, TXu, PtTP, xu, Xut_d2g_xu, u2, QtT, PtTQ, QtTQ, Qt_xu, uz;
 };
 
 /// H += implicit_transition_curvature(…), without the (#z + n_c)-square temporary; H stays exactly symmetric.
