@@ -382,3 +382,57 @@ TEST(StageTransition, StructuredRiccatiProductsEqualDenseOnes) {
 
 }  // namespace
 }  // namespace fling::testing
+
+namespace fling::testing {
+namespace {
+
+// The sweep's fused curvature (V_xx + T through riccati_products, then add_control_curvature) gives the same
+// Q blocks as the products plus add_implicit_transition_curvature, which is checked against second
+// differences of the step solve above.
+TEST(StageTransition, CurvatureThroughTheProductsEqualsItsOwnTerm) {
+  const CarriedSystem c = yumi_gripped_bar();
+  for (const double eta : {0.0, 30.0})
+  for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
+    Problem p = carried_problem(c, scheme, 0.01, 3);
+    if (eta > 0) p = with_viscosity(p, c.mesh, eta);
+    p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
+    for (int k = 0; k < 3; ++k) p.terms.push_back(test_control_term(k, 0, 1.0, 0.0));  // two control lags
+    MatX U(3, p.num_controls());
+    for (int k = 0; k < 3; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.05, 0.05) * (k + 1)).transpose();
+    Trajectory traj = simulate(p, U, true);
+    ASSERT_TRUE(traj.ok());
+    const StageLayout L = make_stage_layout(p);
+    const TrajectoryLinearization lin = linearize(p, traj, U);
+    const int i = 1, nx = L.num_dofs, nz = L.size(i), nc = p.num_controls();
+    StageTransition f;
+    stage_transition_blocks(p, traj, lin, i, f);
+    MatX V = MatX::Random(L.size(i + 1), L.size(i + 1));
+    V = (V + V.transpose()).eval();
+    const VecX v = uniform_vector(nx, -1, 1);
+    // Separately: the products, then the whole curvature.
+    RiccatiProducts separate;
+    riccati_products(p, L, i, f, V, separate);
+    mirror_lower(separate.FzVFz);
+    MatX uz = separate.FuVFz, uu = separate.FuVFu, zz = separate.FzVFz;
+    CurvatureWorkspace w1;
+    add_implicit_transition_curvature(p, L, traj, U, i, f, v, zz, uz, uu, w1);
+    // Fused.
+    CurvatureWorkspace w2;
+    transition_curvature_pieces(p, traj, U, i, v, w2);
+    RiccatiProducts fused;
+    riccati_products(p, L, i, f, V, fused, &w2.T);
+    mirror_lower(fused.FzVFz);
+    add_control_curvature(p, L, i, f, w2, fused.FuVFz, fused.FuVFu);
+    ASSERT_EQ(fused.FzVFz.rows(), nz);
+    ASSERT_EQ(fused.FuVFz.cols(), nz);
+    ASSERT_EQ(fused.FuVFu.rows(), nc);
+    EXPECT_LT((fused.FzVFz - zz).norm(), 1e-10 * zz.norm()) << scheme.name << " η " << eta;
+    EXPECT_LT((fused.FuVFz - uz).norm(), 1e-10 * uz.norm()) << scheme.name << " η " << eta;
+    EXPECT_LT((fused.FuVFu - uu).norm(), 1e-10 * uu.norm()) << scheme.name << " η " << eta;
+    // And the curvature is there: it moves Q by more than the tolerance.
+    EXPECT_GT((fused.FuVFu - separate.FuVFu).norm(), 1e-6 * uu.norm()) << scheme.name;
+  }
+}
+
+}  // namespace
+}  // namespace fling::testing

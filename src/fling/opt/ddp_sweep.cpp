@@ -98,7 +98,10 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     const StageTransition& f = transitions[i];
     const int nz = L.size(i);
     stage_cost_entries(p, L, t, i, w.g, w.cost_entries);
-    riccati_products(p, L, i, f, w.Vzz, w.products);
+    // DDP adds V'_x · f_ww through the implicit function theorem: its T(μ) part through the products (as
+    // V_xx + T), the rest below.
+    if (second_order) transition_curvature_pieces(p, traj, U, i, w.Vz.head(L.num_dofs), w.curvature);
+    riccati_products(p, L, i, f, w.Vzz, w.products, second_order ? &w.curvature.T : nullptr);
     transition_transpose_times(p, L, i, f, w.Vz, w.Fz_t_v, w.Fu_t_v);
     w.Qz = w.g.head(nz) + w.Fz_t_v;
     w.Qu = w.g.tail(nc) + w.Fu_t_v;
@@ -112,9 +115,7 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
       else if (e.row() >= nz && e.col() >= nz) w.Quu(e.row() - nz, e.col() - nz) += e.value();
       else if (e.row() >= nz) w.Quz(e.row() - nz, e.col()) += e.value();  // the (z, u) triangle is Q_uzᵀ
     }
-    // DDP adds V'_x · f_ww through the implicit function theorem.
-    if (second_order)
-      add_implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs), w.Qzz, w.Quz, w.Quu, w.curvature);
+    if (second_order) add_control_curvature(p, L, i, f, w.curvature, w.Quz, w.Quu);
     w.Quu_reg = w.Quu;
     w.Quu_reg.diagonal().array() += lambda;
     w.llt.compute(w.Quu_reg);

@@ -80,7 +80,7 @@ void mirror_lower(MatX& A) {
 }
 
 void riccati_products(const Problem& p, const StageLayout& L, int i, const StageTransition& t, const MatX& V,
-                      RiccatiProducts& out) {
+                      RiccatiProducts& out, const SpMat* T) {
   const StageShape from = L.at(i), to = L.at(i + 1);
   const int nx = L.num_dofs, nc = L.num_controls, nz = from.size();
   const int hist = p.model->scheme().history_size();
@@ -93,7 +93,14 @@ void riccati_products(const Problem& p, const StageLayout& L, int i, const Stage
   // V is read on and below its diagonal only (the sweep never fills the upper triangle): its x columns are
   // the symmetric V_xx above the rest of the column block.
   const int below = to.size() - nx;
-  const auto Vxx = V.topLeftCorner(nx, nx).selfadjointView<Eigen::Lower>();
+  if (T) {  // V_xx + T (lower triangles): DDP's Gᵀ T G rides on the products below
+    out.Wxx = V.topLeftCorner(nx, nx);
+    for (Eigen::Index j = 0; j < T->outerSize(); ++j)
+      for (SpMat::InnerIterator it(*T, j); it; ++it)
+        if (it.index() >= j) out.Wxx(it.index(), j) += it.value();
+  }
+  const Eigen::Ref<const MatX> Vxx_block = T ? Eigen::Ref<const MatX>(out.Wxx) : Eigen::Ref<const MatX>(V.topLeftCorner(nx, nx));
+  const auto Vxx = Vxx_block.selfadjointView<Eigen::Lower>();
   out.VP.resize(to.size(), nx);
   out.VP.topRows(nx).noalias() = Vxx * t.P;
   out.VP.bottomRows(below).noalias() = V.bottomLeftCorner(below, nx) * t.P;
@@ -198,12 +205,8 @@ void transpose_times_sparse(const MatX& A, const SpMat& T, MatX& At, MatX& out) 
 
 }  // namespace
 
-void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
-                                       const StageTransition& t, const VecX& v, Eigen::Ref<MatX> zz,
-                                       Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu, CurvatureWorkspace& w) {
-  const StageShape from = L.at(i);
-  const int nx = L.num_dofs;
-  const int hist = p.model->scheme().history_size();
+void transition_curvature_pieces(const Problem& p, Trajectory& traj, const MatX& U, int i, const VecX& v,
+                                 CurvatureWorkspace& w) {
   if (w.model != p.model.get()) {
     w.points.emplace(*p.points);
     w.control.emplace(*p.model, *p.points);
@@ -221,6 +224,38 @@ void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, T
   control_jacobian(*p.model, x, points, cd);
   control_second_derivatives(*p.model, *p.points, x, w.lambda, points, cd);
   assemble_hessian_directional(p.model->system(), p.model->pattern(), x, points.a, w.lambda, w.T, w.scratch);
+}
+
+void add_control_curvature(const Problem& p, const StageLayout& L, int i, const StageTransition& t,
+                           CurvatureWorkspace& w, Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu) {
+  const StageShape from = L.at(i);
+  const int nx = L.num_dofs;
+  const int hist = p.model->scheme().history_size();
+  const std::vector<double>& c = p.model->scheme().c;
+  const ControlDerivativesData& cd = *w.control;
+  // Gᵀ [0, d2g_xu; d2g_xuᵀ, d2g_uu] G: lag l's x rows −(c_l P + w_l Q) against d2g_xu, and X_u's.
+  w.xu.noalias() = t.P.transpose() * cd.d2g_xu;
+  const bool viscous = t.Q.size() > 0;
+  if (viscous) w.Qt_xu.noalias() = t.Q.transpose() * cd.d2g_xu;
+  for (int l = 1; l <= hist; ++l) {
+    const int ol = from.state_offset(l - 1);
+    uz.middleCols(ol, nx) -= c[l] * w.xu.transpose();
+    if (viscous) uz.middleCols(ol, nx) -= p.model->viscous_weight(l) * w.Qt_xu.transpose();
+  }
+  w.Xut_d2g_xu.noalias() = t.Xu.transpose() * cd.d2g_xu;
+  w.u2 = w.Xut_d2g_xu + w.Xut_d2g_xu.transpose();
+  w.u2 += cd.d2g_uu;
+  uu += 0.5 * (w.u2 + w.u2.transpose());
+}
+
+void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, Trajectory& traj, const MatX& U, int i,
+                                       const StageTransition& t, const VecX& v, Eigen::Ref<MatX> zz,
+                                       Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu, CurvatureWorkspace& w) {
+  const StageShape from = L.at(i);
+  const int nx = L.num_dofs;
+  const int hist = p.model->scheme().history_size();
+  transition_curvature_pieces(p, traj, U, i, v, w);
+  const ControlDerivativesData& cd = *w.control;
   // G's x rows: ∂x_{i+1}/∂w = [−c_1 P, …, −c_k P, 0 …, X_u]. Every lag shares P, so Gᵀ T G needs only
   // PᵀTP, PᵀT X_u and X_uᵀ T X_u (one #x³ product instead of a (#z + n_c)² · #x one). The #x-square pieces are
   // symmetrized before they are added, so Q_zz stays exactly symmetric without a pass over all of it.

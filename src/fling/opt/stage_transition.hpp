@@ -57,11 +57,13 @@ struct RiccatiProducts {
   MatX VFu;    ///< V F_u, #z_{i+1} × n_c
   MatX FuVFz;  ///< F_uᵀ V F_z, n_c × #z
   MatX FuVFu;  ///< F_uᵀ V F_u
-  MatX VP, PtVP, VQ, PtVQ, QtVQ, XutVP, XutVQ;  ///< scratch
+  MatX VP, PtVP, VQ, PtVQ, QtVQ, XutVP, XutVQ, Wxx;  ///< scratch
   std::vector<TransitionBlock> blocks;         ///< z_i's blocks, scratch
 };
+/// With T (DDP's ∂²(μᵀg)/∂x_{i+1}², transition_curvature_pieces), V's x–x block is taken as V_xx + T: the
+/// products then hold Gᵀ T G of the curvature, and add_control_curvature adds the rest of it.
 void riccati_products(const Problem& problem, const StageLayout& layout, int i, const StageTransition& t,
-                      const MatX& V, RiccatiProducts& out);
+                      const MatX& V, RiccatiProducts& out, const SpMat* T = nullptr);
 
 /// The second-order term of DDP for implicit dynamics (Eq. 19, in parentheses): vᵀ ∂²x_{i+1}/∂w², with
 /// w = (z_i, u_i), for v = V'_x (the x_{i+1} part of the next value gradient). By the implicit function
@@ -82,6 +84,14 @@ struct CurvatureWorkspace {
   VecX lambda;
   MatX At, PtT, TXu, PtTP, xu, Xut_d2g_xu, u2, QtT, PtTQ, QtTQ, Qt_xu, uz;
 };
+
+/// The curvature's pieces at stage i for v: μ = −A_i⁻¹v, w.T = T(μ), and w.control's d2g_xu, d2g_uu.
+void transition_curvature_pieces(const Problem& problem, Trajectory& traj, const MatX& U, int i, const VecX& v,
+                                 CurvatureWorkspace& w);
+/// The curvature but its Gᵀ T G part (which riccati_products(…, &w.T) took over), from the pieces: the d2g_xu
+/// and d2g_uu terms, into Q_uz (n_c × #z) and Q_uu.
+void add_control_curvature(const Problem& problem, const StageLayout& layout, int i, const StageTransition& t,
+                           CurvatureWorkspace& w, Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu);
 
 /// H += implicit_transition_curvature(…), without the (#z + n_c)-square temporary; H stays exactly symmetric.
 void add_implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
