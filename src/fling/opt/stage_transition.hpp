@@ -54,7 +54,7 @@ struct TransitionBlock {
 
 struct RiccatiProducts {
   MatX FzVFz;  ///< F_zᵀ V F_z: only its blocks on and below the block diagonal (the sweep mirrors them)
-  MatX VFu;    ///< V F_u, #z_{i+1} × n_c
+  MatX VFu;    ///< V F_u, #z_{i+1} × n_c (with T: V's x–x block as V_xx + T)
   MatX FuVFz;  ///< F_uᵀ V F_z, n_c × #z
   MatX FuVFu;  ///< F_uᵀ V F_u
   MatX VP, PtVP, VQ, PtVQ, QtVQ, XutVP, XutVQ, Wxx;  ///< scratch
