@@ -98,11 +98,15 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     const StageTransition& f = transitions[i];
     const int nz = L.size(i);
     stage_cost_entries(p, L, t, i, w.g, w.cost_entries);
-    riccati_products(p, L, i, f, w.Vzz, w.products);
+    // DDP adds V'_x · f_ww through the implicit function theorem: its T(μ) part through the products (as
+    // V_xx + T), the rest below.
+    if (second_order) transition_curvature_pieces(p, traj, U, i, w.Vz.head(L.num_dofs), w.curvature);
+    riccati_products(p, L, i, f, w.Vzz, w.products, second_order ? &w.curvature.T : nullptr);
     transition_transpose_times(p, L, i, f, w.Vz, w.Fz_t_v, w.Fu_t_v);
     w.Qz = w.g.head(nz) + w.Fz_t_v;
     w.Qu = w.g.tail(nc) + w.Fu_t_v;
-    // Q = the stage cost's few entries + Fᵀ V F (taken over, not copied: riccati_products refills it).
+    // Q = the stage cost's few entries + Fᵀ V F (taken over, not copied: riccati_products refills it). Q_zz
+    // and V are made on and below the diagonal only (their upper triangles hold stale values, never read).
     std::swap(w.Qzz, w.products.FzVFz);
     w.Quu = w.products.FuVFu;
     w.Quz = w.products.FuVFz;
@@ -111,8 +115,7 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
       else if (e.row() >= nz && e.col() >= nz) w.Quu(e.row() - nz, e.col() - nz) += e.value();
       else if (e.row() >= nz) w.Quz(e.row() - nz, e.col()) += e.value();  // the (z, u) triangle is Q_uzᵀ
     }
-    // DDP adds V'_x · f_ww through the implicit function theorem.
-    if (second_order) add_implicit_transition_curvature(p, L, traj, U, i, f, w.Vz.head(L.num_dofs), w.Qzz, w.Quz, w.Quu);
+    if (second_order) add_control_curvature(p, L, i, f, w.curvature, w.Quz, w.Quu);
     w.Quu_reg = w.Quu;
     w.Quu_reg.diagonal().array() += lambda;
     w.llt.compute(w.Quu_reg);
@@ -127,12 +130,17 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
     w.Vz.noalias() += K.transpose() * (w.Quu * k);
     w.Vz.noalias() += K.transpose() * w.Qu;
     w.Vz.noalias() += w.Quz.transpose() * k;
-    w.QuuK.noalias() = w.Quu * K;
-    w.KtQuz.noalias() = K.transpose() * w.Quz;
-    std::swap(w.Vzz, w.Qzz);  // V_{i+1} is spent; V_i = Q_zz + KᵀQ_uu K + KᵀQ_uz + Q_uzᵀK
-    w.Vzz.noalias() += K.transpose() * w.QuuK;
-    w.Vzz += 2.0 * w.KtQuz;
-    symmetrize(w.Vzz);  // (KᵀQ_uz + its transpose, in the same pass) and V exactly symmetric against round-off drift
+    // V_i = Q_zz + KᵀQ_uuK + KᵀQ_uz + Q_uzᵀK = Q_zz + KᵀW + WᵀK with W = ½Q_uuK + Q_uz: one rank-2n_c product
+    // [Kᵀ Wᵀ][W; K], its lower triangle only.
+    w.KW_right.resize(2 * nc, nz);
+    w.KW_right.topRows(nc).noalias() = 0.5 * (w.Quu * K);
+    w.KW_right.topRows(nc) += w.Quz;
+    w.KW_right.bottomRows(nc) = K;
+    w.KW_left.resize(nz, 2 * nc);
+    w.KW_left.leftCols(nc) = K.transpose();
+    w.KW_left.rightCols(nc) = w.KW_right.topRows(nc).transpose();
+    std::swap(w.Vzz, w.Qzz);  // V_{i+1} is spent
+    w.Vzz.triangularView<Eigen::Lower>() += w.KW_left * w.KW_right;  // riccati_products reads no more of V
   }
   return true;
 }

@@ -41,7 +41,9 @@ struct SweepWorkspace {
   VecX g, Vz, Qz, Qu, Fz_t_v, Fu_t_v;
   Triplets cost_entries;
   MatX H, Vzz, Qzz, Quu, Quz, Quu_reg, QuuK, KtQuz;
+  MatX KW_left, KW_right;  ///< [Kᵀ Wᵀ] and [W; K] of V's update (backward_pass)
   RiccatiProducts products;
+  CurvatureWorkspace curvature;
   Eigen::LLT<MatX> llt;
 };
 
