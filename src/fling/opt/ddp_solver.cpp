@@ -80,6 +80,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
     if (!result.log.empty()) start = started_seconds_ago(result.log.back().seconds);
   }
 
+  std::vector<StepData> spare_step_data;  // the rejected candidates' and replaced iterates', for the next passes
   for (int iteration = first_iteration;; ++iteration) {
     t0 = Clock::now();
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
@@ -164,15 +165,15 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
           [&](double alpha, Candidate& c) {
             return map.is_spline() ? knot_forward_pass(problem, layout, knot_schedule, result.trajectory,
                                                        result.controls, result.knots, bp, alpha, c.trajectory,
-                                                       c.controls, c.knots)
+                                                       c.controls, c.knots, &spare_step_data)
                                    : forward_pass(problem, layout, result.trajectory, result.controls, bp, alpha,
-                                                  c.trajectory, c.controls);
+                                                  c.trajectory, c.controls, &spare_step_data);
           },
           [&](double alpha, double value) {
             const double actual = result.objective - value;
             return actual > 0 && actual >= options.armijo * expected(alpha);
           },
-          result);
+          result, &spare_step_data);
       rollouts += step.rollouts;
       if (step.accepted) {
         const double alpha = step.alpha, previous = step.previous_objective;

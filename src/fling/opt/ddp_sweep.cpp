@@ -153,14 +153,13 @@ void start_forward_pass(const Trajectory& nominal, int num_steps, Trajectory& ne
 }
 
 bool forward_step(const Problem& p, int i, const MatX& new_U, RobotPointsData& points, VecX& previous_anchors,
-                  Trajectory& new_traj) {
+                  Trajectory& new_traj, std::vector<StepData>* recycled) {
   const int hist = p.model->scheme().history_size();
   if (i > 0) previous_anchors = points.a;
   robot_points_forward(*p.points, new_U.row(i).transpose(), points);
   std::vector<const VecX*> history(hist);
   for (int j = 0; j < hist; ++j) history[j] = &new_traj.state(i - j);
-  new_traj.data.emplace_back(*p.model);
-  StepData& data = new_traj.data.back();
+  StepData& data = add_step_data(*p.model, recycled, new_traj.data);
   // From the usual start (the extrapolation), as rollout() does: the nominal trajectory was made the same
   // way, so unchanged controls reproduce it bit for bit, and every accepted trajectory is the one a replay
   // of its controls gives. (A warm start from the nominal state held branches of the sheet's step that the
@@ -176,7 +175,7 @@ bool forward_step(const Problem& p, int i, const MatX& new_U, RobotPointsData& p
 }
 
 bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj, const MatX& U, const BackwardPass& bp,
-                  double alpha, Trajectory& new_traj, MatX& new_U) {
+                  double alpha, Trajectory& new_traj, MatX& new_U, std::vector<StepData>* recycled) {
   const int n = p.num_steps;
   new_U = U;
   start_forward_pass(traj, n, new_traj);
@@ -186,7 +185,7 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
     const VecX dz = stage_state(L, new_traj, new_U, p.initial_controls, p.control_before_start, i) -
                     stage_state(L, traj, U, p.initial_controls, p.control_before_start, i);
     new_U.row(i) = (U.row(i).transpose() + alpha * bp.k[i] + bp.K[i] * dz).transpose();
-    if (!forward_step(p, i, new_U, points, previous_anchors, new_traj)) return false;
+    if (!forward_step(p, i, new_U, points, previous_anchors, new_traj, recycled)) return false;
   }
   return true;
 }

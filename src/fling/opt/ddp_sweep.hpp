@@ -62,10 +62,12 @@ bool backward_pass(const Problem& problem, const StageLayout& layout, Trajectory
                    const std::vector<StageTransition>& transitions, double lambda, bool second_order,
                    SweepWorkspace& w, BackwardPass& out);
 
-/// The forward pass of Eq. 32: ū_i = u_i + α k_i + K_i (z̄_i − z_i), each step simulated with ū_i.
-/// Returns false when a step fails (the candidate is rejected).
+/// The forward pass of Eq. 32: ū_i = u_i + α k_i + K_i (z̄_i − z_i), each step simulated with ū_i (in step data
+/// from `recycled` where it has some: RolloutOptions::recycled). Returns false when a step fails (the
+/// candidate is rejected).
 bool forward_pass(const Problem& problem, const StageLayout& layout, const Trajectory& traj, const MatX& U,
-                  const BackwardPass& bp, double alpha, Trajectory& new_traj, MatX& new_U);
+                  const BackwardPass& bp, double alpha, Trajectory& new_traj, MatX& new_U,
+                  std::vector<StepData>* recycled = nullptr);
 
 /// A forward pass's empty trajectory: the nominal's start (x_0 and the history before it), room for n steps.
 void start_forward_pass(const Trajectory& nominal, int num_steps, Trajectory& new_traj);
@@ -74,6 +76,6 @@ void start_forward_pass(const Trajectory& nominal, int num_steps, Trajectory& ne
 /// rollout() starts it (so unchanged controls reproduce the nominal trajectory bit for bit). False when the
 /// step fails (new_traj.failed_step set).
 bool forward_step(const Problem& problem, int i, const MatX& new_U, RobotPointsData& points, VecX& previous_anchors,
-                  Trajectory& new_traj);
+                  Trajectory& new_traj, std::vector<StepData>* recycled = nullptr);
 
 }  // namespace fling

@@ -29,18 +29,15 @@ void recycle_step_data(Trajectory& trajectory, std::vector<StepData>& pool) {
   trajectory.data.clear();
 }
 
-namespace {
-
-void add_step_data(const StepModel& model, std::vector<StepData>* recycled, std::vector<StepData>& data) {
+StepData& add_step_data(const StepModel& model, std::vector<StepData>* recycled, std::vector<StepData>& data) {
   if (recycled && !recycled->empty() && recycled->back().model == &model) {
     data.push_back(std::move(recycled->back()));
     recycled->pop_back();
   } else {
     data.emplace_back(model);
   }
+  return data.back();
 }
-
-}  // namespace
 
 Trajectory rollout(const StepModel& model, const History& initial_history, const std::vector<VecX>& anchors,
                    const RolloutOptions& options) {

@@ -52,6 +52,10 @@ struct Trajectory {
   std::string failure_message(double time_step) const;
 };
 
+/// Appends step data for `model` to `data`: the last entry of `recycled` when it belongs to `model`, else a
+/// fresh one. Returns it.
+StepData& add_step_data(const StepModel& model, std::vector<StepData>* recycled, std::vector<StepData>& data);
+
 /// Moves `trajectory`'s step data (if any) to the back of `pool`, for a later rollout's
 /// RolloutOptions::recycled; the trajectory keeps its states.
 void recycle_step_data(Trajectory& trajectory, std::vector<StepData>& pool);

@@ -201,7 +201,7 @@ bool knot_backward_pass(const Problem& p, const StageLayout& L, const std::vecto
 
 bool knot_forward_pass(const Problem& p, const StageLayout& L, const std::vector<KnotStage>& stages,
                        const Trajectory& traj, const MatX& U, const MatX& K, const BackwardPass& bp, double alpha,
-                       Trajectory& new_traj, MatX& new_U, MatX& new_K) {
+                       Trajectory& new_traj, MatX& new_U, MatX& new_K, std::vector<StepData>* recycled) {
   const ControlSpline& spline = *p.spline;
   const int n = p.num_steps, nc = L.num_controls;
   new_U = U;
@@ -222,7 +222,7 @@ bool knot_forward_pass(const Problem& p, const StageLayout& L, const std::vector
     VecX u = VecX::Zero(nc);
     for (int r = 0; r < 4; ++r) u += stage.w[r] * spline.control_point(new_K, stage.first + r);
     new_U.row(i) = u.transpose();
-    if (!forward_step(p, i, new_U, points, previous_anchors, new_traj)) return false;
+    if (!forward_step(p, i, new_U, points, previous_anchors, new_traj, recycled)) return false;
   }
   return true;
 }

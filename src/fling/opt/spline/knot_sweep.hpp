@@ -52,6 +52,6 @@ bool knot_backward_pass(const Problem& problem, const StageLayout& layout, const
 /// every step simulated with ū_i = Σ_r w_r P̄_{first + r}. new_K: the knots, new_U: their per-step controls.
 bool knot_forward_pass(const Problem& problem, const StageLayout& layout, const std::vector<KnotStage>& stages,
                        const Trajectory& traj, const MatX& U, const MatX& K, const BackwardPass& bp, double alpha,
-                       Trajectory& new_traj, MatX& new_U, MatX& new_K);
+                       Trajectory& new_traj, MatX& new_U, MatX& new_K, std::vector<StepData>* recycled = nullptr);
 
 }  // namespace fling
