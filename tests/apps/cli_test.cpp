@@ -112,6 +112,7 @@ TEST(Cli, SolvePendulumHitsItsTargetAndOutputsAgree) {
   EXPECT_TRUE(s["converged"].get<bool>()) << s.dump(2);
   EXPECT_LT(s["task"][0]["distance"].get<double>(), 1e-3);
   EXPECT_LT(s["objective"].get<double>(), s["initial_objective"].get<double>());
+  EXPECT_EQ(s["linear_solver"], "eigen_ldlt");  // what `automatic` resolved to for a 3-dof system
   EXPECT_TRUE(s["joint_limits"]["within_limits"].get<bool>()) << s["joint_limits"].dump();
   EXPECT_GT(s["joint_limits"]["min_position_margin"].get<double>(), 0.0);
   // A fresh rollout of the written controls reproduces the solve (Newton's rollouts are that rollout).

@@ -109,6 +109,7 @@ std::string solve_summary_json(const ScenePlan& plan, const ResultFiles* files) 
   summary["scene"] = scene.spec.name;
   summary["scene_file"] = scene.spec.file;
   summary["solver"] = solver;
+  summary["linear_solver"] = std::string(scene.model->linear_solver_name());
   summary["initial_guess"] = plan.initial_guess;
   summary["status"] = std::string(to_string(r.status));
   summary["converged"] = is_converged(r.status);
