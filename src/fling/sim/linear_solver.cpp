@@ -149,7 +149,8 @@ struct CholmodSymbolic {
 /// supernodal factorization of thin meshes calls the BLAS on small supernodes, where more OpenBLAS threads
 /// gain no wall time and busy-wait between calls beside fling's own work (docs/benchmarks.md, "Rollout
 /// floor"). Looked up at run time, so the reference BLAS (no such symbol) is left alone; the caller's setting
-/// is restored. Solves with many right-hand sides (dense products) keep the caller's threads.
+/// is restored. Solves with many right-hand sides too: at 2500 cloth nodes (~150 of them) a second BLAS
+/// thread saved no wall time and cost 19 % more CPU.
 class SingleThreadedBlas {
  public:
   explicit SingleThreadedBlas(bool active) {
@@ -241,6 +242,7 @@ class Cholmod final : public SpdFactorization {
   }
   void solve(const MatX& B, MatX& X) override {
     X.resize(B.rows(), B.cols());
+    const SingleThreadedBlas single_thread(symbolic_->single_threaded);  // many right-hand sides too: below
     solve_into(B.data(), X.data(), B.rows(), B.cols());
   }
   std::unique_ptr<SpdFactorization> clone_symbolic() const override {
