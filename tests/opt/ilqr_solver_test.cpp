@@ -345,14 +345,21 @@ TEST(StageTransition, CurvatureMatchesSecondDifferencesOfTheStepSolve) {
 namespace fling::testing {
 namespace {
 
+/// Three steps of the carried bar (viscous when eta > 0) with a node target and control terms that read two
+/// control lags: every block of a stage's transition is non-zero.
+Problem riccati_test_problem(const CarriedSystem& c, const BdfScheme& scheme, double eta) {
+  Problem p = carried_problem(c, scheme, 0.01, 3);
+  if (eta > 0) p = with_viscosity(p, c.mesh, eta);
+  p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
+  for (int k = 0; k < 3; ++k) p.terms.push_back(test_control_term(k, 0, 1.0, 0.0));  // two control lags
+  return p;
+}
+
 TEST(StageTransition, StructuredRiccatiProductsEqualDenseOnes) {
   const CarriedSystem c = yumi_gripped_bar();
   for (const double eta : {0.0, 30.0})
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
-    Problem p = carried_problem(c, scheme, 0.01, 3);
-    if (eta > 0) p = with_viscosity(p, c.mesh, eta);
-    p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
-    for (int k = 0; k < 3; ++k) p.terms.push_back(test_control_term(k, 0, 1.0, 0.0));  // two control lags
+    const Problem p = riccati_test_problem(c, scheme, eta);
     MatX U(3, p.num_controls());
     for (int k = 0; k < 3; ++k) U.row(k) = c.u0.transpose();
     Trajectory traj = simulate(p, U, true);
@@ -393,10 +400,7 @@ TEST(StageTransition, CurvatureThroughTheProductsEqualsItsOwnTerm) {
   const CarriedSystem c = yumi_gripped_bar();
   for (const double eta : {0.0, 30.0})
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
-    Problem p = carried_problem(c, scheme, 0.01, 3);
-    if (eta > 0) p = with_viscosity(p, c.mesh, eta);
-    p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
-    for (int k = 0; k < 3; ++k) p.terms.push_back(test_control_term(k, 0, 1.0, 0.0));  // two control lags
+    const Problem p = riccati_test_problem(c, scheme, eta);
     MatX U(3, p.num_controls());
     for (int k = 0; k < 3; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.05, 0.05) * (k + 1)).transpose();
     Trajectory traj = simulate(p, U, true);

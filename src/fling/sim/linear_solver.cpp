@@ -242,7 +242,7 @@ class Cholmod final : public SpdFactorization {
   }
   void solve(const MatX& B, MatX& X) override {
     X.resize(B.rows(), B.cols());
-    const SingleThreadedBlas single_thread(symbolic_->single_threaded);  // many right-hand sides too: below
+    const SingleThreadedBlas single_thread(symbolic_->single_threaded);  // many right-hand sides: measured too
     solve_into(B.data(), X.data(), B.rows(), B.cols());
   }
   std::unique_ptr<SpdFactorization> clone_symbolic() const override {

@@ -55,8 +55,7 @@ Trajectory rollout(const StepModel& model, const History& initial_history, const
   for (size_t i = 0; i < anchors.size(); ++i) {
     const int step = static_cast<int>(i);
     for (int j = 0; j < k; ++j) history[j] = &traj.state(step - j);
-    if (options.keep_step_data) add_step_data(model, options.recycled, traj.data);
-    StepData& data = options.keep_step_data ? traj.data.back() : scratch;
+    StepData& data = options.keep_step_data ? add_step_data(model, options.recycled, traj.data) : scratch;
     solve_step(model, history, anchors[i], data, options.keep_step_data, nullptr, i > 0 ? &anchors[i - 1] : nullptr);
     traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status, data.factorizations});
     if (options.on_step) options.on_step(step, data);

@@ -23,7 +23,8 @@ struct RolloutOptions {
   bool keep_step_data = false;
   /// With `keep_step_data`: step data of earlier rollouts (`recycle_step_data`), reused from the back instead
   /// of allocated — no fresh factor, scratch and matrix per step, and for Eigen's LDLᵀ no repeated symbolic
-  /// analysis. Entries of another model are left alone.
+  /// analysis. Entries of another model are left alone. (A solver's pool holds the replaced iterate's data
+  /// until its next rollout: one trajectory's factors more while the derivatives are formed.)
   std::vector<StepData>* recycled = nullptr;
   /// Called after every step (converged or not) with its index i (x_i → x_{i+1}) and data: for progress.
   std::function<void(int step, const StepData& data)> on_step;
