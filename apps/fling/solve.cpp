@@ -240,7 +240,7 @@ void add_solve(CLI::App& app) {
   cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
   cmd->add_option("--hessian", args->hessian,
                   "Newton's Hessian: gauss_newton (Eq. 11), full (Eq. 10, exact), hybrid (exact where positive definite), "
-                  "adaptive (Gauss-Newton until a step needs alpha <= 1/4, then hybrid); "
+                  "adaptive (Gauss-Newton until a step needs alpha <= 1/4 or decreases O by less than 1e-3 of it, then hybrid); "
                   "Ipopt's Hessian of the Lagrangian: gauss_newton (also for adaptive) or full (default: adaptive; "
                   "Ipopt: the scene's \"solver\": {\"ipopt_hessian\": ...}, else gauss_newton)");
   cmd->add_option("--refine", args->refine,

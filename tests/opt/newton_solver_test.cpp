@@ -280,3 +280,38 @@ TEST(NewtonSolver, AnAdaptiveSolveResumedAtEveryIterationRepeatsTheUninterrupted
 
 }  // namespace
 }  // namespace fling::testing
+
+namespace fling::testing {
+namespace {
+
+TEST(NewtonSolver, AdaptiveTakesTheExactHessianInGaussNewtonsLinearTail) {
+  // The small whip's tip speed target leaves a residual: the tensor terms matter near the optimum and
+  // Gauss–Newton converges linearly, with full or half steps (20 iterations at 30 steps; 152 at 40). Adaptive
+  // must switch to the exact Hessian there — after a step that gained little, not only after a short one.
+  const Problem p = whip_problem(BdfScheme::bdf2(), 30);
+  NewtonSolverOptions options;
+  options.max_iterations = 200;
+  options.hessian = NewtonHessian::gauss_newton;
+  const SolveResult gn = solve_newton(p, hold_controls(p), options);
+  options.hessian = NewtonHessian::adaptive;
+  const SolveResult adaptive = solve_newton(p, hold_controls(p), options);
+  int exact = 0;
+  double shortest = 1;  // the shortest step before the first exact Hessian
+  for (const IterationLog& l : adaptive.log) {
+    if (l.exact_hessian) ++exact;
+    if (l.iteration > 0 && !exact) shortest = std::min(shortest, l.alpha);
+  }
+  std::printf("[newton] whip, 30 steps: Gauss–Newton %s after %d iterations, O = %.12e; adaptive %s after %d (%d exact, "
+              "shortest step before them %g), O = %.12e\n",
+              std::string(to_string(gn.status)).c_str(), gn.iterations(), gn.objective,
+              std::string(to_string(adaptive.status)).c_str(), adaptive.iterations(), exact, shortest, adaptive.objective);
+  ASSERT_EQ(gn.status, SolveStatus::converged_objective);
+  EXPECT_EQ(adaptive.status, SolveStatus::converged_objective);
+  EXPECT_GT(exact, 0);
+  EXPECT_GT(shortest, 0.25);  // not the trigger after a short step
+  EXPECT_LT(2 * adaptive.iterations(), gn.iterations());
+  EXPECT_LE(adaptive.objective, gn.objective * (1 + 1e-10));
+}
+
+}  // namespace
+}  // namespace fling::testing

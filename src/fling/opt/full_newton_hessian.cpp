@@ -40,19 +40,26 @@ MatX adjoint_tensor_terms(const Problem& problem, const Trajectory& traj, const 
   StepTensorTerms step(problem, traj, U);
   const SpMat& T = step.T;
   const ControlDerivativesData& data = step.data;
-  MatX TS, SD;
+  MatX STS = MatX::Zero(N, N);  // Σ S_iᵀ T_i S_i, its lower triangle only (T_i is symmetric: half the product)
+  MatX SiT, STt, SD;
   for (int i = 0; i < n; ++i) {
     step.evaluate(i, lambdas[i]);
     // x_{i+1} depends on u_0 … u_i only: S_i's first (i+1)·n_c columns.
     const Eigen::Index cols = static_cast<Eigen::Index>(i + 1) * nc;
     const Eigen::Ref<const MatX> Si = S.block(static_cast<Eigen::Index>(i) * nx, 0, nx, cols);
-    TS.noalias() = T * Si;
-    H.topLeftCorner(cols, cols).noalias() += Si.transpose() * TS;
+    // S_iᵀ T as axpys of S_i's rows (contiguous in SiT), one per entry of T: Eigen's sparse × dense
+    // product runs entry by entry through S_i's columns instead, unvectorized (22 % of a whip_1 solve).
+    SiT = Si.transpose();
+    STt.setZero(cols, nx);
+    for (Eigen::Index r = 0; r < T.outerSize(); ++r)
+      for (SpMat::InnerIterator it(T, r); it; ++it) STt.col(r) += it.value() * SiT.col(it.index());
+    STS.topLeftCorner(cols, cols).triangularView<Eigen::Lower>() += STt * Si;
     SD.noalias() = Si.transpose() * data.d2g_xu;  // cols × n_c: S_iᵀ D_i^{xu}, the column block of u_i
     H.block(0, static_cast<Eigen::Index>(i) * nc, cols, nc) += SD;
     H.block(static_cast<Eigen::Index>(i) * nc, 0, nc, cols) += SD.transpose();
     H.block(static_cast<Eigen::Index>(i) * nc, static_cast<Eigen::Index>(i) * nc, nc, nc) += data.d2g_uu;
   }
+  H += STS.selfadjointView<Eigen::Lower>();
   return 0.5 * (H + H.transpose());
 }
 

@@ -100,6 +100,12 @@ MatX newton_hessian(const Problem& problem, const DecisionMap& map, const VecX& 
 /// cloths; a longer wait would delay the quadratic tail where the exact Hessian turns positive definite).
 constexpr int kMaxExactWait = 4;
 
+/// An accepted step that decreased O by less than this, relative, is Gauss–Newton's linear tail (its model
+/// misses the tensor terms' curvature): adaptive tries the exact Hessian from there on, as after α ≤ 1/4.
+/// Measured on whip_1: Gauss–Newton took 25 iterations for the last 0.2 % of O where the exact Hessian,
+/// positive definite there, converges in 5.
+constexpr double kLinearTail = 1e-3;
+
 /// The next λ after an accepted step: smaller after a full step, larger after a damped one (the quadratic
 /// model overshot: contact, or curvature Gauss–Newton does not see), by √factor after a half step and by the
 /// factor after a shorter one. Left unchanged after half steps, λ froze and every step was a half step: the
@@ -237,14 +243,16 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       rollouts += step.rollouts;
       if (step.accepted) {
         const double alpha = step.alpha;
-        if (options.hessian == NewtonHessian::adaptive && alpha <= 0.25) exact_terms = true;
+        const double previous = step.previous_objective;
+        if (options.hessian == NewtonHessian::adaptive &&
+            (alpha <= 0.25 || previous - result.objective < kLinearTail * std::abs(previous)))
+          exact_terms = true;
         log = accepted_step_log(lambda, alpha, exact, rollouts, solve_seconds, seconds_since(t0) - solve_seconds);
         update_damping(damping, alpha, factor);
         // A tiny decrease means convergence only for a full, undamped step: a damped one may just be short.
         // At the largest λ a tiny decrease is all there is: O is not smooth here (measured on the 1 cm
         // two-arm toss: a 1e-7 rad perturbation makes the sheet buckle in some step, O jumps by 40 %), and
         // the next iterations would only repeat this step — stop rather than crawl.
-        const double previous = step.previous_objective;
         const bool tiny = previous - result.objective <= options.relative_decrease * std::abs(previous);
         const bool undamped_full_step = alpha == 1.0 && lambda <= damping.floor;
         if (tiny && (undamped_full_step || last_attempt)) {

@@ -22,9 +22,11 @@ enum class NewtonHessian {
   /// damping the step gets anyway), else Gauss–Newton for that iteration: Gauss–Newton's robustness far from
   /// the minimum, exact Newton's quadratic tail near it. Costs one extra dense Cholesky per iteration.
   hybrid,
-  /// Gauss–Newton (only the rows of S its curvature needs: cheap) while its steps are long; hybrid from the
-  /// first accepted step with α ≤ 1/4 on — where Gauss–Newton's model has stopped predicting the objective
-  /// (measured: the pendulum stays Gauss–Newton, 6 iterations; the cloth stalls at α = 1/256 without it).
+  /// Gauss–Newton (only the rows of S its curvature needs: cheap) while its steps are long and gain; hybrid
+  /// from the first accepted step with α ≤ 1/4 on — where Gauss–Newton's model has stopped predicting the
+  /// objective (the cloth stalls at α = 1/256 without it) — or from the first that decreased O by less than
+  /// 10⁻³ of it: Gauss–Newton's linear tail, where a residual leaves the tensor terms' curvature out of its
+  /// model (whip_1: 30 iterations, 25 of them for the last 0.2 % of O; 16 with the exact tail).
   /// An exact Hessian found indefinite is not computed again for 1, 2, 4, then 4 iterations after each
   /// rejection in a row (it costs all of S and the tensor terms, several rollouts, to be dropped).
   adaptive,
