@@ -152,7 +152,7 @@ TEST(Identification, BadInputIsNamed) {
   // Non-increasing times.
   const std::string back = (f.dir / "back.csv").string();
   write_text_file(back, "time,m0.x,m0.y,m0.z\n0,0,0,0\n0.02,0,0,0\n0.02,0,0,0\n");
-  expect_input_error([&] { read_motion_csv(back); }, back, "row 4");
+  expect_input_error([&] { read_motion_csv(back); }, back, "line 4");
   // A node marker out of range.
   const std::string node = (f.dir / "node.csv").string();
   write_text_file(node, "name,node\ntip,19\nbad,99\n");

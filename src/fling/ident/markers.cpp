@@ -2,67 +2,47 @@
 #include "fling/ident/markers.hpp"
 
 #include <Eigen/LU>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
+#include "fling/io/csv_text.hpp"
 
 namespace fling {
 namespace {
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::stringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    const auto first = cell.find_first_not_of(" \t\r");
-    const auto last = cell.find_last_not_of(" \t\r");
-    cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
-  }
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-double parse_number(const std::string& text, const std::string& file, const std::string& item) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
-  throw InputError(file, item, text, "not a finite number");
+double parse_number(std::string_view text, const std::string& file, const std::string& item) {
+  const std::optional<double> v = finite_number(text);
+  FLING_CHECK(v.has_value(), file, item, std::string(text), "not a finite number");
+  return *v;
 }
 
 }  // namespace
 
 std::vector<MarkerSpec> read_markers_csv(const std::string& path) {
-  std::ifstream in(path);
-  FLING_CHECK(in.good(), path, "", "", "cannot open the markers file");
-  std::string line;
-  std::vector<std::string> header;
-  while (header.empty() && std::getline(in, line))
-    if (!line.empty() && line[0] != '#') header = split_csv(line);
-  const bool points = header == std::vector<std::string>{"name", "x", "y", "z"};
-  const bool nodes = header == std::vector<std::string>{"name", "node"};
-  FLING_CHECK(points || nodes, path, "header", line, "expected the header name,x,y,z or name,node");
+  const std::string text = read_input_file(path, "markers file", kMaxTextInputBytes);
+  const std::vector<CsvLine> lines = csv_lines(text);
+  FLING_CHECK(!lines.empty(), path, "", "", "no markers in the file");
+  const std::vector<std::string_view> header = csv_fields(lines.front().text);
+  const bool points = header == std::vector<std::string_view>{"name", "x", "y", "z"};
+  const bool nodes = header == std::vector<std::string_view>{"name", "node"};
+  FLING_CHECK(points || nodes, path, "header", std::string(lines.front().text),
+              "expected the header name,x,y,z or name,node");
   std::vector<MarkerSpec> out;
-  int row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::vector<std::string> cells = split_csv(line);
-    const std::string item = detail::concat("row ", row);
+  for (size_t k = 1; k < lines.size(); ++k) {
+    const std::string line(lines[k].text);
+    const std::vector<std::string_view> cells = csv_fields(lines[k].text);
+    const std::string item = detail::concat("line ", lines[k].number);
     FLING_CHECK(cells.size() == header.size(), path, item, line, "expected ", header.size(), " cells");
     MarkerSpec m;
-    m.name = cells[0];
+    m.name = std::string(cells[0]);
     FLING_CHECK(!m.name.empty(), path, item, line, "a marker needs a name");
     for (const MarkerSpec& other : out) FLING_CHECK(other.name != m.name, path, item, m.name, "marker named twice");
     if (points) {
       for (int c = 0; c < 3; ++c) m.rest[c] = parse_number(cells[1 + c], path, item + " (" + m.name + ")");
     } else {
       const double node = parse_number(cells[1], path, item + " (" + m.name + ")");
-      FLING_CHECK(node >= 0 && node == std::floor(node), path, item + " (" + m.name + ")", cells[1],
+      FLING_CHECK(node >= 0 && node == std::floor(node), path, item + " (" + m.name + ")", std::string(cells[1]),
                   "a node index must be a non-negative integer");
       m.node = static_cast<int>(node);
     }

@@ -4,44 +4,28 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <random>
-#include <sstream>
 
 #include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
+#include "fling/io/csv_text.hpp"
 
 namespace fling {
-namespace {
-
-std::vector<std::string> split_cells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::stringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    const auto first = cell.find_first_not_of(" \t\r");
-    const auto last = cell.find_last_not_of(" \t\r");
-    cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
-  }
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-}  // namespace
 
 int MotionData::num_observed() const { return static_cast<int>((values.array() == values.array()).count()); }
 
 MotionData read_motion_csv(const std::string& path) {
-  std::ifstream in(path);
-  FLING_CHECK(in.good(), path, "", "", "cannot open the motion file");
+  const std::string text = read_input_file(path, "motion file", kMaxTextInputBytes);
+  const std::vector<CsvLine> lines = csv_lines(text);
   MotionData d;
   d.file = path;
-  std::string line;
+  FLING_CHECK(!lines.empty(), path, "", "", "no samples in the motion file");
+  const std::string first(lines.front().text);
   std::vector<std::string> header;
-  while (header.empty() && std::getline(in, line))
-    if (!line.empty() && line[0] != '#') header = split_cells(line);
-  FLING_CHECK(!header.empty() && header[0] == "time", path, "header", line, "the first column must be \"time\"");
-  FLING_CHECK(header.size() >= 4 && (header.size() - 1) % 3 == 0, path, "header", line,
+  for (std::string_view field : csv_fields(lines.front().text)) header.emplace_back(field);
+  FLING_CHECK(header[0] == "time", path, "header", first, "the first column must be \"time\"");
+  FLING_CHECK(header.size() >= 4 && (header.size() - 1) % 3 == 0, path, "header", first,
               "expected time, then x, y, z columns per marker (<name>.x,<name>.y,<name>.z)");
   for (size_t c = 1; c < header.size(); c += 3) {
     const std::string& col = header[c];
@@ -53,13 +37,11 @@ MotionData read_motion_csv(const std::string& path) {
   }
   std::vector<std::vector<double>> rows;
   std::vector<double> times;
-  int row = 1;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  while (std::getline(in, line)) {
-    ++row;
-    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::vector<std::string> cells = split_cells(line);
-    const std::string item = detail::concat("row ", row);
+  for (size_t k = 1; k < lines.size(); ++k) {
+    const std::string line(lines[k].text);
+    const std::vector<std::string_view> cells = csv_fields(lines[k].text);
+    const std::string item = detail::concat("line ", lines[k].number);
     FLING_CHECK(cells.size() == header.size(), path, item, line, "expected ", header.size(), " cells, found ",
                 cells.size());
     std::vector<double> values(cells.size() - 1, nan);
@@ -69,18 +51,14 @@ MotionData read_motion_csv(const std::string& path) {
         FLING_CHECK(c > 0, path, item, line, "the time is missing");
         continue;
       }
-      double v = nan;
-      try {
-        size_t used = 0;
-        v = std::stod(cells[c], &used);
-        if (used != cells[c].size()) v = nan;
-      } catch (const std::exception&) {
-      }
-      FLING_CHECK(std::isfinite(v), path, item + ", column " + header[c], cells[c], "not a finite number");
+      const std::optional<double> number = finite_number(cells[c]);
+      FLING_CHECK(number.has_value(), path, item + ", column " + header[c], std::string(cells[c]),
+                  "not a finite number");
+      const double v = *number;
       if (c == 0) t = v;
       else values[c - 1] = v;
     }
-    FLING_CHECK(times.empty() || t > times.back(), path, item, cells[0], "times must be strictly increasing (previous ",
+    FLING_CHECK(times.empty() || t > times.back(), path, item, std::string(cells[0]), "times must be strictly increasing (previous ",
                 times.empty() ? 0.0 : times.back(), ")");
     times.push_back(t);
     rows.push_back(std::move(values));

@@ -11,28 +11,11 @@
 
 #include "fling/core/error.hpp"
 #include "fling/core/input_file.hpp"
+#include "fling/io/csv_text.hpp"
 #include "fling/io/output_file.hpp"
 
 namespace fling {
 namespace {
-
-std::string_view trimmed(std::string_view s) {
-  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
-  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-/// Comma-separated fields of `line`, each trimmed; the views point into `line`.
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  for (;;) {
-    const size_t comma = line.find(',');
-    fields.push_back(trimmed(line.substr(0, comma)));
-    if (comma == std::string_view::npos) return fields;
-    line.remove_prefix(comma + 1);
-  }
-}
 
 /// `text` made safe to quote in a one-line message.
 std::string shown(std::string_view text) {
@@ -57,28 +40,9 @@ std::string where(int line, int column, std::string_view name) {
 }
 
 double parse_number(std::string_view token, const std::string& file, const std::string& field) {
-  std::string_view digits = token;
-  if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  FLING_CHECK(!digits.empty() && ec == std::errc() && end == digits.data() + digits.size() && std::isfinite(value),
-              file, field, shown(token), "expected a finite number");
-  return value;
-}
-
-/// The next line that is neither blank nor a comment, trimmed; false at the end of the file.
-bool next_line(std::istream& in, std::string& line, int& line_number) {
-  std::string raw;
-  while (std::getline(in, raw)) {
-    ++line_number;
-    std::string_view view(raw);
-    if (line_number == 1 && view.substr(0, 3) == "\xEF\xBB\xBF") view.remove_prefix(3);  // UTF-8 BOM
-    view = trimmed(view);
-    if (view.empty() || view.front() == '#') continue;
-    line.assign(view);
-    return true;
-  }
-  return false;
+  const std::optional<double> value = finite_number(token);
+  FLING_CHECK(value.has_value(), file, field, shown(token), "expected a finite number");
+  return *value;
 }
 
 }  // namespace
@@ -109,14 +73,13 @@ JointTrajectory read_joint_trajectory_csv(const std::string& path) {
 }
 
 JointTrajectory read_joint_trajectory_csv_text(std::string text, const std::string& path) {
-  std::istringstream in(std::move(text));
   JointTrajectory traj;
   traj.source_file = path;
 
-  std::string line;
-  int line_number = 0;
-  FLING_CHECK(next_line(in, line, line_number), path, "", "", "empty file (expected a header 'time,<joint names>')");
-  const std::vector<std::string_view> header = split_fields(line);
+  const std::vector<CsvLine> lines = csv_lines(text);
+  FLING_CHECK(!lines.empty(), path, "", "", "empty file (expected a header 'time,<joint names>')");
+  const int line_number = lines.front().number;
+  const std::vector<std::string_view> header = csv_fields(lines.front().text);
   FLING_CHECK(header[0] == "time", path, where(line_number, 1, ""), shown(header[0]),
               "expected 'time' as the first column of the header 'time,<joint names>'");
   FLING_CHECK(header.size() >= 2, path, where(line_number, 0, ""), "", "no joint columns after 'time'");
@@ -133,8 +96,9 @@ JointTrajectory read_joint_trajectory_csv_text(std::string text, const std::stri
   const int num_fields = static_cast<int>(header.size());
   std::vector<double> values;  // row by row
   int previous_line = 0;
-  while (next_line(in, line, line_number)) {
-    const std::vector<std::string_view> fields = split_fields(line);
+  for (size_t k = 1; k < lines.size(); ++k) {
+    const int line_number = lines[k].number;
+    const std::vector<std::string_view> fields = csv_fields(lines[k].text);
     FLING_CHECK(static_cast<int>(fields.size()) == num_fields, path, where(line_number, 0, ""), "",
                 "expected ", num_fields, " comma-separated fields (time and ", num_fields - 1, " joints), found ",
                 fields.size());
