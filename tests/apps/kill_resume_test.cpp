@@ -3,6 +3,7 @@
 // (summary.json) or a resumable checkpoint, never an old or half result that looks finished, and
 // `fling solve --resume` then reaches the uninterrupted solve's optimum.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -101,6 +102,12 @@ TEST(KillResume, ABadCheckpointIsAClearError) {
   EXPECT_NE(r.output.find("scene_file"), std::string::npos) << r.output;
   const CliRun none = run_cli("solve --resume " + (dir / "missing").string());
   EXPECT_EQ(none.code, 2) << none.output;
+  // A checkpoint that is not a regular file is refused before it is opened (a FIFO would block the read).
+  fs::remove(dir / "checkpoint.json");
+  ASSERT_EQ(::mkfifo((dir / "checkpoint.json").c_str(), 0600), 0);
+  const CliRun fifo = run_cli("solve --resume " + dir.string());
+  EXPECT_EQ(fifo.code, 2) << fifo.output;
+  EXPECT_NE(fifo.output.find("checkpoint.json"), std::string::npos) << fifo.output;
   fs::remove_all(dir);
 }
 

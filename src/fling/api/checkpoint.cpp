@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "fling/api/checkpoint.hpp"
 
-#include <fstream>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
 #include "fling/io/output_file.hpp"
 
 namespace fling {
@@ -85,11 +86,13 @@ void write_checkpoint(const std::string& path, const SolveCheckpoint& c) {
 }
 
 SolveCheckpoint read_checkpoint(const std::string& path) {
-  std::ifstream in(path);
-  FLING_CHECK(in.good(), path, "", "", "cannot open the checkpoint (is this the output folder of an interrupted solve?)");
+  std::error_code ec;  // anything but "nothing there" gets read_input_file's own message
+  FLING_CHECK(std::filesystem::symlink_status(path, ec).type() != std::filesystem::file_type::not_found, path, "",
+              "", "no checkpoint here (is this the output folder of an interrupted solve?)");
+  const std::string text = read_input_file(path, "checkpoint", kMaxTextInputBytes);
   json j;
   try {
-    j = json::parse(in);
+    j = json::parse(text);
   } catch (const json::exception& e) {
     throw InputError(path, "", "", std::string("not a checkpoint: ") + e.what());
   }
