@@ -11,6 +11,7 @@
 #include <exception>
 #include <optional>
 
+#include "fling/core/heap_reuse.hpp"
 #include "fling/api/evaluate_controls.hpp"
 #include "fling/api/identify_scene.hpp"
 #include "fling/api/plan_checks.hpp"
@@ -99,6 +100,7 @@ struct GuardedCallback {
 
 PYBIND11_MODULE(_fling, m) {
   m.doc() = "fling: plans dynamic robot manipulation of deformable objects (implicit FEM, trajectory optimization)";
+  keep_freed_heap_for_reuse();  // as the CLI: the solvers' per-iteration dense matrices are not faulted in anew
 
   static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {

@@ -3,27 +3,18 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <malloc.h>
 #include <exception>
 
 #include "commands.hpp"
 #include "fling/core/error.hpp"
+#include "fling/core/heap_reuse.hpp"
 
 int main(int argc, char** argv) {
   // libgomp's idle workers otherwise spin after each parallel region and steal the core the sparse
   // factorization needs (docs/benchmarks.md: 1k-node rollout 3.5-5.5 s spinning vs 2.1 s passive).
   // Must precede the first parallel region; a user's own setting wins.
   setenv("OMP_WAIT_POLICY", "passive", 0);
-  // The solvers free and allocate their dense Hessians and sensitivities (MBs each) every iteration; with
-  // glibc's adaptive thresholds each one went back to the kernel and was faulted in again (pendulum_hit_4:
-  // 0.36 of 1.13 CPU s in page faults). Keep freed heap memory below 1 GiB for reuse instead; a user's
-  // GLIBC_TUNABLES malloc settings win.
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  if (!tunables || !std::strstr(tunables, "malloc")) {
-    mallopt(M_MMAP_THRESHOLD, 256 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  }
+  fling::keep_freed_heap_for_reuse();
   CLI::App app{"fling: plans dynamic robot manipulation of deformable objects (implicit FEM, trajectory optimization)"};
   app.require_subcommand(1);
   fling::cli::add_simulate(app);
