@@ -48,7 +48,7 @@ MatX adjoint_tensor_terms(const Problem& problem, const Trajectory& traj, const 
     const Eigen::Index cols = static_cast<Eigen::Index>(i + 1) * nc;
     const Eigen::Ref<const MatX> Si = S.block(static_cast<Eigen::Index>(i) * nx, 0, nx, cols);
     // S_iᵀ T as axpys of S_i's rows (contiguous in SiT), one per entry of T: Eigen's sparse × dense
-    // product runs entry by entry through S_i's columns instead, unvectorized (22 % of a whip_1 solve).
+    // product walks S_i's columns entry by entry instead, unvectorized (docs/benchmarks.md).
     SiT = Si.transpose();
     STt.setZero(cols, nx);
     for (Eigen::Index r = 0; r < T.outerSize(); ++r)

@@ -100,10 +100,9 @@ MatX newton_hessian(const Problem& problem, const DecisionMap& map, const VecX& 
 /// cloths; a longer wait would delay the quadratic tail where the exact Hessian turns positive definite).
 constexpr int kMaxExactWait = 4;
 
-/// An accepted step that decreased O by less than this, relative, is Gauss–Newton's linear tail (its model
-/// misses the tensor terms' curvature): adaptive tries the exact Hessian from there on, as after α ≤ 1/4.
-/// Measured on whip_1: Gauss–Newton took 25 iterations for the last 0.2 % of O where the exact Hessian,
-/// positive definite there, converges in 5.
+/// An accepted step that decreased O by less than this, relative, marks Gauss–Newton's linear tail (where a
+/// residual remains, its model misses the tensor terms' curvature): adaptive tries the exact Hessian from
+/// there on, as after α ≤ 1/4 (docs/benchmarks.md, "What an iteration costs").
 constexpr double kLinearTail = 1e-3;
 
 /// The next λ after an accepted step: smaller after a full step, larger after a damped one (the quadratic

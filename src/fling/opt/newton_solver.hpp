@@ -26,7 +26,7 @@ enum class NewtonHessian {
   /// from the first accepted step with α ≤ 1/4 on — where Gauss–Newton's model has stopped predicting the
   /// objective (the cloth stalls at α = 1/256 without it) — or from the first that decreased O by less than
   /// 10⁻³ of it: Gauss–Newton's linear tail, where a residual leaves the tensor terms' curvature out of its
-  /// model (whip_1: 30 iterations, 25 of them for the last 0.2 % of O; 16 with the exact tail).
+  /// model (docs/benchmarks.md).
   /// An exact Hessian found indefinite is not computed again for 1, 2, 4, then 4 iterations after each
   /// rejection in a row (it costs all of S and the tensor terms, several rollouts, to be dropped).
   adaptive,
