@@ -7,7 +7,8 @@
 #   bash bench/run.sh BUILD_DIR          quick: every physics benchmark, steps and rollouts up to 1k nodes,
 #                                        factorizations and the rollout floor (RolloutFloor) at 5k nodes,
 #                                        the solver parts at 68 and 1k nodes,
-#                                        and the solver figures' quick sweep (fling_sweep, bench/plot.py)
+#                                        the solver figures' quick sweep (fling_sweep, bench/plot.py), and
+#                                        what a Newton iteration costs in rollouts (bench/iteration_cost.py)
 #   bash bench/run.sh BUILD_DIR --full   everything, up to the 10k-node rollouts of every backend and
 #                                        scheme and the long sweeps (hours on 2 cores)
 #
@@ -19,7 +20,7 @@
 # tables.md).
 #
 # Environment: REPS (repetitions of the fast benchmarks, default 3; medians are reported), MICRO (0: skip the
-# Google Benchmark part, run only the sweep),
+# Google Benchmark part, run only the sweep), ITERATION_COST (0: skip the iteration costs),
 # FIGURES (the sweep's figures, default fig3,fig5,fig8,fig9,knots; empty: no sweep), SWEEP_ARGS (more arguments
 # for fling_sweep, e.g. "--budget 30"),
 # OMP_NUM_THREADS (default: all cores), OMP_WAIT_POLICY (default passive: on a shared machine, libgomp's
@@ -109,6 +110,21 @@ if [[ -x $diffpd ]]; then
 else
   echo "(no $diffpd: the ratio to DiffPD is skipped; bench/diffpd/README.md builds it)"
 fi
+fi
+
+# Issue #25's "what an iteration costs": Newton's iteration in rollouts on the Table I scenes (and DDP's
+# against Newton's on the rods). Quick: the scenes that take seconds; --full: all eight (the two-arm cloths
+# take minutes). The solves' folders are scratch ($tmp.iteration-cost*.tmp, git-ignored); the table is kept.
+# ITERATION_COST=0 skips it.
+if [[ ${ITERATION_COST:-1} != 0 ]]; then
+  if [[ $mode == full ]]; then
+    python3 "$here/iteration_cost.py" "$build" "$tmp.iteration-cost.tmp" --solvers newton --table "$base-iteration-cost.md"
+    python3 "$here/iteration_cost.py" "$build" "$tmp.iteration-cost-ddp.tmp" --scenes whip_1,whip_2 --solvers newton,ddp \
+      --table "$base-iteration-cost-ddp.md"
+  else
+    python3 "$here/iteration_cost.py" "$build" "$tmp.iteration-cost.tmp" --solvers newton \
+      --scenes pendulum_hit_1,pendulum_hit_2,pendulum_hit_4,whip_1,whip_2,cloth_toss_1arm --table "$base-iteration-cost.md"
+  fi
 fi
 
 figures=${FIGURES-fig3,fig5,fig8,fig9,knots}
