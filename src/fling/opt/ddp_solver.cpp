@@ -81,6 +81,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
   }
 
   std::vector<StepData> spare_step_data;  // the rejected candidates' and replaced iterates', for the next passes
+  SweepWorkspace workspace;  // the sweep's buffers, sized by the first sweep and reused by every later one
   for (int iteration = first_iteration;; ++iteration) {
     t0 = Clock::now();
     const TrajectoryLinearization lin = linearize(problem, result.trajectory, result.controls);
@@ -123,7 +124,6 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
     int rollouts = 0;
     double backward_seconds = 0;
     t0 = Clock::now();
-    SweepWorkspace workspace;
     for (;;) {
       BackwardPass bp;
       const auto tb = Clock::now();
