@@ -11,7 +11,6 @@
 #include <exception>
 #include <optional>
 
-#include "fling/core/heap_reuse.hpp"
 #include "fling/api/evaluate_controls.hpp"
 #include "fling/api/identify_scene.hpp"
 #include "fling/api/plan_checks.hpp"
@@ -22,6 +21,7 @@
 #include "fling/api/solve_scene.hpp"
 #include "fling/api/summary.hpp"
 #include "fling/core/error.hpp"
+#include "fling/core/heap_reuse.hpp"
 #include "fling/core/interrupt.hpp"
 
 namespace py = pybind11;

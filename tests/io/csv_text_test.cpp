@@ -79,7 +79,7 @@ TEST(CsvText, MarkersAndMotionNameTheLineOfABadValue) {
   const auto m = input_error_of([&] { read_markers_csv(markers); });
   ASSERT_TRUE(m);
   EXPECT_TRUE(contains(m->what(), "line 5 (m1)")) << m->what();
-  EXPECT_TRUE(contains(m->what(), "not a finite number")) << m->what();
+  EXPECT_TRUE(contains(m->what(), "expected a finite number")) << m->what();
   write_text_file(motion, "time,m0.x,m0.y,m0.z\n0,0,0,0\n0.01,0,,0\n0.02,0,nan,0\n");
   const auto d = input_error_of([&] { read_motion_csv(motion); });
   ASSERT_TRUE(d);

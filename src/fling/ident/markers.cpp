@@ -9,15 +9,6 @@
 #include "fling/io/csv_text.hpp"
 
 namespace fling {
-namespace {
-
-double parse_number(std::string_view text, const std::string& file, const std::string& item) {
-  const std::optional<double> v = finite_number(text);
-  FLING_CHECK(v.has_value(), file, item, std::string(text), "not a finite number");
-  return *v;
-}
-
-}  // namespace
 
 std::vector<MarkerSpec> read_markers_csv(const std::string& path) {
   const std::string text = read_input_file(path, "markers file", kMaxTextInputBytes);
@@ -33,15 +24,15 @@ std::vector<MarkerSpec> read_markers_csv(const std::string& path) {
     const std::string line(lines[k].text);
     const std::vector<std::string_view> cells = csv_fields(lines[k].text);
     const std::string item = detail::concat("line ", lines[k].number);
-    FLING_CHECK(cells.size() == header.size(), path, item, line, "expected ", header.size(), " cells");
+    FLING_CHECK(cells.size() == header.size(), path, item, shown_token(line), "expected ", header.size(), " cells");
     MarkerSpec m;
     m.name = std::string(cells[0]);
     FLING_CHECK(!m.name.empty(), path, item, line, "a marker needs a name");
     for (const MarkerSpec& other : out) FLING_CHECK(other.name != m.name, path, item, m.name, "marker named twice");
     if (points) {
-      for (int c = 0; c < 3; ++c) m.rest[c] = parse_number(cells[1 + c], path, item + " (" + m.name + ")");
+      for (int c = 0; c < 3; ++c) m.rest[c] = csv_number(cells[1 + c], path, item + " (" + m.name + ")");
     } else {
-      const double node = parse_number(cells[1], path, item + " (" + m.name + ")");
+      const double node = csv_number(cells[1], path, item + " (" + m.name + ")");
       FLING_CHECK(node >= 0 && node == std::floor(node), path, item + " (" + m.name + ")", std::string(cells[1]),
                   "a node index must be a non-negative integer");
       m.node = static_cast<int>(node);

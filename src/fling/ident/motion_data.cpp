@@ -51,10 +51,7 @@ MotionData read_motion_csv(const std::string& path) {
         FLING_CHECK(c > 0, path, item, line, "the time is missing");
         continue;
       }
-      const std::optional<double> number = finite_number(cells[c]);
-      FLING_CHECK(number.has_value(), path, item + ", column " + header[c], std::string(cells[c]),
-                  "not a finite number");
-      const double v = *number;
+      const double v = csv_number(cells[c], path, item + ", column " + header[c]);
       if (c == 0) t = v;
       else values[c - 1] = v;
     }

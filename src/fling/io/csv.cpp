@@ -17,14 +17,6 @@
 namespace fling {
 namespace {
 
-/// `text` made safe to quote in a one-line message.
-std::string shown(std::string_view text) {
-  std::string s;
-  for (char c : text.substr(0, 40)) s += (static_cast<unsigned char>(c) >= 32 && c != 127) ? c : '?';
-  if (text.size() > 40) s += "...";
-  return s;
-}
-
 /// The shortest text that reads back as `x` (for messages: 0.30000000000000004, not 0.3).
 std::string shortest(double x) {
   char buffer[32];
@@ -39,11 +31,6 @@ std::string where(int line, int column, std::string_view name) {
   return s;
 }
 
-double parse_number(std::string_view token, const std::string& file, const std::string& field) {
-  const std::optional<double> value = finite_number(token);
-  FLING_CHECK(value.has_value(), file, field, shown(token), "expected a finite number");
-  return *value;
-}
 
 }  // namespace
 
@@ -80,7 +67,7 @@ JointTrajectory read_joint_trajectory_csv_text(std::string text, const std::stri
   FLING_CHECK(!lines.empty(), path, "", "", "empty file (expected a header 'time,<joint names>')");
   const int line_number = lines.front().number;
   const std::vector<std::string_view> header = csv_fields(lines.front().text);
-  FLING_CHECK(header[0] == "time", path, where(line_number, 1, ""), shown(header[0]),
+  FLING_CHECK(header[0] == "time", path, where(line_number, 1, ""), shown_token(header[0]),
               "expected 'time' as the first column of the header 'time,<joint names>'");
   FLING_CHECK(header.size() >= 2, path, where(line_number, 0, ""), "", "no joint columns after 'time'");
   std::unordered_map<std::string_view, int> column_of;
@@ -88,7 +75,7 @@ JointTrajectory read_joint_trajectory_csv_text(std::string text, const std::stri
     const int column = static_cast<int>(c) + 1;
     FLING_CHECK(!header[c].empty(), path, where(line_number, column, ""), "", "empty joint name");
     const auto [it, inserted] = column_of.emplace(header[c], column);
-    FLING_CHECK(inserted, path, where(line_number, column, ""), shown(header[c]),
+    FLING_CHECK(inserted, path, where(line_number, column, ""), shown_token(header[c]),
                 "duplicate joint name (also column ", it->second, ")");
     traj.joint_names.emplace_back(header[c]);
   }
@@ -102,13 +89,13 @@ JointTrajectory read_joint_trajectory_csv_text(std::string text, const std::stri
     FLING_CHECK(static_cast<int>(fields.size()) == num_fields, path, where(line_number, 0, ""), "",
                 "expected ", num_fields, " comma-separated fields (time and ", num_fields - 1, " joints), found ",
                 fields.size());
-    const double t = parse_number(fields[0], path, where(line_number, 1, "time"));
-    FLING_CHECK(traj.times.empty() || t > traj.times.back(), path, where(line_number, 1, "time"), shown(fields[0]),
+    const double t = csv_number(fields[0], path, where(line_number, 1, "time"));
+    FLING_CHECK(traj.times.empty() || t > traj.times.back(), path, where(line_number, 1, "time"), shown_token(fields[0]),
                 "times must increase strictly (previous sample: ",
                 traj.times.empty() ? std::string() : shortest(traj.times.back()), " on line ", previous_line, ")");
     traj.times.push_back(t);
     for (int c = 1; c < num_fields; ++c)
-      values.push_back(parse_number(fields[c], path, where(line_number, c + 1, traj.joint_names[c - 1])));
+      values.push_back(csv_number(fields[c], path, where(line_number, c + 1, traj.joint_names[c - 1])));
     previous_line = line_number;
   }
   FLING_CHECK(!traj.times.empty(), path, "", "", "no samples after the header");

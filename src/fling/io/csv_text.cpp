@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "fling/core/error.hpp"
+
 namespace fling {
 namespace {
 
@@ -45,6 +47,19 @@ std::optional<double> finite_number(std::string_view token) {
   const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
   if (token.empty() || ec != std::errc() || end != token.data() + token.size() || !std::isfinite(value)) return {};
   return value;
+}
+
+double csv_number(std::string_view token, const std::string& file, const std::string& field) {
+  const std::optional<double> value = finite_number(token);
+  FLING_CHECK(value.has_value(), file, field, shown_token(token), "expected a finite number");
+  return *value;
+}
+
+std::string shown_token(std::string_view text) {
+  std::string s;
+  for (char c : text.substr(0, 40)) s += (static_cast<unsigned char>(c) >= 32 && c != 127) ? c : '?';
+  if (text.size() > 40) s += "...";
+  return s;
 }
 
 }  // namespace fling

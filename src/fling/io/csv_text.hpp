@@ -4,6 +4,7 @@
 /// their comma-separated fields, and finite numbers. Each reader reads its file with read_input_file
 /// (core/input_file.hpp) and names its own fields in its messages.
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -25,5 +26,11 @@ std::vector<std::string_view> csv_fields(std::string_view line);
 /// `token` as a finite number (decimal or scientific; a leading '+' allowed), or nothing: empty text,
 /// trailing characters, inf and nan are not numbers here.
 std::optional<double> finite_number(std::string_view token);
+
+/// finite_number(token), or an InputError(file, field, the token shown, "expected a finite number").
+double csv_number(std::string_view token, const std::string& file, const std::string& field);
+
+/// `text` made safe to quote in a one-line message: control characters as '?', at most 40 characters.
+std::string shown_token(std::string_view text);
 
 }  // namespace fling
