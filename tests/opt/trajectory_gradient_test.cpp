@@ -22,6 +22,7 @@ struct GradientCase {
   BdfScheme scheme;
   bool contact;
   double viscosity = 0;  ///< η, Pa·s
+  double strain_rate_viscosity = 0;  ///< η of the rotation-free damping, Pa·s
 };
 void PrintTo(const GradientCase& c, std::ostream* os) { *os << c.name; }
 
@@ -35,6 +36,9 @@ std::vector<GradientCase> gradient_cases() {
     cases.push_back({"bar_coupling_contact_damped_" + scheme.name, yumi_gripped_bar(), scheme.with_damping(5.0, 0.01), true});
     // Viscous material damping (Kelvin–Voigt): the lag blocks gain (b_l/h)D, both dampings together.
     cases.push_back({"bar_coupling_contact_viscous_" + scheme.name, yumi_gripped_bar(), scheme.with_damping(5.0, 0.01), true, 40.0});
+    // Strain-rate damping: lag blocks that depend on the step's states and are not symmetric.
+    cases.push_back({"bar_coupling_contact_strain_rate_" + scheme.name, yumi_gripped_bar(), scheme.with_damping(5.0, 0.01),
+                     true, 0.0, 300.0});
   }
   return cases;
 }
@@ -56,6 +60,8 @@ Problem make_problem(const GradientCase& c, int steps) {
     system.terms.push_back(std::make_shared<PlaneContactEnergy>(plane, nodes));
   }
   if (c.viscosity > 0) system.viscosity = std::make_shared<const ViscousDamping>(c.carried.mesh, c.viscosity);
+  if (c.strain_rate_viscosity > 0)
+    system.strain_rate_damping = std::make_shared<const StrainRateDamping>(c.carried.mesh, c.strain_rate_viscosity);
   Problem p;
   p.model = std::make_shared<const StepModel>(system, c.scheme, 0.01);
   p.points = c.carried.points;
@@ -103,6 +109,19 @@ TEST_P(TrajectoryGradient, AdjointMatchesFiniteDifferencesAndTheSensitivityMatri
   const MatX S = sensitivity_matrix(p, traj, lin);
   const VecX via_S = S.transpose() * d.dO_dX + d.dO_dU;
   EXPECT_LT((via_S - adjoint).norm(), 1e-10 * adjoint.norm()) << c.name;
+
+  // The multi right-hand-side adjoint passes (Gauss–Newton's rows of S) against the forward pass's S.
+  const int nx = p.num_dofs();
+  const std::vector<int> rows{3, nx + 7, 2 * nx + 1, (steps - 1) * nx + nx - 2};
+  const MatX S_rows = sensitivity_rows(p, traj, lin, rows);
+  MatX W(rows.size(), 2);
+  W.col(0) = uniform_vector(static_cast<int>(rows.size()), -1, 1);
+  W.col(1) = uniform_vector(static_cast<int>(rows.size()), -1, 1);
+  const MatX S_comb = sensitivity_combinations(p, traj, lin, rows, W);
+  MatX S_expected(rows.size(), S.cols());
+  for (size_t r = 0; r < rows.size(); ++r) S_expected.row(static_cast<Eigen::Index>(r)) = S.row(rows[r]);
+  EXPECT_LT((S_rows - S_expected).norm(), 1e-10 * S_expected.norm()) << c.name;
+  EXPECT_LT((S_comb - W.transpose() * S_expected).norm(), 1e-10 * S_expected.norm()) << c.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Rollouts, TrajectoryGradient, ::testing::ValuesIn(gradient_cases()),

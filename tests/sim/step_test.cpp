@@ -257,7 +257,8 @@ TEST(Step, ChordNewtonReachesTheSameStatesAndKeepsTheExactFactor) {
       ASSERT_TRUE(d.factor_exact_at_x) << scheme.name << " step " << i;
       SpMat J = chord_model.pattern().hessian_structure();
       AssemblyScratch scratch;
-      chord_model.step_jacobian(d.x, anchors[i], J, scratch);
+      const VecX* step_states[] = {&d.x};  // no strain-rate damping: the lags do not enter
+      chord_model.step_jacobian(step_states, anchors[i], J, scratch);
       EXPECT_LT((MatX(J) - MatX(d.dg_dx)).norm(), 1e-12 * MatX(J).norm()) << scheme.name << " step " << i;
       const VecX rhs = VecX::Random(d.x.size());
       VecX y;

@@ -72,7 +72,9 @@ TEST_P(ViscousStep, BlocksMatchFiniteDifferencesOfTheResidual) {
   };
   SpMat A = model.pattern().hessian_structure();
   AssemblyScratch scratch;
-  model.step_jacobian(states[0], a, A, scratch);
+  std::vector<const VecX*> state_ptrs;
+  for (const VecX& s : states) state_ptrs.push_back(&s);
+  model.step_jacobian(state_ptrs, a, A, scratch);
   const FdReport r0 = check_jacobian([&](const VecX& x) { return g_of(0, x); }, states[0], MatX(A), {.step = 1e-7});
   EXPECT_TRUE(r0.passes(1e-6)) << "dg/dx_{i+1}: " << r0.summary();
   for (int l = 1; l <= k; ++l) {

@@ -42,7 +42,9 @@ bool MarkerObserver::update(const VecX& control_sent, const VecX& measured) {
   const bool ok = data_.status == StepStatus::converged;
   VecX x = data_.x;
   // The correction: (A + (e/σ²) CᵀC) δ = (e/σ²) Cᵀ (y − C x̂⁻).
-  scene_.model->step_jacobian(x, anchors, jacobian_, scratch_);
+  std::vector<const VecX*> states{&x};
+  states.insert(states.end(), history.begin(), history.end());
+  scene_.model->step_jacobian(states, anchors, jacobian_, scratch_);
   const VecX residual = measured - marker_positions(markers_, x);
   const VecX rhs = weight_ * (markers_map_.transpose() * residual);
   system_ = jacobian_ + weight_ * markers_normal_;

@@ -172,7 +172,7 @@ std::vector<MatX> parameter_sensitivities(const StepModel& model, Trajectory& tr
       step_parameter_derivative(model, params[static_cast<size_t>(j)], values[j], states, anchors[i], column);
       rhs.col(j) = -column;
     }
-    for (int l = 1; l <= k; ++l) model.add_lag_block_times(l, lagged(i + 1 - l), -1.0, rhs);
+    for (int l = 1; l <= k; ++l) model.add_lag_block_times(states, l, lagged(i + 1 - l), -1.0, rhs, false);
     traj.data[i].factor->solve(rhs, S[static_cast<size_t>(i) + 1]);
   }
   return S;

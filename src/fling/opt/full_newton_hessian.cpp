@@ -13,7 +13,9 @@ StepTensorTerms::StepTensorTerms(const Problem& p, const Trajectory& t, const Ma
       U(controls),
       points_data(*p.points),
       data(*p.model, *p.points),
-      T(p.model->pattern().hessian_structure()) {}
+      T(p.model->pattern().hessian_structure()) {
+  p.model->require_constant_lag_blocks("the exact Hessian's tensor terms (--hessian full or hybrid)");
+}
 
 void StepTensorTerms::evaluate(int i, const VecX& lambda) {
   const StepModel& model = *problem.model;

@@ -5,7 +5,8 @@
 ///   ∂g_i/∂x_{i+1}      the step's own factorization of the exact matrix at its solution (kept by the
 ///                       rollout, never refactored: Trajectory::data[i].factor);
 ///   ∂g_i/∂x_{i+1−l}    = B_l = (c_l/h²) M + (b_l/h) D, constant (l = 1…k; StepModel::add_lag_block_times),
-///                       diagonal without viscous damping D;
+///                       diagonal without viscous damping D; with strain-rate damping plus ∂∇Ψ/∂x_{i+1−l},
+///                       which depends on step i's states and is not symmetric (the adjoint takes B_lᵀ);
 ///   ∂g_i/∂u_i          dense #x × n_c, through the coupling and the kinematics.
 #include <vector>
 

@@ -41,12 +41,15 @@ SpMat build_structure(int rows, int cols, const std::vector<std::vector<SparseEn
 
 SystemPattern::SystemPattern(const MechanicalSystem& system) {
   const int n = system.num_dofs();
-  std::vector<std::vector<SparseEntry>> blocks(system.terms.size() + 2);
+  std::vector<std::vector<SparseEntry>> blocks(system.terms.size() + 3);
   for (size_t k = 0; k < system.terms.size(); ++k) system.terms[k]->hessian_pattern(blocks[k]);
   if (system.viscosity) system.viscosity->matrix_pattern(blocks[system.terms.size()]);
+  if (system.strain_rate_damping) system.strain_rate_damping->hessian_pattern(blocks[system.terms.size() + 1]);
   for (int i = 0; i < n; ++i) blocks.back().push_back({i, i});
   hessian_ = build_structure(n, n, blocks, hessian_slots_);
   diagonal_slots_ = std::move(hessian_slots_.back());
+  hessian_slots_.pop_back();
+  strain_rate_slots_ = std::move(hessian_slots_.back());
   hessian_slots_.pop_back();
   viscous_slots_ = std::move(hessian_slots_.back());
   hessian_slots_.pop_back();

@@ -23,6 +23,8 @@ class SystemPattern {
   /// Value-array index of each entry of the system's ViscousDamping::matrix_pattern (empty without one): the
   /// Hessian's structure holds D's stencil, so D, the step Jacobian and the lag blocks share one pattern.
   const std::vector<int>& viscous_slots() const { return viscous_slots_; }
+  /// Value-array index of each entry of the system's StrainRateDamping::hessian_pattern (empty without one).
+  const std::vector<int>& strain_rate_slots() const { return strain_rate_slots_; }
 
   const std::vector<int>& hessian_slots(size_t term) const { return hessian_slots_[term]; }
   const std::vector<int>& anchor_slots(size_t term) const { return anchor_slots_[term]; }
@@ -30,7 +32,7 @@ class SystemPattern {
 
  private:
   SpMat hessian_, anchor_jacobian_;
-  std::vector<int> diagonal_slots_, viscous_slots_;
+  std::vector<int> diagonal_slots_, viscous_slots_, strain_rate_slots_;
   std::vector<std::vector<int>> hessian_slots_, anchor_slots_;
   size_t max_entries_ = 0;
 };

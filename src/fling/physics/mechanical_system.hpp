@@ -2,11 +2,12 @@
 #pragma once
 /// The mechanical system (a model: fixed after set-up): nodes with lumped masses, the potential-energy
 /// terms W = Σ_k W_k(x, a) acting on them, the number of anchor points the terms read, and the optional viscous
-/// material damping.
+/// material dampings.
 #include <memory>
 #include <vector>
 
 #include "fling/physics/energy_term.hpp"
+#include "fling/physics/strain_rate_damping.hpp"
 #include "fling/physics/viscous_damping.hpp"
 
 namespace fling {
@@ -18,6 +19,9 @@ struct MechanicalSystem {
   /// Viscous material damping D (Kelvin–Voigt); null: none. Not a potential of x: the step model folds it in
   /// with the scheme's velocity (sim/step_model.hpp).
   std::shared_ptr<const ViscousDamping> viscosity;
+  /// Rotation-free damping on the Green strain rate; null: none. Not a potential of x either: the step model
+  /// folds it in with the scheme's backward difference of the strain (sim/step_model.hpp).
+  std::shared_ptr<const StrainRateDamping> strain_rate_damping;
 
   int num_nodes() const { return static_cast<int>(node_mass.size()); }
   int num_dofs() const { return 3 * num_nodes(); }

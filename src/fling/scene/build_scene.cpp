@@ -236,6 +236,8 @@ Scene build_scene(const SceneSpec& spec) {
     try {
       system.terms.push_back(std::make_shared<ElasticEnergy>(scene.mesh, o.shear_modulus, o.bulk_modulus));
       if (o.viscosity > 0) system.viscosity = std::make_shared<const ViscousDamping>(scene.mesh, o.viscosity);
+      if (o.strain_rate_viscosity > 0)
+        system.strain_rate_damping = std::make_shared<const StrainRateDamping>(scene.mesh, o.strain_rate_viscosity);
     } catch (const InputError& e) {
       throw e.located(spec.file, "/object");
     }

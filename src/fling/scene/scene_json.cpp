@@ -95,6 +95,9 @@ void read_object(const JsonObject& o, ObjectSpec& spec) {
     if (spec.bulk_modulus < 0) throw mat.error("bulk_modulus", "must be non-negative");
     spec.viscosity = mat.number("viscosity", 0.0);
     if (!(spec.viscosity >= 0) || !std::isfinite(spec.viscosity)) throw mat.error("viscosity", "must be a finite number >= 0 (Pa·s)");
+    spec.strain_rate_viscosity = mat.number("strain_rate_viscosity", 0.0);
+    if (!(spec.strain_rate_viscosity >= 0) || !std::isfinite(spec.strain_rate_viscosity))
+      throw mat.error("strain_rate_viscosity", "must be a finite number >= 0 (Pa·s)");
     mat.finish();
   }
   if (o.has("node_sets")) {

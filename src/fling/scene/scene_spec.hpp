@@ -32,6 +32,7 @@ struct ObjectSpec {
   double shear_modulus = 0;    ///< μ of Eq. 1, Pa
   double bulk_modulus = 0;     ///< κ of Eq. 1, Pa (acts as Lamé's λ; see physics/neo_hookean.hpp)
   double viscosity = 0;        ///< η, Pa·s: Kelvin–Voigt material damping (physics/viscous_damping.hpp); 0: none
+  double strain_rate_viscosity = 0;  ///< η, Pa·s: rotation-free damping (physics/strain_rate_damping.hpp); 0: none
   std::optional<double> point_mass;  ///< kg: the object is one node (the pendulum's bob)
   Vec3 point_position = Vec3::Zero();
   std::vector<std::pair<std::string, NodeSelector>> node_sets;  ///< named, in file order

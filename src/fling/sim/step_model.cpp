@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "fling/sim/step_model.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -8,6 +9,19 @@
 #include "fling/core/error.hpp"
 
 namespace fling {
+namespace {
+
+/// matrix += ∇²Ψ(x; w₀, lag) of the system's strain-rate damping, through the pattern's slots.
+void add_strain_rate_hessian(const StepModel& model, const VecX& x, double w0, const TetStrains& lag,
+                             HessianMode mode, SpMat& matrix, AssemblyScratch& scratch) {
+  const std::vector<int>& slots = model.pattern().strain_rate_slots();
+  scratch.values.resize(std::max(scratch.values.size(), slots.size()));
+  model.system().strain_rate_damping->hessian_values(x, w0, lag, mode, scratch.values.data());
+  double* values = matrix.valuePtr();
+  for (size_t e = 0; e < slots.size(); ++e) values[slots[e]] += scratch.values[e];
+}
+
+}  // namespace
 
 StepModel::StepModel(MechanicalSystem system, BdfScheme scheme, double time_step, NewtonOptions options)
     : system_(std::move(system)), scheme_(std::move(scheme)), h_(time_step), options_(options) {
@@ -25,6 +39,8 @@ StepModel::StepModel(MechanicalSystem system, BdfScheme scheme, double time_step
   viscous_ = pattern_->hessian_structure();
   has_viscosity_ = system_.viscosity && system_.viscosity->viscosity() > 0;
   viscous_weight_.assign(scheme_.c.size(), 0.0);
+  rate_weight_.assign(scheme_.c.size(), 0.0);
+  for (size_t l = 0; l < scheme_.b.size() && l < rate_weight_.size(); ++l) rate_weight_[l] = scheme_.b[l] / h_;
   if (has_viscosity_) {
     std::vector<double> values(pattern_->viscous_slots().size());
     system_.viscosity->matrix_values(values.data());
@@ -34,19 +50,57 @@ StepModel::StepModel(MechanicalSystem system, BdfScheme scheme, double time_step
   }
 }
 
+void StepModel::strain_rate_lag(std::span<const VecX* const> states, TetStrains& lag) const {
+  lag.clear();
+  if (!has_strain_rate_damping()) return;
+  for (size_t l = 1; l < states.size(); ++l)
+    if (rate_weight_[l] != 0.0) system_.strain_rate_damping->add_strain(*states[l], rate_weight_[l], lag);
+}
+
+void StepModel::require_constant_lag_blocks(std::string_view who) const {
+  FLING_CHECK(!has_strain_rate_damping(), "", "object/material/strain_rate_viscosity",
+              std::to_string(system_.strain_rate_damping ? system_.strain_rate_damping->viscosity() : 0.0), who,
+              " does not support strain-rate damping yet (its lag blocks depend on the states and it lacks their "
+              "second derivatives); Newton with --hessian gauss_newton or adaptive does");
+}
+
 void StepModel::add_lag_block_times(int l, const MatX& in, double scale, MatX& out) const {
+  assert(!has_strain_rate_damping());
   out.noalias() += (scale * lag_mass(l)).asDiagonal() * in;
   const double w = viscous_weight(l);
   if (w != 0.0) out.noalias() += (scale * w) * (viscous_ * in);
 }
 
 void StepModel::add_lag_block_times(int l, const VecX& in, double scale, VecX& out) const {
+  assert(!has_strain_rate_damping());
   out.array() += scale * lag_mass(l).array() * in.array();
   const double w = viscous_weight(l);
   if (w != 0.0) out.noalias() += (scale * w) * (viscous_ * in);
 }
 
+void StepModel::add_lag_block_times(std::span<const VecX* const> states, int l, const VecX& in, double scale,
+                                    VecX& out, bool transpose) const {
+  out.array() += scale * lag_mass(l).array() * in.array();
+  const double w = viscous_weight(l);
+  if (w != 0.0) out.noalias() += (scale * w) * (viscous_ * in);  // D symmetric
+  if (has_strain_rate_damping() && rate_weight_[static_cast<size_t>(l)] != 0.0)
+    system_.strain_rate_damping->add_lag_product(*states[0], *states[static_cast<size_t>(l)],
+                                                 rate_weight_[static_cast<size_t>(l)], in, scale, out, transpose);
+}
+
+void StepModel::add_lag_block_times(std::span<const VecX* const> states, int l, const MatX& in, double scale,
+                                    MatX& out, bool transpose) const {
+  if (!has_strain_rate_damping()) return add_lag_block_times(l, in, scale, out);
+  VecX column(in.rows());
+  for (Eigen::Index c = 0; c < in.cols(); ++c) {
+    column = out.col(c);
+    add_lag_block_times(states, l, VecX(in.col(c)), scale, column, transpose);
+    out.col(c) = column;
+  }
+}
+
 void StepModel::lag_block(int l, SpMat& matrix) const {
+  require_constant_lag_blocks("direct collocation (Ipopt)");
   assert(matrix.nonZeros() == viscous_.nonZeros());
   const double w = viscous_weight(l);
   Eigen::Map<VecX>(matrix.valuePtr(), matrix.nonZeros()) = w * Eigen::Map<const VecX>(viscous_.valuePtr(), viscous_.nonZeros());
@@ -58,6 +112,11 @@ void StepModel::residual(std::span<const VecX* const> states, const VecX& anchor
   assert(static_cast<int>(states.size()) == scheme_.history_size() + 1);
   system_.gradient(*states[0], anchors, g);
   for (size_t l = 0; l < states.size(); ++l) g.array() += lag_mass_[l].array() * states[l]->array();
+  if (has_strain_rate_damping()) {
+    TetStrains lag;
+    strain_rate_lag(states, lag);
+    system_.strain_rate_damping->add_gradient(*states[0], rate_weight_[0], lag, g);
+  }
   if (!has_viscosity_) return;
   VecX velocity = VecX::Zero(g.size());  // ẋ_{i+1} = Σ_l (b_l/h) x_{i+1−l}
   for (size_t l = 0; l < states.size(); ++l)
@@ -65,12 +124,19 @@ void StepModel::residual(std::span<const VecX* const> states, const VecX& anchor
   g.noalias() += viscous_ * velocity;
 }
 
-void StepModel::step_jacobian(const VecX& x, const VecX& anchors, SpMat& matrix, AssemblyScratch& scratch) const {
+void StepModel::step_jacobian(std::span<const VecX* const> states, const VecX& anchors, SpMat& matrix,
+                              AssemblyScratch& scratch) const {
+  const VecX& x = *states[0];
   assemble_hessian(system_, *pattern_, x, anchors, HessianMode::exact, matrix, scratch);
   double* values = matrix.valuePtr();
   const std::vector<int>& diagonal = pattern_->diagonal_slots();
   for (size_t r = 0; r < diagonal.size(); ++r) values[diagonal[r]] += lag_mass_[0][static_cast<Eigen::Index>(r)];
   if (has_viscosity_) Eigen::Map<VecX>(values, matrix.nonZeros()) += viscous_weight_[0] * Eigen::Map<const VecX>(viscous_.valuePtr(), viscous_.nonZeros());
+  if (has_strain_rate_damping()) {
+    TetStrains lag;
+    strain_rate_lag(states, lag);
+    add_strain_rate_hessian(*this, x, rate_weight_[0], lag, HessianMode::exact, matrix, scratch);
+  }
 }
 
 StepData::StepData(const StepModel& model)
@@ -102,6 +168,8 @@ struct IncrementalPotential {
   const VecX& anchors;
   double wv = 0.0;
   const VecX* z = nullptr;
+  double ws = 0.0;  ///< b₀/h of the strain-rate damping's Ψ (0: none)
+  const TetStrains* strain_lag = nullptr;
 
   double value(const VecX& x) const {
     const double W = model.system().energy(x, anchors);
@@ -113,6 +181,7 @@ struct IncrementalPotential {
       const VecX Dd = model.viscous_matrix() * d;
       U += 0.5 * wv * d.dot(Dd);
     }
+    if (ws != 0.0) U += model.system().strain_rate_damping->value(x, ws, *strain_lag);
     return U;
   }
   void gradient(const VecX& x, VecX& g) const {
@@ -122,9 +191,11 @@ struct IncrementalPotential {
       const VecX d = x - *z;
       g.noalias() += wv * (model.viscous_matrix() * d);
     }
+    if (ws != 0.0) model.system().strain_rate_damping->add_gradient(x, ws, *strain_lag, g);
   }
   void hessian(const VecX& x, HessianMode mode, StepData& data, double shift) const {
     assemble_hessian(model.system(), model.pattern(), x, anchors, mode, data.dg_dx, data.scratch);
+    if (ws != 0.0) add_strain_rate_hessian(model, x, ws, *strain_lag, mode, data.dg_dx, data.scratch);
     double* values = data.dg_dx.valuePtr();
     if (wv != 0.0)
       Eigen::Map<VecX>(values, data.dg_dx.nonZeros()) +=
@@ -300,8 +371,16 @@ StepStatus solve_step_at(const StepModel& model, const BdfScheme& scheme, double
   inertial_target(scheme, history, data.target);
   const bool viscous = model.has_viscosity();
   if (viscous) viscous_target(scheme, history, data.viscous_target);
-  const IncrementalPotential U{model, scheme.inertia_weight(h), data.target, anchors, viscous ? scheme.b[0] / h : 0.0,
-                               &data.viscous_target};
+  const bool strain_rate = model.has_strain_rate_damping();
+  if (strain_rate) {  // L = Σ_{j≥1} (b_j/h) E(x_{i+1−j}) at this (maybe half) step's h
+    data.strain_rate_lag.clear();
+    for (size_t j = 1; j < scheme.b.size() && j <= history.size(); ++j)
+      model.system().strain_rate_damping->add_strain(*history[j - 1], scheme.b[j] / h, data.strain_rate_lag);
+  }
+  const IncrementalPotential U{model,           scheme.inertia_weight(h),
+                               data.target,     anchors,
+                               viscous ? scheme.b[0] / h : 0.0, &data.viscous_target,
+                               strain_rate ? scheme.b[0] / h : 0.0, &data.strain_rate_lag};
   const auto start_value = [&]() {  // U at data.x, else at x_i (an inverted element at the start)
     double value = U.value(data.x);
     if (!std::isfinite(value)) {
@@ -323,6 +402,7 @@ StepStatus solve_step_at(const StepModel& model, const BdfScheme& scheme, double
   // Two half steps (BDF history at spacing h/2: x_i, x_{i−1/2}, x_{i−1}, the midpoint interpolated through
   // the last three states), the anchors halfway at the first; then the full step from where they end.
   const VecX target = data.target, target_viscous = data.viscous_target;  // the half steps reuse data's buffers
+  const TetStrains strain_lag = data.strain_rate_lag;
   const VecX& x0 = *history[0];
   const VecX& x1 = *history[1];
   const VecX x_half_before = history.size() >= 3 ? VecX((3.0 * x0 + 6.0 * x1 - *history[2]) / 8.0) : VecX(0.5 * (x0 + x1));
@@ -339,6 +419,7 @@ StepStatus solve_step_at(const StepModel& model, const BdfScheme& scheme, double
   }
   data.target = target;
   data.viscous_target = target_viscous;
+  data.strain_rate_lag = strain_lag;
   // A failed half step has nothing to say about the branch: the full step from the extrapolation, as always.
   if (status != StepStatus::converged) from_extrapolation();
   status = newton_minimize(U, data, factor_at_solution, start_value());

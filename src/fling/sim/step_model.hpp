@@ -9,6 +9,9 @@
 /// ∂g/∂x_{i+1} += (b₀/h) D and the lag blocks become B_j = (c_j/h²) M + (b_j/h) D, sparse in the Hessian's
 /// pattern instead of diagonal. g stays linear in the lagged states. Every consumer of the lag blocks goes
 /// through `add_lag_block_times` / `lag_block`.
+/// With rotation-free damping (physics/strain_rate_damping.hpp) g gains ∇Ψ(x_{i+1}; L), L = Σ_{j≥1} (b_j/h)
+/// E(x_{i+1−j}): ∂g/∂x_{i+1} += ∇²Ψ, and the lag blocks gain a part that depends on the step's states, so
+/// they are no longer constant: `add_lag_block_times` then needs them (`states`).
 #include <memory>
 #include <span>
 #include <vector>
@@ -42,17 +45,35 @@ class StepModel {
   const SpMat& viscous_matrix() const { return viscous_; }
   /// b_l/h, the weight of D in ∂g/∂x_{i+1−l} (l = 0…k; 0 beyond the velocity stencil or without viscosity), 1/s.
   double viscous_weight(int l) const { return viscous_weight_[static_cast<size_t>(l)]; }
+  /// True when the system has the rotation-free strain-rate damping (the lag blocks depend on the states).
+  bool has_strain_rate_damping() const { return system_.strain_rate_damping != nullptr; }
+  /// Throws InputError naming object/material/strain_rate_viscosity when the system has strain-rate damping:
+  /// for the consumers that assume constant lag blocks or lack its second derivatives (`who` names them).
+  void require_constant_lag_blocks(std::string_view who) const;
+  /// b_l/h, the weight of x_{i+1−l} in the scheme's backward difference (l = 0…k; 0 beyond its stencil), 1/s.
+  double rate_weight(int l) const { return rate_weight_[static_cast<size_t>(l)]; }
+  /// The lagged part L = Σ_{l≥1} (b_l/h) E(x_{i+1−l}) of the strain rate, with states[l] = x_{i+1−l}
+  /// (states[0] unused); empty without strain-rate damping.
+  void strain_rate_lag(std::span<const VecX* const> states, TetStrains& lag) const;
   /// out += scale · B_l · in, B_l = ∂g/∂x_{i+1−l} = (c_l/h²) M + (b_l/h) D (l = 1…k). @param in #x × m
+  /// Without strain-rate damping only (its lag blocks depend on the states: the overload below).
   void add_lag_block_times(int l, const MatX& in, double scale, MatX& out) const;
   void add_lag_block_times(int l, const VecX& in, double scale, VecX& out) const;
+  /// out += scale · B_l · in (`transpose`: B_lᵀ · in) for the step whose states are states[0] = x_{i+1},
+  /// states[l] = x_{i+1−l}: the constant part above plus, with strain-rate damping, ∂∇Ψ/∂x_{i+1−l}.
+  void add_lag_block_times(std::span<const VecX* const> states, int l, const MatX& in, double scale, MatX& out,
+                           bool transpose) const;
+  void add_lag_block_times(std::span<const VecX* const> states, int l, const VecX& in, double scale, VecX& out,
+                           bool transpose) const;
   /// B_l as a matrix of pattern().hessian_structure() (overwrites its values).
   void lag_block(int l, SpMat& matrix) const;
   /// g = Σ_{l=0..k} (c_l/h²) M x_{i+1−l} + (b_l/h) D x_{i+1−l} + ∇W(x_{i+1}, a), with states[l] = x_{i+1−l}
   /// (k + 1 of them).
   void residual(std::span<const VecX* const> states, const VecX& anchors, VecX& g) const;
-  /// ∂g/∂x_{i+1} = (c₀/h²) M + (b₀/h) D + ∇²W(x, a), the exact (never projected) matrix, into `matrix` of
-  /// pattern().hessian_structure().
-  void step_jacobian(const VecX& x, const VecX& anchors, SpMat& matrix, AssemblyScratch& scratch) const;
+  /// ∂g/∂x_{i+1} = (c₀/h²) M + (b₀/h) D + ∇²Ψ + ∇²W(x, a), the exact (never projected) matrix, into `matrix`
+  /// of pattern().hessian_structure(); states[0] = x_{i+1}, states[l] = x_{i+1−l} (the lags matter to ∇²Ψ).
+  void step_jacobian(std::span<const VecX* const> states, const VecX& anchors, SpMat& matrix,
+                     AssemblyScratch& scratch) const;
   /// f_ref of NewtonOptions::tolerance, N.
   double force_scale() const { return force_scale_; }
   /// The backend the automatic choice resolved to.
@@ -72,6 +93,7 @@ class StepModel {
   bool has_viscosity_ = false;
   SpMat viscous_;
   std::vector<double> viscous_weight_;
+  std::vector<double> rate_weight_;
   std::shared_ptr<const SystemPattern> pattern_;
   std::shared_ptr<const SpdFactorization> symbolic_;
 };
@@ -98,6 +120,7 @@ struct StepData {
 
   // Scratch, reused.
   VecX target, viscous_target, direction, trial, trial_g;
+  TetStrains strain_rate_lag;
   AssemblyScratch scratch;
 };
 

@@ -22,6 +22,7 @@ const VecX& lagged_state(const Problem& p, const CollocationData& data, int i, i
 
 CollocationProblem::CollocationProblem(const Problem& problem, CollocationHessian hessian)
     : problem_(problem), hessian_kind_(hessian) {
+  problem.model->require_constant_lag_blocks("direct collocation (Ipopt)");
   FLING_CHECK(problem.num_steps >= 1, "", "steps", std::to_string(problem.num_steps), "collocation needs a step");
   FLING_CHECK(static_cast<int>(problem.initial_history.size()) >= problem.model->scheme().history_size(), "",
               "initial_history", std::to_string(problem.initial_history.size()), "too short for the scheme");
@@ -205,7 +206,8 @@ void jacobian_values(const CollocationProblem& cp, CollocationData& data, Eigen:
   Eigen::Index v = 0;
   for (int i = 0; i < cp.num_steps(); ++i) {
     // ∂g_i/∂x_{i+1}: the exact matrix (never projected: these are the true constraints).
-    model.step_jacobian(data.states[i + 1], data.anchors[i], data.dg_dx, data.scratch);
+    const VecX* step_states[] = {&data.states[i + 1]};  // Ipopt refuses strain-rate damping: no lags needed
+    model.step_jacobian(step_states, data.anchors[i], data.dg_dx, data.scratch);
     values.segment(v, nnz) = Eigen::Map<const VecX>(data.dg_dx.valuePtr(), nnz);
     v += nnz;
     for (int l = 1; l <= model.scheme().history_size() && i >= l; ++l) {
