@@ -123,6 +123,38 @@ TEST(Identification, NoiseFreeDataAreRecoveredFromAStartOff) {
   EXPECT_NEAR(spec.object.viscosity, r.parameters[3].value, 1e-9);
 }
 
+/// The rod with the rotation-free damping instead of Kelvin–Voigt (its swing is the handle's: a drag would
+/// show as a wrong η).
+std::string strain_rate_rod() {
+  std::string text = kRodScene;
+  const std::string kv = "\"viscosity\": 1.5";
+  text.replace(text.find(kv), kv.size(), "\"strain_rate_viscosity\": 40");
+  return text;
+}
+
+TEST(Identification, StrainRateViscosityHasExactDerivativesAndIsRecovered) {
+  const Fixture f("strain_rate", strain_rate_rod());
+  ASSERT_TRUE(load_scene(f.scene).model->has_strain_rate_damping());
+  const std::vector<std::string> names = {"strain_rate_viscosity", "shear_modulus", "damping"};
+  const IdentifySettings s = f.settings(names);
+  const VecX theta = (VecX(3) << 40 * 1.3, 21149 * 0.9, 0.8 * 1.2).finished();
+  VecX gradient;
+  ASSERT_GT(identification_loss(f.scene, s, theta, &gradient), 0.0);
+  const VecX phi = theta.array().log();
+  const FdReport r = check_gradient([&](const VecX& p) { return identification_loss(f.scene, s, p.array().exp().matrix()); },
+                                    phi, gradient.cwiseProduct(theta), {.step = 1e-5});
+  EXPECT_TRUE(r.passes(1e-5)) << r.summary();
+  EXPECT_GT(std::abs(gradient[0] * theta[0]), 1e-3 * gradient.cwiseProduct(theta).norm());  // η matters here
+
+  IdentifySettings fit = f.settings(names);
+  fit.initial = {{"strain_rate_viscosity", 40 * 2.0}, {"shear_modulus", 21149 * 1.3}, {"damping", 0.8 / 1.5}};
+  const IdentifyResult result = identify_scene(f.scene, fit);
+  EXPECT_TRUE(result.converged()) << result.status;
+  const double truth[] = {40, 21149, 0.8};
+  for (size_t j = 0; j < 3; ++j)
+    EXPECT_NEAR(result.parameters[j].value / truth[j], 1.0, 1e-6) << result.parameters[j].name;
+}
+
 void expect_input_error(const std::function<void()>& f, const std::string& file, const std::string& item) {
   try {
     f();

@@ -126,6 +126,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "/cables/0/transition", "must be >= 0"},
         BadScene{"negative_damping", scene_with("\"integrator\": {\"damping\": -1}"), "/integrator/damping",
                  "must be a finite number >= 0"},
+        BadScene{"negative_strain_rate_viscosity", scene_with("", R"({"mesh": {"box": {"nodes": [3, 2, 2], "size": [0.2, 0.03, 0.03]}},
+                   "density": 34.722, "material": {"shear_modulus": 21149, "bulk_modulus": 98696, "strain_rate_viscosity": -5}})"),
+                 "/object/material/strain_rate_viscosity", "must be a finite number >= 0"},
+        BadScene{"extends_not_a_string", scene_with("\"extends\": 3"), "/extends", "must be the path of the base scene"},
+        BadScene{"extends_missing_base", scene_with("\"extends\": \"no_such_base.json\""), "/extends", "file not found"},
         BadScene{"unknown_scheme", scene_with("\"integrator\": {\"scheme\": \"rk4\"}"), "/integrator/scheme", "rk4"},
         BadScene{"missing_mesh_file", scene_with("", R"({"mesh": {"file": "nope.msh"}, "density": 1,
                    "material": {"shear_modulus": 1, "bulk_modulus": 1}})"),
@@ -236,6 +241,34 @@ TEST(Scene, NewtonSectionReachesTheStepModelAndBadValuesAreNamed) {
   EXPECT_EQ(chord.model->options().chord_contraction, 0.5);
   const std::string one = error_of(scene_with("\"newton\": {\"chord_contraction\": 1}"));
   EXPECT_NE(one.find("/newton/chord_contraction"), std::string::npos) << one;
+}
+
+TEST(Scene, AVariantExtendsItsBaseByAMergePatch) {
+  const std::string base = write_temp("variant_base.json",
+                                      scene_with("\"integrator\": {\"time_step\": 0.01, \"steps\": 7}, \"name\": \"base\""));
+  const std::string variant = write_temp("variant.json", R"({"extends": "variant_base.json", "name": "variant",
+      "object": {"material": {"strain_rate_viscosity": 50}}, "integrator": {"steps": 9}})");
+  const SceneSpec b = read_scene(base), v = read_scene(variant);
+  EXPECT_EQ(v.name, "variant");
+  EXPECT_EQ(v.steps, 9);
+  EXPECT_EQ(v.time_step, b.time_step);  // untouched keys of a merged object stay
+  EXPECT_EQ(v.object.shear_modulus, b.object.shear_modulus);
+  EXPECT_EQ(b.object.strain_rate_viscosity, 0.0);
+  EXPECT_EQ(v.object.strain_rate_viscosity, 50.0);
+  EXPECT_TRUE(load_scene(variant).model->has_strain_rate_damping());
+  // A variant of a variant, and a cycle named.
+  const std::string second = write_temp("variant2.json", R"({"extends": "variant.json", "integrator": {"steps": 11}})");
+  EXPECT_EQ(read_scene(second).steps, 11);
+  EXPECT_EQ(read_scene(second).object.strain_rate_viscosity, 50.0);
+  write_temp("cycle_a.json", R"({"extends": "cycle_b.json"})");
+  const std::string b_path = write_temp("cycle_b.json", R"({"extends": "cycle_a.json"})");
+  try {
+    read_scene(b_path);
+    ADD_FAILURE() << "a cycle loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cycle"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/extends"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Scene, MissingSceneFileIsAnError) {

@@ -51,6 +51,7 @@ void potential_derivative(const StepModel& model, MaterialParameter p, double va
       return;
     case MaterialParameter::damping:
     case MaterialParameter::viscosity:
+    case MaterialParameter::strain_rate_viscosity:
       return;  // no potential
   }
 }
@@ -64,6 +65,7 @@ std::string_view to_string(MaterialParameter p) {
     case MaterialParameter::bulk_modulus: return "bulk_modulus";
     case MaterialParameter::damping: return "damping";
     case MaterialParameter::viscosity: return "viscosity";
+    case MaterialParameter::strain_rate_viscosity: return "strain_rate_viscosity";
     case MaterialParameter::coupling: return "coupling";
     case MaterialParameter::cable: return "cable";
   }
@@ -76,7 +78,8 @@ std::string_view parameter_unit(MaterialParameter p) {
     case MaterialParameter::shear_modulus:
     case MaterialParameter::bulk_modulus: return "Pa";
     case MaterialParameter::damping: return "1/s";
-    case MaterialParameter::viscosity: return "Pa s";
+    case MaterialParameter::viscosity:
+    case MaterialParameter::strain_rate_viscosity: return "Pa s";
     case MaterialParameter::coupling:
     case MaterialParameter::cable: return "N/m";
   }
@@ -90,12 +93,13 @@ MaterialParameter parse_material_parameter(const std::string& name, const std::s
       {"bulk_modulus", MaterialParameter::bulk_modulus},   {"kappa", MaterialParameter::bulk_modulus},
       {"damping", MaterialParameter::damping},       {"zeta", MaterialParameter::damping},
       {"viscosity", MaterialParameter::viscosity},   {"eta", MaterialParameter::viscosity},
+      {"strain_rate_viscosity", MaterialParameter::strain_rate_viscosity},
       {"coupling", MaterialParameter::coupling},     {"cable", MaterialParameter::cable}};
   for (const auto& [n, p] : names)
     if (n == name) return p;
   throw InputError(source, "params", name,
                    "unknown parameter (density|rho, shear_modulus|mu, bulk_modulus|kappa, damping|zeta, viscosity|eta, "
-                   "coupling, cable)");
+                   "strain_rate_viscosity, coupling, cable)");
 }
 
 void step_parameter_derivative(const StepModel& model, MaterialParameter p, double value,
@@ -121,6 +125,17 @@ void step_parameter_derivative(const StepModel& model, MaterialParameter p, doub
       for (int l = 0; l <= k; ++l)
         if (model.viscous_weight(l) != 0.0) velocity += model.viscous_weight(l) * *states[l];
       out.noalias() += (1.0 / value) * (model.viscous_matrix() * velocity);
+      return;
+    }
+    case MaterialParameter::strain_rate_viscosity: {  // ∇Ψ is linear in η
+      FLING_CHECK(model.has_strain_rate_damping() && value > 0, "", "params", "strain_rate_viscosity",
+                  "fitting the strain-rate viscosity needs a positive start value "
+                  "(object/material/strain_rate_viscosity or --init)");
+      TetStrains lag;
+      model.strain_rate_lag(states, lag);
+      VecX force = VecX::Zero(x.size());
+      model.system().strain_rate_damping->add_gradient(x, model.rate_weight(0), lag, force);
+      out += (1.0 / value) * force;
       return;
     }
     default:

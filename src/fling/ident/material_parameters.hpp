@@ -16,9 +16,10 @@
 
 namespace fling {
 
-enum class MaterialParameter { density, shear_modulus, bulk_modulus, damping, viscosity, coupling, cable };
+enum class MaterialParameter { density, shear_modulus, bulk_modulus, damping, viscosity, strain_rate_viscosity, coupling, cable };
 
-/// The canonical name ("density", "shear_modulus", "bulk_modulus", "damping", "viscosity", "coupling", "cable").
+/// The canonical name ("density", "shear_modulus", "bulk_modulus", "damping", "viscosity",
+/// "strain_rate_viscosity", "coupling", "cable").
 std::string_view to_string(MaterialParameter p);
 /// A name or alias (mu, kappa, rho, eta, zeta); throws InputError naming `source` and the item otherwise.
 MaterialParameter parse_material_parameter(const std::string& name, const std::string& source);

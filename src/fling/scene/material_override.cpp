@@ -22,6 +22,7 @@ double material_parameter(const SceneSpec& spec, MaterialParameter p) {
     case MaterialParameter::shear_modulus: require_mesh(spec, p); return spec.object.shear_modulus;
     case MaterialParameter::bulk_modulus: require_mesh(spec, p); return spec.object.bulk_modulus;
     case MaterialParameter::viscosity: require_mesh(spec, p); return spec.object.viscosity;
+    case MaterialParameter::strain_rate_viscosity: require_mesh(spec, p); return spec.object.strain_rate_viscosity;
     case MaterialParameter::damping: return spec.damping;
     case MaterialParameter::coupling:
       FLING_CHECK(!spec.attachments.empty(), spec.file, "/attachments", "coupling", "the scene has no attachments");
@@ -42,6 +43,7 @@ void set_material_parameter(SceneSpec& spec, MaterialParameter p, double value) 
     case MaterialParameter::shear_modulus: spec.object.shear_modulus = value; return;
     case MaterialParameter::bulk_modulus: spec.object.bulk_modulus = value; return;
     case MaterialParameter::viscosity: spec.object.viscosity = value; return;
+    case MaterialParameter::strain_rate_viscosity: spec.object.strain_rate_viscosity = value; return;
     case MaterialParameter::damping: spec.damping = value; return;
     case MaterialParameter::coupling:
       for (AttachmentSpec& a : spec.attachments) a.weight *= value / old;

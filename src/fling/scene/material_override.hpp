@@ -13,7 +13,7 @@
 
 namespace fling {
 
-/// The parameter's value in the scene: density, μ, κ, ζ, η; coupling: the first attachment's weight; cable:
+/// The parameter's value in the scene: density, μ, κ, ζ, η (either viscosity); coupling: the first attachment's weight; cable:
 /// the first cable's stiffness. Throws InputError (naming the scene) when the scene has no such field
 /// (a point mass has no density, no attachment means no coupling).
 double material_parameter(const SceneSpec& spec, MaterialParameter p);

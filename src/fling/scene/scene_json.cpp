@@ -402,10 +402,39 @@ SceneSpec read_scene_document(const json& doc, const std::string& path, const st
 
 }  // namespace
 
+namespace {
+
+constexpr int kMaxExtendsDepth = 8;
+
+/// The scene document of `path` with its "extends" chain applied: the base file's document (its own chain
+/// first), then this file's as a JSON merge patch (RFC 7386: objects merge key by key, anything else —
+/// arrays included — replaces, null deletes). `chain` holds the files above, to name a cycle.
+json extended_document(const std::string& path, std::vector<std::string>& chain) {
+  json doc = scene_detail::parse_json_file(path, "scene file");  // regular, bounded
+  if (!doc.is_object() || !doc.contains("extends")) return doc;
+  const json& base_value = doc["extends"];
+  if (!base_value.is_string() || base_value.get<std::string>().empty())
+    throw InputError(path, "/extends", base_value.dump(), "must be the path of the base scene file");
+  const std::string base = resolve(std::filesystem::path(path).parent_path().string(), base_value.get<std::string>());
+  const std::string key = std::filesystem::weakly_canonical(base).string();
+  chain.push_back(std::filesystem::weakly_canonical(path).string());
+  if (std::find(chain.begin(), chain.end(), key) != chain.end())
+    throw InputError(path, "/extends", base, "the scenes extend each other in a cycle");
+  if (static_cast<int>(chain.size()) > kMaxExtendsDepth)
+    throw InputError(path, "/extends", base, "more than " + std::to_string(kMaxExtendsDepth) + " levels of extends");
+  if (!std::filesystem::is_regular_file(base)) throw InputError(path, "/extends", base, "file not found");
+  json merged = extended_document(base, chain);
+  doc.erase("extends");
+  merged.merge_patch(doc);
+  return merged;
+}
+
+}  // namespace
+
 SceneSpec read_scene(const std::string& path) {
   try {
-    return read_scene_document(scene_detail::parse_json_file(path, "scene file"), path,  // regular, bounded
-                               std::filesystem::path(path).parent_path().string());
+    std::vector<std::string> chain;
+    return read_scene_document(extended_document(path, chain), path, std::filesystem::path(path).parent_path().string());
   } catch (const InputError& e) {
     if (e.file().empty()) throw e.located(path);
     throw;
