@@ -40,6 +40,9 @@ void add_check(CLI::App& app) {
     }
     std::printf("  energy terms:");
     for (const auto& term : model.system().terms) std::printf(" %s", std::string(term->name()).c_str());
+    if (model.system().viscosity) std::printf(" viscosity (Kelvin-Voigt, %g Pa s)", model.system().viscosity->viscosity());
+    if (model.system().strain_rate_damping)
+      std::printf(" strain_rate_viscosity (rotation-free, %g Pa s)", model.system().strain_rate_damping->viscosity());
     std::printf("\n  anchors: %zu points on %zu handle(s)\n", scene.anchor_points.size(), scene.spec.handles.size());
     if (scene.has_robot()) {
       std::printf("  robot: %s (%s), %d controlled joints:", scene.robot->name.c_str(), scene.robot->source_file.c_str(),

@@ -134,6 +134,16 @@ ScenePlan solve_scene(const Scene& given, const SolveSettings& settings, const I
   const NewtonSolverOptions newton =
       settings.solver == SolverKind::ipopt ? NewtonSolverOptions{} : newton_options(*plan.scene, settings);
   const IlqrOptions ilqr = ilqr_options(*plan.scene, settings);
+  try {  // what the model's damping rules out, before any work, naming the scene
+    const StepModel& model = *plan.scene->model;
+    if (settings.solver == SolverKind::ilqr || settings.solver == SolverKind::ddp) model.require_constant_lag_blocks("iLQR/DDP");
+    if (settings.solver == SolverKind::ipopt) model.require_constant_lag_blocks("direct collocation (Ipopt)");
+    if (settings.solver == SolverKind::newton &&
+        (newton.hessian == NewtonHessian::full || newton.hessian == NewtonHessian::hybrid))
+      model.require_constant_lag_blocks("the exact Hessian's tensor terms (--hessian full or hybrid)");
+  } catch (const InputError& e) {
+    throw e.located(given.spec.file);
+  }
   plan.max_iterations = settings.solver == SolverKind::newton ? newton.max_iterations : ilqr.max_iterations;
   const std::optional<AccuracyOptions> accuracy = accuracy_options(*plan.scene, settings);
   const std::optional<double> rate = export_rate(*plan.scene, problem, settings);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "fling/core/error.hpp"
@@ -58,8 +59,10 @@ void StepModel::strain_rate_lag(std::span<const VecX* const> states, TetStrains&
 }
 
 void StepModel::require_constant_lag_blocks(std::string_view who) const {
-  FLING_CHECK(!has_strain_rate_damping(), "", "object/material/strain_rate_viscosity",
-              std::to_string(system_.strain_rate_damping ? system_.strain_rate_damping->viscosity() : 0.0), who,
+  if (!has_strain_rate_damping()) return;
+  char value[32];
+  std::snprintf(value, sizeof value, "%g", system_.strain_rate_damping->viscosity());
+  FLING_CHECK(false, "", "/object/material/strain_rate_viscosity", value, who,
               " does not support strain-rate damping yet (its lag blocks depend on the states and it lacks their "
               "second derivatives); Newton with --hessian gauss_newton or adaptive does");
 }
