@@ -281,18 +281,20 @@ TEST(Cli, StrainRateDampingIsRefusedByNameWhereItIsNotSupported) {
   const std::string out =
       (std::filesystem::temp_directory_path() / ("fling_cli_strain_rate_" + std::to_string(::getpid()))).string();
   const std::string scene = kScenes + "whip_1_damped.json";
-  for (const std::string flags : {"--solver ddp", "--solver ilqr", "--solver ipopt", "--hessian full", "--hessian hybrid"}) {
+  for (const std::string flags : {"--solver ddp", "--solver ilqr", "--solver ipopt"}) {
     const CliRun r = run("solve " + scene + " -q --max-iterations 1 " + flags + " --out " + out);
     EXPECT_EQ(r.code, 2) << flags << ": " << r.output;
     EXPECT_NE(r.output.find(scene + ": /object/material/strain_rate_viscosity = 200: "), std::string::npos)
         << flags << ": " << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   }
-  // Newton's default (adaptive, here Gauss–Newton throughout) solves it.
-  const CliRun r = run("solve " + scene + " -q --max-iterations 4 --out " + out);
-  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.output;  // 1: the iteration cap, not an error
-  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
-  EXPECT_LT(summary["objective"].get<double>(), summary["initial_objective"].get<double>()) << summary.dump();
+  // Newton solves it, with the exact Hessian too.
+  for (const std::string hessian : {"adaptive", "full"}) {
+    const CliRun r = run("solve " + scene + " -q --max-iterations 4 --hessian " + hessian + " --out " + out);
+    EXPECT_TRUE(r.code == 0 || r.code == 1) << r.output;  // 1: the iteration cap, not an error
+    const nlohmann::json summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+    EXPECT_LT(summary["objective"].get<double>(), summary["initial_objective"].get<double>()) << summary.dump();
+  }
 }
 
 TEST(Cli, EvaluatePrintsTermsAndTheGradient) {

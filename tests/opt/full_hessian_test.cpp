@@ -26,6 +26,7 @@ struct FullHessianCase {
   CarriedSystem (*system)();
   bool bdf2;
   double time_step;
+  double strain_rate_viscosity = 0;  ///< Pa·s: the damping's lag tensor terms too
 };
 void PrintTo(const FullHessianCase& c, std::ostream* os) { *os << c.name; }
 
@@ -48,6 +49,7 @@ TEST_P(FullHessian, MatchesFiniteDifferencesOfTheAdjointGradientWhereGaussNewton
   const BdfScheme scheme = fc.bdf2 ? BdfScheme::bdf2() : BdfScheme::bdf1();
   const int steps = 4;
   Problem p = carried_problem(c, scheme, fc.time_step, steps);
+  if (fc.strain_rate_viscosity > 0) p = with_strain_rate_viscosity(p, c.mesh, fc.strain_rate_viscosity);
   const int nc = p.num_controls();
   MatX U(steps, nc);
   for (int k = 0; k < steps; ++k) U.row(k) = (c.u0 + uniform_vector(nc, -0.03, 0.03)).transpose();
@@ -92,6 +94,8 @@ INSTANTIATE_TEST_SUITE_P(
     CarriedSystems, FullHessian,
     ::testing::Values(FullHessianCase{"gripped_bar_bdf1", &yumi_gripped_bar, false, 0.01},
                       FullHessianCase{"gripped_bar_bdf2", &yumi_gripped_bar, true, 0.01},
+                      FullHessianCase{"gripped_bar_strain_rate_bdf1", &yumi_gripped_bar, false, 0.01, 300.0},
+                      FullHessianCase{"gripped_bar_strain_rate_bdf2", &yumi_gripped_bar, true, 0.01, 300.0},
                       FullHessianCase{"pendulum_bdf1", &yumi_tcp_pendulum, false, 0.02},
                       FullHessianCase{"pendulum_bdf2", &yumi_tcp_pendulum, true, 0.02},
                       FullHessianCase{"pendulum_smooth_cable_bdf2", +[] { return yumi_tcp_pendulum(0.01); }, true, 0.02}),

@@ -89,6 +89,48 @@ TEST(StrainRateDamping, GradientHessianAndLagBlocksMatchFiniteDifferences) {
   EXPECT_GT((B - B.transpose()).norm(), 1e-3 * B.norm());  // not symmetric: the adjoint must take Bᵀ
 }
 
+MatX dense_of(const StrainRateDamping& d, const std::vector<double>& values, int n) {
+  std::vector<SparseEntry> entries;
+  d.hessian_pattern(entries);
+  MatX M = MatX::Zero(n, n);
+  for (size_t e = 0; e < entries.size(); ++e) M(entries[e].row, entries[e].col) += values[e];
+  return M;
+}
+
+TEST(StrainRateDamping, TensorTermsAreTheDerivativesOfTheAdjointWeightedBlocks) {
+  const StrainRateDamping damping(bar_mesh(), 30.0);
+  const double w0 = 1.5 / 0.01, w1 = -2.0 / 0.01;
+  const VecX x = deformed_bar(random_rotation(), 3.0, 2e-3);
+  const VecX x_lag = deformed_bar(random_rotation(), 1.0, 2e-3);
+  const int n = static_cast<int>(x.size());
+  const VecX lambda = uniform_vector(n, -1, 1);
+  const auto lag_of = [&](const VecX& v) {
+    TetStrains l;
+    damping.add_strain(v, w1, l);
+    return l;
+  };
+  std::vector<SparseEntry> entries;
+  damping.hessian_pattern(entries);
+  std::vector<double> T(entries.size()), cross(entries.size()), own(entries.size());
+  damping.tensor_values(x, w0, lambda, T.data());
+  damping.lag_tensor_values(x, x_lag, w1, lambda, cross.data(), own.data());
+  // ∂(∇²Ψ λ)/∂x, ∂(∇²Ψ λ)/∂x_lag (∇²Ψ symmetric: it is ∂(λᵀ∇Ψ)/∂x's derivative) and ∂(B_lagᵀλ)/∂x_lag.
+  const auto hessian_times_lambda = [&](const VecX& at, const VecX& lag_state) {
+    return VecX(dense_hessian(damping, at, w0, lag_of(lag_state), HessianMode::exact) * lambda);
+  };
+  const FdReport r0 = check_jacobian([&](const VecX& v) { return hessian_times_lambda(v, x_lag); }, x, dense_of(damping, T, n));
+  EXPECT_TRUE(r0.passes(1e-6)) << "x x: " << r0.summary();
+  const FdReport rc = check_jacobian([&](const VecX& v) { return hessian_times_lambda(x, v); }, x_lag, dense_of(damping, cross, n));
+  EXPECT_TRUE(rc.passes(1e-6)) << "x x_lag: " << rc.summary();
+  const auto lag_block_t_lambda = [&](const VecX& v) {
+    VecX out = VecX::Zero(n);
+    damping.add_lag_product(x, v, w1, lambda, 1.0, out, true);
+    return out;
+  };
+  const FdReport ro = check_jacobian(lag_block_t_lambda, x_lag, dense_of(damping, own, n));
+  EXPECT_TRUE(ro.passes(1e-6)) << "x_lag x_lag: " << ro.summary();
+}
+
 TEST(StrainRateDamping, ProjectedHessianIsPositiveSemiDefinite) {
   const StrainRateDamping damping(bar_mesh(), 30.0);
   const double w0 = 100.0;

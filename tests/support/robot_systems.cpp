@@ -128,6 +128,14 @@ Problem with_viscosity(const Problem& p, const TetMesh& mesh, double eta) {
   return out;
 }
 
+Problem with_strain_rate_viscosity(const Problem& p, const TetMesh& mesh, double eta) {
+  MechanicalSystem system = p.model->system();
+  system.strain_rate_damping = std::make_shared<const StrainRateDamping>(mesh, eta);
+  Problem out = p;
+  out.model = std::make_shared<const StepModel>(system, p.model->scheme(), p.model->time_step(), p.model->options());
+  return out;
+}
+
 std::vector<CarriedSystem> all_carried_systems() { return {yumi_gripped_bar(), yumi_tcp_pendulum(), yumi_hanging_rod()}; }
 
 }  // namespace fling::testing

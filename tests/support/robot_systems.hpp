@@ -25,6 +25,8 @@ struct CarriedSystem {
 
 /// `p` with viscous material damping η (Pa·s) on `mesh`'s tets: the same system, scheme, h and options.
 Problem with_viscosity(const Problem& p, const TetMesh& mesh, double eta);
+/// The same problem with rotation-free strain-rate damping η on `mesh` (the model rebuilt).
+Problem with_strain_rate_viscosity(const Problem& p, const TetMesh& mesh, double eta);
 
 inline void PrintTo(const CarriedSystem& c, std::ostream* os) { *os << c.name; }
 

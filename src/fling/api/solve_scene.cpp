@@ -138,9 +138,6 @@ ScenePlan solve_scene(const Scene& given, const SolveSettings& settings, const I
     const StepModel& model = *plan.scene->model;
     if (settings.solver == SolverKind::ilqr || settings.solver == SolverKind::ddp) model.require_constant_lag_blocks("iLQR/DDP");
     if (settings.solver == SolverKind::ipopt) model.require_constant_lag_blocks("direct collocation (Ipopt)");
-    if (settings.solver == SolverKind::newton &&
-        (newton.hessian == NewtonHessian::full || newton.hessian == NewtonHessian::hybrid))
-      model.require_constant_lag_blocks("the exact Hessian's tensor terms (--hessian full or hybrid)");
   } catch (const InputError& e) {
     throw e.located(given.spec.file);
   }

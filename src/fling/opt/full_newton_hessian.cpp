@@ -13,9 +13,7 @@ StepTensorTerms::StepTensorTerms(const Problem& p, const Trajectory& t, const Ma
       U(controls),
       points_data(*p.points),
       data(*p.model, *p.points),
-      T(p.model->pattern().hessian_structure()) {
-  p.model->require_constant_lag_blocks("the exact Hessian's tensor terms (--hessian full or hybrid)");
-}
+      T(p.model->pattern().hessian_structure()) {}
 
 void StepTensorTerms::evaluate(int i, const VecX& lambda) {
   const StepModel& model = *problem.model;
@@ -25,6 +23,11 @@ void StepTensorTerms::evaluate(int i, const VecX& lambda) {
   control_jacobian(model, x, points_data, data);
   control_second_derivatives(model, *problem.points, x, lambda, points_data, data);
   assemble_hessian_directional(model.system(), model.pattern(), x, points_data.a, lambda, T, scratch);
+  if (model.has_strain_rate_damping()) {
+    std::vector<const VecX*> states(static_cast<size_t>(model.scheme().history_size()) + 1);
+    for (size_t l = 0; l < states.size(); ++l) states[l] = &traj.state(i + 1 - static_cast<int>(l));
+    model.add_strain_rate_tensor_terms(states, lambda, T, cross, own, scratch);
+  }
 }
 
 MatX adjoint_tensor_terms(const Problem& problem, const Trajectory& traj, const MatX& U, const MatX& S,
@@ -43,7 +46,7 @@ MatX adjoint_tensor_terms(const Problem& problem, const Trajectory& traj, const 
   const SpMat& T = step.T;
   const ControlDerivativesData& data = step.data;
   MatX STS = MatX::Zero(N, N);  // Σ S_iᵀ T_i S_i, its lower triangle only (T_i is symmetric: half the product)
-  MatX SiT, STt, SD;
+  MatX SiT, STt, SD, CS, SCS;
   for (int i = 0; i < n; ++i) {
     step.evaluate(i, lambdas[i]);
     // x_{i+1} depends on u_0 … u_i only: S_i's first (i+1)·n_c columns.
@@ -56,6 +59,17 @@ MatX adjoint_tensor_terms(const Problem& problem, const Trajectory& traj, const 
     for (Eigen::Index r = 0; r < T.outerSize(); ++r)
       for (SpMat::InnerIterator it(T, r); it; ++it) STt.col(r) += it.value() * SiT.col(it.index());
     STS.topLeftCorner(cols, cols).triangularView<Eigen::Lower>() += STt * Si;
+    // Strain-rate damping's lag terms: x_{i+1−l} is S's block row i − l (zero for the initial history).
+    for (int l = 1; l <= static_cast<int>(step.cross.size()) && i - l >= 0; ++l) {
+      const Eigen::Index lag_cols = static_cast<Eigen::Index>(i - l + 1) * nc;
+      const Eigen::Ref<const MatX> Sl = S.block(static_cast<Eigen::Index>(i - l) * nx, 0, nx, lag_cols);
+      CS.noalias() = step.cross[static_cast<size_t>(l - 1)] * Sl;
+      SCS.noalias() = Si.transpose() * CS;  // cols × lag_cols
+      H.topLeftCorner(cols, lag_cols) += SCS;
+      H.topLeftCorner(lag_cols, cols) += SCS.transpose();
+      CS.noalias() = step.own[static_cast<size_t>(l - 1)] * Sl;
+      STS.topLeftCorner(lag_cols, lag_cols).triangularView<Eigen::Lower>() += Sl.transpose() * CS;
+    }
     SD.noalias() = Si.transpose() * data.d2g_xu;  // cols × n_c: S_iᵀ D_i^{xu}, the column block of u_i
     H.block(0, static_cast<Eigen::Index>(i) * nc, cols, nc) += SD;
     H.block(static_cast<Eigen::Index>(i) * nc, 0, nc, cols) += SD.transpose();

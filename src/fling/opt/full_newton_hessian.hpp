@@ -4,7 +4,8 @@
 /// tensor terms weighted by the adjoint. Derivation (docs/derivatives.md): with L = O + Σ_i λ_iᵀ g_i and the λ_i
 /// of adjoint_gradient (so ∂L/∂X = 0 and g = 0 along the rollout), d²O/dU² = Zᵀ ∇²L Z with Z = [S; I]. The
 /// step residual g_i = M ẍ_{i+1} + ∇W(x_{i+1}, a(u_i)) is linear in the lagged states x_i … x_{i+1−k}, so
-/// λ_iᵀ g_i has second derivatives only in (x_{i+1}, u_i):
+/// λ_iᵀ g_i has second derivatives only in (x_{i+1}, u_i) (strain-rate damping adds the lags' C_i^l =
+/// ∂²/∂x_{i+1}∂x_{i+1−l} and O_i^l = ∂²/∂x_{i+1−l}², giving S_iᵀC_i^l S_{i−l} + its transpose + S_{i−l}ᵀO_i^l S_{i−l}):
 ///   T_i      = ∂²(λ_iᵀg_i)/∂x_{i+1}²     = d/dε ∇²W(x_{i+1} + ελ_i, a_i)   (assemble_hessian_directional),
 ///   D_i^{xu} = ∂²(λ_iᵀg_i)/∂x_{i+1}∂u_i  (ControlDerivativesData::d2g_xu),
 ///   D_i^{uu} = ∂²(λ_iᵀg_i)/∂u_i²         (ControlDerivativesData::d2g_uu, with the kinematics' ∂²a/∂u²).
@@ -35,6 +36,9 @@ struct StepTensorTerms {
   RobotPointsData points_data;
   ControlDerivativesData data;
   SpMat T;
+  /// With strain-rate damping (whose ∇Ψ is nonlinear in the lags), per lag l = 1…k: ∂²(λᵀg_i)/∂x_{i+1}∂x_{i+1−l}
+  /// and ∂²(λᵀg_i)/∂x_{i+1−l}² (StepModel::add_strain_rate_tensor_terms); empty without it.
+  std::vector<SpMat> cross, own;
   AssemblyScratch scratch;
 };
 

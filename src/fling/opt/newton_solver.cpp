@@ -132,9 +132,6 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
   const double factor = options.lambda_factor;
   Damping damping;
   bool exact_terms = options.hessian == NewtonHessian::full || options.hessian == NewtonHessian::hybrid;
-  // Strain-rate damping has no tensor terms yet: full and hybrid are refused, adaptive stays Gauss–Newton.
-  if (exact_terms) problem.model->require_constant_lag_blocks("the exact Hessian's tensor terms (--hessian full or hybrid)");
-  const bool tensor_terms_available = !problem.model->has_strain_rate_damping();
   int exact_wait = 0, exact_backoff = 0;  // adaptive: see kMaxExactWait
   int first_iteration = 0;
   if (hooks.resume) {
@@ -246,7 +243,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
       if (step.accepted) {
         const double alpha = step.alpha;
         const double previous = step.previous_objective;
-        if (options.hessian == NewtonHessian::adaptive && tensor_terms_available &&
+        if (options.hessian == NewtonHessian::adaptive &&
             (alpha <= 0.25 || previous - result.objective < kLinearTail * std::abs(previous)))
           exact_terms = true;
         log = accepted_step_log(lambda, alpha, exact, rollouts, solve_seconds, seconds_since(t0) - solve_seconds);

@@ -13,6 +13,31 @@ namespace {
 Mat3 green_strain(const Mat3& F) { return 0.5 * (F.transpose() * F - Mat3::Identity()); }
 Mat3 symmetric_part(const Mat3& A) { return 0.5 * (A + A.transpose()); }
 
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Voigt12 = Eigen::Matrix<double, 6, 12>;
+
+/// A symmetric matrix as the 6-vector whose dot products are Frobenius products.
+Vec6 voigt(const Mat3& S) {
+  const double r = std::sqrt(2.0);
+  return (Vec6() << S(0, 0), S(1, 1), S(2, 2), r * S(0, 1), r * S(0, 2), r * S(1, 2)).finished();
+}
+
+/// Column 3a + i: voigt(sym(Aᵀ dF)) with dF = e_i G.row(a), the derivative along coordinate i of corner a of
+/// sym(Aᵀ F) (A = F: dE; A = Λ: the adjoint's contraction).
+Voigt12 symmetric_derivatives(const Mat3& A, const Eigen::Matrix<double, 4, 3>& G) {
+  Voigt12 B;
+  for (int a = 0; a < 4; ++a)
+    for (int i = 0; i < 3; ++i) B.col(3 * a + i) = voigt(symmetric_part(A.row(i).transpose() * G.row(a)));
+  return B;
+}
+
+/// (G S Gᵀ) ⊗ I₃ added to a 12×12 corner-major block.
+void add_geometric(const Eigen::Matrix<double, 4, 3>& G, const Mat3& S, double scale, Mat12& H) {
+  const Eigen::Matrix4d g = scale * (G * S * G.transpose());
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) H.block<3, 3>(3 * a, 3 * b).diagonal().array() += g(a, b);
+}
+
 Mat3 positive_part(const Mat3& S) {
   Eigen::SelfAdjointEigenSolver<Mat3> eig;
   eig.computeDirect(S);
@@ -85,28 +110,50 @@ void StrainRateDamping::hessian_pattern(std::vector<SparseEntry>& entries) const
 void StrainRateDamping::hessian_values(const VecX& x, double w0, const TetStrains& lag, HessianMode mode,
                                        double* out) const {
   assert(lag.size() == tets_.size());
-  const double root2 = std::sqrt(2.0);
   for (int t = 0; t < num_tets(); ++t) {
     const Eigen::Matrix<double, 4, 3>& G = rest_[t].shape_gradients;
     const Mat3 F = deformation(x, t);
     Mat3 rate = w0 * green_strain(F) + lag[t];
     if (mode == HessianMode::projected) rate = positive_part(rate);
-    const Eigen::Matrix4d geometric = G * rate * G.transpose();
-    // dE along coordinate i of corner a: sym(Fᵀ e_i G_a) = sym(F.row(i)ᵀ G.row(a)), as a Voigt 6-vector whose
-    // dot products are the Frobenius products of the symmetric matrices.
-    Eigen::Matrix<double, 6, 12> B;
-    for (int a = 0; a < 4; ++a)
-      for (int i = 0; i < 3; ++i) {
-        const Mat3 S = symmetric_part(F.row(i).transpose() * G.row(a));
-        B.col(3 * a + i) << S(0, 0), S(1, 1), S(2, 2), root2 * S(0, 1), root2 * S(0, 2), root2 * S(1, 2);
-      }
+    const Voigt12 B = symmetric_derivatives(F, G);  // dE along each coordinate
     Mat12 H = w0 * (B.transpose() * B);
-    for (int a = 0; a < 4; ++a)
-      for (int b = 0; b < 4; ++b) H.block<3, 3>(3 * a, 3 * b).diagonal().array() += geometric(a, b);
-    H *= eta_ * rest_[t].volume;
+    add_geometric(G, rate, 1.0, H);
     Eigen::Map<Mat12> block(out);
-    block = H;  // column-major, the pattern's order
+    block = (eta_ * rest_[t].volume) * H;  // column-major, the pattern's order
     out += 144;
+  }
+}
+
+void StrainRateDamping::tensor_values(const VecX& x, double w0, const VecX& lambda, double* out) const {
+  for (int t = 0; t < num_tets(); ++t) {
+    const Eigen::Matrix<double, 4, 3>& G = rest_[t].shape_gradients;
+    const Mat3 F = deformation(x, t);
+    const Mat3 Lambda = corners(lambda, t) * G;
+    const Voigt12 B = symmetric_derivatives(F, G), C = symmetric_derivatives(Lambda, G);
+    Mat12 T = B.transpose() * C;
+    T += T.transpose().eval();
+    add_geometric(G, symmetric_part(F.transpose() * Lambda), 1.0, T);
+    Eigen::Map<Mat12> block(out);
+    block = (eta_ * rest_[t].volume * w0) * T;
+    out += 144;
+  }
+}
+
+void StrainRateDamping::lag_tensor_values(const VecX& x, const VecX& x_lag, double w, const VecX& lambda,
+                                          double* cross, double* own) const {
+  for (int t = 0; t < num_tets(); ++t) {
+    const Eigen::Matrix<double, 4, 3>& G = rest_[t].shape_gradients;
+    const Mat3 F = deformation(x, t);
+    const Mat3 Lambda = corners(lambda, t) * G;
+    const double scale = eta_ * rest_[t].volume * w;
+    Eigen::Map<Mat12> c(cross);
+    c = scale * (symmetric_derivatives(Lambda, G).transpose() * symmetric_derivatives(deformation(x_lag, t), G));
+    Mat12 geometric = Mat12::Zero();
+    add_geometric(G, symmetric_part(F.transpose() * Lambda), scale, geometric);
+    Eigen::Map<Mat12> o(own);
+    o = geometric;
+    cross += 144;
+    own += 144;
   }
 }
 

@@ -46,6 +46,16 @@ class StrainRateDamping {
   /// per tet w η V F sym(F_lagᵀ dF_v) Gᵀ; `transpose`: its transpose, w η V F_lag sym(Fᵀ dF_v) Gᵀ.
   void add_lag_product(const VecX& x, const VecX& x_lag, double w, const VecX& v, double scale, VecX& out,
                        bool transpose) const;
+  /// The adjoint-weighted second derivatives of λᵀ∇Ψ (the exact Hessian's tensor terms,
+  /// opt/full_newton_hessian.hpp), each in `hessian_pattern` order. In x = x_{i+1}: ∂²(λᵀ∇Ψ)/∂x²
+  /// = Σ_t η V w₀ [(G S Gᵀ) ⊗ I₃ + B_xᵀC + CᵀB_x], S = sym(FᵀΛ), Λ = [λ corners]·G, B_x and C the Voigt
+  /// derivatives of sym(FᵀdF) and sym(ΛᵀdF). Ψ's lag part L enters only through Ė, linearly, so this does
+  /// not depend on L.
+  void tensor_values(const VecX& x, double w0, const VecX& lambda, double* out) const;
+  /// For a lagged state x_lag of weight w: `cross` = ∂²(λᵀ∇Ψ)/∂x∂x_lag (rows x, columns x_lag) = Σ_t η V w CᵀB_lag,
+  /// `own` = ∂²(λᵀ∇Ψ)/∂x_lag² = Σ_t η V w (G S Gᵀ) ⊗ I₃ (symmetric). Distinct lagged states do not mix.
+  void lag_tensor_values(const VecX& x, const VecX& x_lag, double w, const VecX& lambda, double* cross,
+                         double* own) const;
   /// R at the strain rates `rate` (per tet Ė), W: for tests and energy balances.
   double dissipation(const TetStrains& rate) const;
 

@@ -63,8 +63,8 @@ void StepModel::require_constant_lag_blocks(std::string_view who) const {
   char value[32];
   std::snprintf(value, sizeof value, "%g", system_.strain_rate_damping->viscosity());
   FLING_CHECK(false, "", "/object/material/strain_rate_viscosity", value, who,
-              " does not support strain-rate damping yet (its lag blocks depend on the states and it lacks their "
-              "second derivatives); Newton with --hessian gauss_newton or adaptive does");
+              " does not support strain-rate damping yet (it assumes lag blocks that do not depend on the states); "
+              "Newton does");
 }
 
 void StepModel::add_lag_block_times(int l, const MatX& in, double scale, MatX& out) const {
@@ -99,6 +99,35 @@ void StepModel::add_lag_block_times(std::span<const VecX* const> states, int l, 
     column = out.col(c);
     add_lag_block_times(states, l, VecX(in.col(c)), scale, column, transpose);
     out.col(c) = column;
+  }
+}
+
+void StepModel::add_strain_rate_tensor_terms(std::span<const VecX* const> states, const VecX& lambda, SpMat& T,
+                                             std::vector<SpMat>& cross, std::vector<SpMat>& own,
+                                             AssemblyScratch& scratch) const {
+  if (!has_strain_rate_damping()) return;
+  const StrainRateDamping& damping = *system_.strain_rate_damping;
+  const std::vector<int>& slots = pattern_->strain_rate_slots();
+  scratch.values.resize(std::max(scratch.values.size(), 2 * slots.size()));
+  double* first = scratch.values.data();
+  double* second = first + slots.size();
+  damping.tensor_values(*states[0], rate_weight_[0], lambda, first);
+  for (size_t e = 0; e < slots.size(); ++e) T.valuePtr()[slots[e]] += first[e];
+  const int k = scheme_.history_size();
+  cross.resize(static_cast<size_t>(k), pattern_->hessian_structure());
+  own.resize(static_cast<size_t>(k), pattern_->hessian_structure());
+  for (int l = 1; l <= k; ++l) {
+    SpMat& c = cross[static_cast<size_t>(l - 1)];
+    SpMat& o = own[static_cast<size_t>(l - 1)];
+    Eigen::Map<VecX>(c.valuePtr(), c.nonZeros()).setZero();
+    Eigen::Map<VecX>(o.valuePtr(), o.nonZeros()).setZero();
+    const double w = rate_weight_[static_cast<size_t>(l)];
+    if (w == 0.0) continue;
+    damping.lag_tensor_values(*states[0], *states[static_cast<size_t>(l)], w, lambda, first, second);
+    for (size_t e = 0; e < slots.size(); ++e) {
+      c.valuePtr()[slots[e]] += first[e];
+      o.valuePtr()[slots[e]] += second[e];
+    }
   }
 }
 

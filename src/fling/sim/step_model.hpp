@@ -47,8 +47,8 @@ class StepModel {
   double viscous_weight(int l) const { return viscous_weight_[static_cast<size_t>(l)]; }
   /// True when the system has the rotation-free strain-rate damping (the lag blocks depend on the states).
   bool has_strain_rate_damping() const { return system_.strain_rate_damping != nullptr; }
-  /// Throws InputError naming object/material/strain_rate_viscosity when the system has strain-rate damping:
-  /// for the consumers that assume constant lag blocks or lack its second derivatives (`who` names them).
+  /// Throws InputError naming /object/material/strain_rate_viscosity when the system has strain-rate damping:
+  /// for the consumers that assume constant lag blocks (`who` names them).
   void require_constant_lag_blocks(std::string_view who) const;
   /// b_l/h, the weight of x_{i+1−l} in the scheme's backward difference (l = 0…k; 0 beyond its stencil), 1/s.
   double rate_weight(int l) const { return rate_weight_[static_cast<size_t>(l)]; }
@@ -65,6 +65,12 @@ class StepModel {
                            bool transpose) const;
   void add_lag_block_times(std::span<const VecX* const> states, int l, const VecX& in, double scale, VecX& out,
                            bool transpose) const;
+  /// With strain-rate damping, the second derivatives of λᵀg that the damping adds (the exact Hessian's
+  /// tensor terms): T += ∂²(λᵀ∇Ψ)/∂x_{i+1}², and per lag l = 1…k cross[l−1] = ∂²(λᵀ∇Ψ)/∂x_{i+1}∂x_{i+1−l}
+  /// (rows x_{i+1}) and own[l−1] = ∂²(λᵀ∇Ψ)/∂x_{i+1−l}², all in pattern().hessian_structure() (cross and own are
+  /// overwritten, resized to k). Without it, nothing (g is linear in the lags: no such terms).
+  void add_strain_rate_tensor_terms(std::span<const VecX* const> states, const VecX& lambda, SpMat& T,
+                                    std::vector<SpMat>& cross, std::vector<SpMat>& own, AssemblyScratch& scratch) const;
   /// B_l as a matrix of pattern().hessian_structure() (overwrites its values).
   void lag_block(int l, SpMat& matrix) const;
   /// g = Σ_{l=0..k} (c_l/h²) M x_{i+1−l} + (b_l/h) D x_{i+1−l} + ∇W(x_{i+1}, a), with states[l] = x_{i+1−l}

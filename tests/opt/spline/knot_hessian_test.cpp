@@ -21,12 +21,14 @@ namespace fling::testing {
 namespace {
 
 TEST(KnotHessian, PulledBackSensitivitiesGiveThePerStepHessiansInTheKnots) {
-  for (const bool viscous : {false, true})
+  for (const int damping : {0, 1, 2})
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
     const int steps = 10;  // h = 25 ms
-    // With viscous damping the lag blocks are (c_l/h²)M + (b_l/h)D, sparse instead of diagonal.
-    Problem p = viscous ? with_viscosity(whip_problem(scheme, steps), yumi_hanging_rod().mesh, 20.0)
-                        : whip_problem(scheme, steps);
+    // With viscous damping the lag blocks are (c_l/h²)M + (b_l/h)D, sparse instead of diagonal; with
+    // strain-rate damping they depend on the states, and the tensor terms gain the lags' cross terms.
+    Problem p = damping == 1   ? with_viscosity(whip_problem(scheme, steps), yumi_hanging_rod().mesh, 20.0)
+                : damping == 2 ? with_strain_rate_viscosity(whip_problem(scheme, steps), yumi_hanging_rod().mesh, 200.0)
+                               : whip_problem(scheme, steps);
     for (const double spacing : {0.025, 0.06}) {  // knots at every step; every 2.4 steps, a partial last interval
       p.spline = std::make_shared<const ControlSpline>(spacing, steps * p.time_step(), p.initial_controls);
       const SplineSamples map = problem_step_samples(p);
@@ -50,15 +52,15 @@ TEST(KnotHessian, PulledBackSensitivitiesGiveThePerStepHessiansInTheKnots) {
       const KnotHessians k = knot_newton_hessians(p, traj, U, lin, d, lambdas, map);
       ASSERT_EQ(gn.rows(), K.size());
       const double tol = 1e-10;
-      EXPECT_LE((gn - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
+      EXPECT_LE((gn - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (damping == 1 ? " viscous" : damping == 2 ? " strain-rate" : "") << " spacing " << spacing;
       // From the curvature's range (the tip's mean terms: fewer combinations than rows).
       const ObjectiveCurvature curvature = objective_curvature(d);
       EXPECT_LT(curvature.basis.cols(), curvature.basis.rows());
       const MatX gn_projected = knot_gauss_newton_hessian(
           map, sensitivity_combinations(p, traj, lin, curvature.rows, curvature.basis), curvature, d);
-      EXPECT_LE((gn_projected - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
-      EXPECT_LE((k.gauss_newton - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
-      EXPECT_LE((k.full - full_ref).norm(), tol * full_ref.norm()) << scheme.name << (viscous ? " viscous" : "") << " spacing " << spacing;
+      EXPECT_LE((gn_projected - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (damping == 1 ? " viscous" : damping == 2 ? " strain-rate" : "") << " spacing " << spacing;
+      EXPECT_LE((k.gauss_newton - gn_ref).norm(), tol * gn_ref.norm()) << scheme.name << (damping == 1 ? " viscous" : damping == 2 ? " strain-rate" : "") << " spacing " << spacing;
+      EXPECT_LE((k.full - full_ref).norm(), tol * full_ref.norm()) << scheme.name << (damping == 1 ? " viscous" : damping == 2 ? " strain-rate" : "") << " spacing " << spacing;
       EXPECT_GT((full_ref - gn_ref).norm(), 1e-6 * gn_ref.norm());  // the tensor terms are there
     }
   }

@@ -67,16 +67,18 @@ KnotHessians knot_newton_hessians(const Problem& problem, Trajectory& traj, cons
   const StepModel& model = *problem.model;
   StepTensorTerms step(problem, traj, U);
   std::vector<MatX> ring(static_cast<size_t>(k + 1));  // S_K,i for the last k + 1 steps
-  MatX rhs, TS, SD, lag_out;
+  MatX rhs, TS, SD, lag_out, CS, SCS;
+  std::vector<const VecX*> states(static_cast<size_t>(k) + 1);
   size_t next_row = 0;
   for (int i = 0; i < n; ++i) {
     const Eigen::Index w = width[i];
     rhs.setZero(nx, w);
     for (RowSpMat::InnerIterator it(B, i); it; ++it) rhs.middleCols(it.col() * nc, nc) -= it.value() * lin.dg_du[i];
+    for (size_t l = 0; l < states.size(); ++l) states[l] = &traj.state(i + 1 - static_cast<int>(l));
     for (int l = 1; l <= k && i - l >= 0; ++l) {
       const MatX& before = ring[static_cast<size_t>((i - l) % (k + 1))];
       lag_out.setZero(nx, before.cols());
-      model.add_lag_block_times(l, before, -1.0, lag_out);  // B_l: (c_l/h²) M (+ (b_l/h) D with viscosity)
+      model.add_lag_block_times(states, l, before, -1.0, lag_out, false);  // B_l of step i
       rhs.leftCols(before.cols()) += lag_out;
     }
     MatX& Si = ring[static_cast<size_t>(i % (k + 1))];
@@ -88,6 +90,16 @@ KnotHessians knot_newton_hessians(const Problem& problem, Trajectory& traj, cons
     step.evaluate(i, lambdas[i]);
     TS.noalias() = step.T * Si;
     H.topLeftCorner(w, w).noalias() += Si.transpose() * TS;
+    for (int l = 1; l <= static_cast<int>(step.cross.size()) && i - l >= 0; ++l) {  // strain-rate damping's lags
+      const MatX& Sl = ring[static_cast<size_t>((i - l) % (k + 1))];
+      const Eigen::Index wl = Sl.cols();
+      CS.noalias() = step.cross[static_cast<size_t>(l - 1)] * Sl;
+      SCS.noalias() = Si.transpose() * CS;
+      H.topLeftCorner(w, wl) += SCS;
+      H.topLeftCorner(wl, w) += SCS.transpose();
+      CS.noalias() = step.own[static_cast<size_t>(l - 1)] * Sl;
+      H.topLeftCorner(wl, wl).noalias() += Sl.transpose() * CS;
+    }
     SD.noalias() = Si.transpose() * step.data.d2g_xu;  // w × n_c
     for (RowSpMat::InnerIterator a(B, i); a; ++a) {
       const Eigen::Index qa = a.col() * nc;
