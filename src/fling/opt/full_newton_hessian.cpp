@@ -2,6 +2,7 @@
 #include "fling/opt/full_newton_hessian.hpp"
 
 #include "fling/core/error.hpp"
+#include "fling/core/sparse_dense_product.hpp"
 #include "fling/opt/gauss_newton.hpp"
 #include "fling/sim/control_derivatives.hpp"
 
@@ -43,37 +44,57 @@ MatX adjoint_tensor_terms(const Problem& problem, const Trajectory& traj, const 
               " adjoint vectors");
   MatX H = MatX::Zero(N, N);
   StepTensorTerms step(problem, traj, U);
-  const SpMat& T = step.T;
   const ControlDerivativesData& data = step.data;
   MatX STS = MatX::Zero(N, N);  // Σ S_iᵀ T_i S_i, its lower triangle only (T_i is symmetric: half the product)
-  MatX SiT, STt, SD, CS, SCS;
-  for (int i = 0; i < n; ++i) {
-    step.evaluate(i, lambdas[i]);
-    // x_{i+1} depends on u_0 … u_i only: S_i's first (i+1)·n_c columns.
-    const Eigen::Index cols = static_cast<Eigen::Index>(i + 1) * nc;
-    const Eigen::Ref<const MatX> Si = S.block(static_cast<Eigen::Index>(i) * nx, 0, nx, cols);
-    // S_iᵀ T as axpys of S_i's rows (contiguous in SiT), one per entry of T: Eigen's sparse × dense
-    // product walks S_i's columns entry by entry instead, unvectorized (docs/benchmarks.md).
-    SiT = Si.transpose();
-    STt.setZero(cols, nx);
-    for (Eigen::Index r = 0; r < T.outerSize(); ++r)
-      for (SpMat::InnerIterator it(T, r); it; ++it) STt.col(r) += it.value() * SiT.col(it.index());
-    STS.topLeftCorner(cols, cols).triangularView<Eigen::Lower>() += STt * Si;
-    // Strain-rate damping's lag terms: x_{i+1−l} is S's block row i − l (zero for the initial history).
-    for (int l = 1; l <= static_cast<int>(step.cross.size()) && i - l >= 0; ++l) {
-      const Eigen::Index lag_cols = static_cast<Eigen::Index>(i - l + 1) * nc;
-      const Eigen::Ref<const MatX> Sl = S.block(static_cast<Eigen::Index>(i - l) * nx, 0, nx, lag_cols);
-      CS.noalias() = step.cross[static_cast<size_t>(l - 1)] * Sl;
-      SCS.noalias() = Si.transpose() * CS;  // cols × lag_cols
-      H.topLeftCorner(cols, lag_cols) += SCS;
-      H.topLeftCorner(lag_cols, cols) += SCS.transpose();
-      CS.noalias() = step.own[static_cast<size_t>(l - 1)] * Sl;
-      STS.topLeftCorner(lag_cols, lag_cols).triangularView<Eigen::Lower>() += Sl.transpose() * CS;
+  MatX SiT, STt, SD, SlT, CST, YT, XT;
+  const auto block_row = [&](int p) {  // S_p: x_{p+1} depends on u_0 … u_p only, its first (p+1)·n_c columns
+    return S.block(static_cast<Eigen::Index>(p) * nx, 0, nx, static_cast<Eigen::Index>(p + 1) * nc);
+  };
+  // The curvature of x_{p+1}: step p's T, plus (strain-rate damping) the own terms of the k steps after it
+  // that lag x_{p+1}; so state p is multiplied out k steps later, when those are in.
+  const int k = problem.model->scheme().history_size();
+  const int delay = problem.model->has_strain_rate_damping() ? k : 0;
+  std::vector<SpMat> curvature(static_cast<size_t>(delay + 1));
+  const auto slot = [&](int p) -> SpMat& { return curvature[static_cast<size_t>(p % (delay + 1))]; };
+  const auto add_curvature = [&](int p) {
+    const SpMat& T = slot(p);
+    const auto Sp = block_row(p);
+    // S_pᵀ T as axpys of S_p's rows (contiguous in SiT): core/sparse_dense_product.hpp.
+    SiT = Sp.transpose();
+    STt.setZero(Sp.cols(), nx);
+    add_transposed_product(T, SiT, 1.0, STt, true);  // S_pᵀ T
+    STS.topLeftCorner(Sp.cols(), Sp.cols()).triangularView<Eigen::Lower>() += STt * Sp;
+  };
+  for (int i = 0; i < n + delay; ++i) {
+    if (i < n) {
+      step.evaluate(i, lambdas[i]);
+      slot(i) = step.T;
+      const auto Si = block_row(i);
+      const Eigen::Index cols = Si.cols(), before = static_cast<Eigen::Index>(i) * nc;
+      if (delay > 0 && i > 0) {
+        // Strain-rate damping's lags (x_{i+1−l} is S's block row i − l; the initial history has none):
+        // own terms into those states' curvature, and Σ_l S_{i−l}ᵀ C_lᵀ S_i, the x_{i+1−l}–x_{i+1} blocks, by one
+        // product: YT = Σ_l S_{i−l}ᵀ C_lᵀ (axpys, as above), then YT S_i and its transpose.
+        YT.setZero(before, nx);
+        for (int l = 1; l <= k && i - l >= 0; ++l) {
+          const SpMat& own = step.own[static_cast<size_t>(l - 1)];
+          SpMat& target = slot(i - l);
+          Eigen::Map<VecX>(target.valuePtr(), target.nonZeros()) += Eigen::Map<const VecX>(own.valuePtr(), own.nonZeros());
+          SlT = block_row(i - l).transpose();
+          CST.setZero(SlT.rows(), nx);
+          add_transposed_product(step.cross[static_cast<size_t>(l - 1)], SlT, 1.0, CST, false);  // (C_l S_{i−l})ᵀ
+          YT.topRows(SlT.rows()) += CST;
+        }
+        XT.noalias() = YT * Si;  // before × cols
+        H.topLeftCorner(before, cols) += XT;
+        H.topLeftCorner(cols, before) += XT.transpose();
+      }
+      SD.noalias() = Si.transpose() * data.d2g_xu;  // cols × n_c: S_iᵀ D_i^{xu}, the column block of u_i
+      H.block(0, before, cols, nc) += SD;
+      H.block(before, 0, nc, cols) += SD.transpose();
+      H.block(before, before, nc, nc) += data.d2g_uu;
     }
-    SD.noalias() = Si.transpose() * data.d2g_xu;  // cols × n_c: S_iᵀ D_i^{xu}, the column block of u_i
-    H.block(0, static_cast<Eigen::Index>(i) * nc, cols, nc) += SD;
-    H.block(static_cast<Eigen::Index>(i) * nc, 0, nc, cols) += SD.transpose();
-    H.block(static_cast<Eigen::Index>(i) * nc, static_cast<Eigen::Index>(i) * nc, nc, nc) += data.d2g_uu;
+    if (i - delay >= 0) add_curvature(i - delay);
   }
   H += STS.selfadjointView<Eigen::Lower>();
   return 0.5 * (H + H.transpose());

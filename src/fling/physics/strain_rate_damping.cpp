@@ -170,6 +170,16 @@ void StrainRateDamping::add_lag_product(const VecX& x, const VecX& x_lag, double
   }
 }
 
+void StrainRateDamping::lag_block_values(const VecX& x, const VecX& x_lag, double w, double* out) const {
+  for (int t = 0; t < num_tets(); ++t) {
+    const Eigen::Matrix<double, 4, 3>& G = rest_[t].shape_gradients;
+    Eigen::Map<Mat12> block(out);
+    block = (eta_ * rest_[t].volume * w) *
+            (symmetric_derivatives(deformation(x, t), G).transpose() * symmetric_derivatives(deformation(x_lag, t), G));
+    out += 144;
+  }
+}
+
 double StrainRateDamping::dissipation(const TetStrains& rate) const {
   assert(rate.size() == tets_.size());
   double sum = 0.0;

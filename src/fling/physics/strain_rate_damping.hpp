@@ -56,6 +56,9 @@ class StrainRateDamping {
   /// `own` = ∂²(λᵀ∇Ψ)/∂x_lag² = Σ_t η V w (G S Gᵀ) ⊗ I₃ (symmetric). Distinct lagged states do not mix.
   void lag_tensor_values(const VecX& x, const VecX& x_lag, double w, const VecX& lambda, double* cross,
                          double* own) const;
+  /// The block ∂∇Ψ/∂x_lag of `add_lag_product` as values in `hessian_pattern` order (rows x, columns x_lag):
+  /// per tet η V w B_xᵀB_lag (the Voigt derivatives of sym(FᵀdF) and sym(F_lagᵀdF)). Not symmetric.
+  void lag_block_values(const VecX& x, const VecX& x_lag, double w, double* out) const;
   /// R at the strain rates `rate` (per tet Ė), W: for tests and energy balances.
   double dissipation(const TetStrains& rate) const;
 

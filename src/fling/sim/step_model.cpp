@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "fling/core/error.hpp"
+#include "fling/core/sparse_dense_product.hpp"
 
 namespace fling {
 namespace {
@@ -71,7 +72,7 @@ void StepModel::add_lag_block_times(int l, const MatX& in, double scale, MatX& o
   assert(!has_strain_rate_damping());
   out.noalias() += (scale * lag_mass(l)).asDiagonal() * in;
   const double w = viscous_weight(l);
-  if (w != 0.0) out.noalias() += (scale * w) * (viscous_ * in);
+  if (w != 0.0) add_sparse_times_dense(viscous_, in, scale * w, out, false);
 }
 
 void StepModel::add_lag_block_times(int l, const VecX& in, double scale, VecX& out) const {
@@ -94,12 +95,9 @@ void StepModel::add_lag_block_times(std::span<const VecX* const> states, int l, 
 void StepModel::add_lag_block_times(std::span<const VecX* const> states, int l, const MatX& in, double scale,
                                     MatX& out, bool transpose) const {
   if (!has_strain_rate_damping()) return add_lag_block_times(l, in, scale, out);
-  VecX column(in.rows());
-  for (Eigen::Index c = 0; c < in.cols(); ++c) {
-    column = out.col(c);
-    add_lag_block_times(states, l, VecX(in.col(c)), scale, column, transpose);
-    out.col(c) = column;
-  }
+  SpMat B = pattern_->hessian_structure();  // assembled once: many columns share it
+  lag_block(states, l, B);
+  add_sparse_times_dense(B, in, scale, out, transpose);
 }
 
 void StepModel::add_strain_rate_tensor_terms(std::span<const VecX* const> states, const VecX& lambda, SpMat& T,
@@ -138,6 +136,22 @@ void StepModel::lag_block(int l, SpMat& matrix) const {
   Eigen::Map<VecX>(matrix.valuePtr(), matrix.nonZeros()) = w * Eigen::Map<const VecX>(viscous_.valuePtr(), viscous_.nonZeros());
   const std::vector<int>& diagonal = pattern_->diagonal_slots();
   for (size_t r = 0; r < diagonal.size(); ++r) matrix.valuePtr()[diagonal[r]] += lag_mass(l)[static_cast<Eigen::Index>(r)];
+}
+
+void StepModel::lag_block(std::span<const VecX* const> states, int l, SpMat& matrix) const {
+  if (!has_strain_rate_damping()) return lag_block(l, matrix);
+  assert(matrix.nonZeros() == pattern_->hessian_structure().nonZeros());
+  double* values = matrix.valuePtr();
+  const double w = viscous_weight(l);
+  Eigen::Map<VecX>(values, matrix.nonZeros()) = w * Eigen::Map<const VecX>(viscous_.valuePtr(), viscous_.nonZeros());
+  const std::vector<int>& diagonal = pattern_->diagonal_slots();
+  for (size_t r = 0; r < diagonal.size(); ++r) values[diagonal[r]] += lag_mass(l)[static_cast<Eigen::Index>(r)];
+  const double rate = rate_weight_[static_cast<size_t>(l)];
+  if (rate == 0.0) return;
+  const std::vector<int>& slots = pattern_->strain_rate_slots();
+  std::vector<double> block(slots.size());
+  system_.strain_rate_damping->lag_block_values(*states[0], *states[static_cast<size_t>(l)], rate, block.data());
+  for (size_t e = 0; e < slots.size(); ++e) values[slots[e]] += block[e];
 }
 
 void StepModel::residual(std::span<const VecX* const> states, const VecX& anchors, VecX& g) const {

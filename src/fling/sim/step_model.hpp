@@ -71,8 +71,11 @@ class StepModel {
   /// overwritten, resized to k). Without it, nothing (g is linear in the lags: no such terms).
   void add_strain_rate_tensor_terms(std::span<const VecX* const> states, const VecX& lambda, SpMat& T,
                                     std::vector<SpMat>& cross, std::vector<SpMat>& own, AssemblyScratch& scratch) const;
-  /// B_l as a matrix of pattern().hessian_structure() (overwrites its values).
+  /// B_l as a matrix of pattern().hessian_structure() (overwrites its values). Without strain-rate damping.
   void lag_block(int l, SpMat& matrix) const;
+  /// B_l of the step whose states are `states` (states[0] = x_{i+1}), any damping; not symmetric with
+  /// strain-rate damping.
+  void lag_block(std::span<const VecX* const> states, int l, SpMat& matrix) const;
   /// g = Σ_{l=0..k} (c_l/h²) M x_{i+1−l} + (b_l/h) D x_{i+1−l} + ∇W(x_{i+1}, a), with states[l] = x_{i+1−l}
   /// (k + 1 of them).
   void residual(std::span<const VecX* const> states, const VecX& anchors, VecX& g) const;
