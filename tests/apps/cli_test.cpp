@@ -277,20 +277,20 @@ TEST(Cli, UnknownIpoptOptionIsOneLineNamingIt) {
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
 }
 
-TEST(Cli, StrainRateDampingIsRefusedByNameWhereItIsNotSupported) {
+TEST(Cli, StrainRateDampingIsSolvedAndRefusedByNameWhereItIsNotSupported) {
   const std::string out =
       (std::filesystem::temp_directory_path() / ("fling_cli_strain_rate_" + std::to_string(::getpid()))).string();
   const std::string scene = kScenes + "whip_1_damped.json";
-  for (const std::string flags : {"--solver ddp", "--solver ilqr", "--solver ipopt"}) {
+  for (const std::string flags : {"--solver ipopt"}) {
     const CliRun r = run("solve " + scene + " -q --max-iterations 1 " + flags + " --out " + out);
     EXPECT_EQ(r.code, 2) << flags << ": " << r.output;
     EXPECT_NE(r.output.find(scene + ": /object/material/strain_rate_viscosity = 200: "), std::string::npos)
         << flags << ": " << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
   }
-  // Newton solves it, with the exact Hessian too.
-  for (const std::string hessian : {"adaptive", "full"}) {
-    const CliRun r = run("solve " + scene + " -q --max-iterations 4 --hessian " + hessian + " --out " + out);
+  // Newton solves it, with the exact Hessian too, and iLQR and DDP.
+  for (const std::string solver : {"--hessian adaptive", "--hessian full", "--solver ilqr", "--solver ddp"}) {
+    const CliRun r = run("solve " + scene + " -q --max-iterations 4 " + solver + " --out " + out);
     EXPECT_TRUE(r.code == 0 || r.code == 1) << r.output;  // 1: the iteration cap, not an error
     const nlohmann::json summary = nlohmann::json::parse(std::ifstream(out + "/summary.json"));
     EXPECT_LT(summary["objective"].get<double>(), summary["initial_objective"].get<double>()) << summary.dump();

@@ -250,10 +250,12 @@ namespace {
 // perturb x_i … x_{i+1−k} and u_i, solve the step again, compare x_{i+1}.
 TEST(StageTransition, MatchesFiniteDifferencesOfTheStepSolve) {
   const CarriedSystem c = yumi_gripped_bar();
-  for (const double eta : {0.0, 30.0})  // viscous damping: lag blocks (c_l/h²)M + (b_l/h)D
+  // viscous damping: lag blocks (c_l/h²)M + (b_l/h)D; strain-rate (eta < 0 here): blocks of the step's states
+  for (const double eta : {0.0, 30.0, -300.0})
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
     Problem p = carried_problem(c, scheme, 0.01, 4);
     if (eta > 0) p = with_viscosity(p, c.mesh, eta);
+    if (eta < 0) p = with_strain_rate_viscosity(p, c.mesh, -eta);
     p.terms.push_back(test_node_term(0, 4, c.x0.head<3>(), 1, 0));
     MatX U(4, p.num_controls());
     for (int k = 0; k < 4; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.03, 0.03) * (k + 1)).transpose();
@@ -295,11 +297,12 @@ namespace {
 // random directions, x_{i+1}(w) being the step solve.
 TEST(StageTransition, CurvatureMatchesSecondDifferencesOfTheStepSolve) {
   for (const CarriedSystem& c : {yumi_gripped_bar(), yumi_tcp_pendulum()})
-    for (const double eta : {0.0, 30.0})
+    for (const double eta : {0.0, 30.0, -300.0})  // eta < 0: strain-rate damping −eta
     for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
-      if (eta > 0 && c.mesh.num_tets() == 0) continue;
+      if (eta != 0 && c.mesh.num_tets() == 0) continue;
       Problem p = carried_problem(c, scheme, 0.01, 3);
       if (eta > 0) p = with_viscosity(p, c.mesh, eta);
+      if (eta < 0) p = with_strain_rate_viscosity(p, c.mesh, -eta);
       p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
       MatX U(3, p.num_controls());
       for (int k = 0; k < 3; ++k) U.row(k) = (c.u0 + uniform_vector(p.num_controls(), -0.05, 0.05) * (k + 1)).transpose();
@@ -350,6 +353,7 @@ namespace {
 Problem riccati_test_problem(const CarriedSystem& c, const BdfScheme& scheme, double eta) {
   Problem p = carried_problem(c, scheme, 0.01, 3);
   if (eta > 0) p = with_viscosity(p, c.mesh, eta);
+  if (eta < 0) p = with_strain_rate_viscosity(p, c.mesh, -eta);  // strain-rate damping −eta
   p.terms.push_back(test_node_term(0, 3, c.x0.head<3>(), 1, 0));
   for (int k = 0; k < 3; ++k) p.terms.push_back(test_control_term(k, 0, 1.0, 0.0));  // two control lags
   return p;
@@ -357,7 +361,7 @@ Problem riccati_test_problem(const CarriedSystem& c, const BdfScheme& scheme, do
 
 TEST(StageTransition, StructuredRiccatiProductsEqualDenseOnes) {
   const CarriedSystem c = yumi_gripped_bar();
-  for (const double eta : {0.0, 30.0})
+  for (const double eta : {0.0, 30.0, -300.0})
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
     const Problem p = riccati_test_problem(c, scheme, eta);
     MatX U(3, p.num_controls());
@@ -398,7 +402,7 @@ namespace {
 // differences of the step solve above.
 TEST(StageTransition, CurvatureThroughTheProductsEqualsItsOwnTerm) {
   const CarriedSystem c = yumi_gripped_bar();
-  for (const double eta : {0.0, 30.0})
+  for (const double eta : {0.0, 30.0, -300.0})
   for (const BdfScheme& scheme : {BdfScheme::bdf1(), BdfScheme::bdf2()}) {
     const Problem p = riccati_test_problem(c, scheme, eta);
     MatX U(3, p.num_controls());
@@ -425,8 +429,8 @@ TEST(StageTransition, CurvatureThroughTheProductsEqualsItsOwnTerm) {
     transition_curvature_pieces(p, traj, U, i, v, w2);
     RiccatiProducts fused;
     riccati_products(p, L, i, f, V, fused, &w2.T);
+    add_control_curvature(p, L, i, f, w2, fused.FzVFz, fused.FuVFz, fused.FuVFu);  // on and below the diagonal
     mirror_lower(fused.FzVFz);
-    add_control_curvature(p, L, i, f, w2, fused.FuVFz, fused.FuVFu);
     ASSERT_EQ(fused.FzVFz.rows(), nz);
     ASSERT_EQ(fused.FuVFz.cols(), nz);
     ASSERT_EQ(fused.FuVFu.rows(), nc);

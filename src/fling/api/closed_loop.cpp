@@ -244,11 +244,6 @@ ClosedLoopRun run_closed_loop(const Scene& scene, const MatX& plan, const PlantS
     IlqrOptions o;
     o.second_order = settings.second_order;
     o.lambda = settings.gains_lambda;
-    try {
-      scene.model->require_constant_lag_blocks("DDP's feedback gains (--controller feedback)");
-    } catch (const InputError& e) {
-      throw e.located(scene.spec.file);
-    }
     law = feedback_gains(build_problem(scene, scene_objective(scene)), plan, o);
   }
   const std::vector<int> path_nodes = task_path_nodes(scene);

@@ -136,7 +136,6 @@ ScenePlan solve_scene(const Scene& given, const SolveSettings& settings, const I
   const IlqrOptions ilqr = ilqr_options(*plan.scene, settings);
   try {  // what the model's damping rules out, before any work, naming the scene
     const StepModel& model = *plan.scene->model;
-    if (settings.solver == SolverKind::ilqr || settings.solver == SolverKind::ddp) model.require_constant_lag_blocks("iLQR/DDP");
     if (settings.solver == SolverKind::ipopt) model.require_constant_lag_blocks("direct collocation (Ipopt)");
   } catch (const InputError& e) {
     throw e.located(given.spec.file);

@@ -115,7 +115,7 @@ bool backward_pass(const Problem& p, const StageLayout& L, Trajectory& traj, con
       else if (e.row() >= nz && e.col() >= nz) w.Quu(e.row() - nz, e.col() - nz) += e.value();
       else if (e.row() >= nz) w.Quz(e.row() - nz, e.col()) += e.value();  // the (z, u) triangle is Q_uzᵀ
     }
-    if (second_order) add_control_curvature(p, L, i, f, w.curvature, w.Quz, w.Quu);
+    if (second_order) add_control_curvature(p, L, i, f, w.curvature, w.Qzz, w.Quz, w.Quu);
     w.Quu_reg = w.Quu;
     w.Quu_reg.diagonal().array() += lambda;
     w.llt.compute(w.Quu_reg);

@@ -8,7 +8,6 @@
 namespace fling {
 
 StageLayout make_stage_layout(const Problem& problem) {
-  problem.model->require_constant_lag_blocks("iLQR/DDP (and its feedback gains)");
   const int n = problem.num_steps;
   StageLayout layout;
   layout.num_dofs = problem.num_dofs();

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "fling/opt/stage_transition.hpp"
 
+#include "fling/core/sparse_dense_product.hpp"
 #include "fling/physics/assembly.hpp"
 #include "fling/sim/control_derivatives.hpp"
 
@@ -11,6 +12,27 @@ void stage_transition_blocks(const Problem& p, Trajectory& traj, const Trajector
                              StageTransition& out) {
   // M/h² and ∂g_i/∂u_i side by side: one solve of #x + n_c right-hand sides.
   const int nx = p.num_dofs(), nc = static_cast<int>(lin.dg_du[i].cols());
+  if (p.model->has_strain_rate_damping()) {
+    // Each lag's own block: [B_1 … B_k, ∂g_i/∂u_i] in one solve.
+    const int k = p.model->scheme().history_size();
+    std::vector<const VecX*> states(static_cast<size_t>(k) + 1);
+    for (int l = 0; l <= k; ++l) states[static_cast<size_t>(l)] = &traj.state(i + 1 - l);
+    MatX B(nx, k * nx + nc), X;
+    SpMat lag = p.model->pattern().hessian_structure();
+    for (int l = 1; l <= k; ++l) {
+      p.model->lag_block(states, l, lag);
+      B.middleCols((l - 1) * nx, nx) = MatX(lag);
+    }
+    B.rightCols(nc) = lin.dg_du[i];
+    traj.data[i].factor->solve(B, X);
+    out.Y.resize(static_cast<size_t>(k));
+    for (int l = 1; l <= k; ++l) out.Y[static_cast<size_t>(l - 1)] = X.middleCols((l - 1) * nx, nx);
+    out.Xu = -X.rightCols(nc);
+    out.P.resize(0, 0);
+    out.Q.resize(0, 0);
+    return;
+  }
+  out.Y.clear();
   MatX B(nx, nx + nc), X;
   B.leftCols(nx) = p.model->mass_over_h2().asDiagonal();
   B.rightCols(nc) = lin.dg_du[i];
@@ -35,6 +57,10 @@ void stage_transition(const Problem& p, const StageLayout& L, Trajectory& traj, 
   Fz.setZero(to.size(), from.size());
   Fu.setZero(to.size(), nc);
   for (int l = 1; l <= hist; ++l) {
+    if (!t.Y.empty()) {
+      Fz.block(0, from.state_offset(l - 1), nx, nx) = -t.Y[static_cast<size_t>(l - 1)];
+      continue;
+    }
     Fz.block(0, from.state_offset(l - 1), nx, nx) = -p.model->scheme().c[l] * t.P;
     if (t.Q.size() > 0) Fz.block(0, from.state_offset(l - 1), nx, nx) -= p.model->viscous_weight(l) * t.Q;
   }
@@ -51,9 +77,14 @@ void transition_transpose_times(const Problem& p, const StageLayout& L, int i, c
   const int nx = L.num_dofs, nc = L.num_controls;
   const int hist = p.model->scheme().history_size();
   const std::vector<double>& c = p.model->scheme().c;
-  const VecX Ptv = t.P.transpose() * v.head(nx);
   Fz_t_v.setZero(from.size());
-  for (int l = 1; l <= hist; ++l) Fz_t_v.segment(from.state_offset(l - 1), nx) = -c[l] * Ptv;
+  if (!t.Y.empty()) {
+    for (int l = 1; l <= hist; ++l)
+      Fz_t_v.segment(from.state_offset(l - 1), nx).noalias() = -(t.Y[static_cast<size_t>(l - 1)].transpose() * v.head(nx));
+  } else {
+    const VecX Ptv = t.P.transpose() * v.head(nx);
+    for (int l = 1; l <= hist; ++l) Fz_t_v.segment(from.state_offset(l - 1), nx) = -c[l] * Ptv;
+  }
   if (t.Q.size() > 0) {
     const VecX Qtv = t.Q.transpose() * v.head(nx);
     for (int l = 1; l <= hist; ++l) Fz_t_v.segment(from.state_offset(l - 1), nx) -= p.model->viscous_weight(l) * Qtv;
@@ -101,15 +132,37 @@ void riccati_products(const Problem& p, const StageLayout& L, int i, const Stage
   }
   const Eigen::Ref<const MatX> Vxx_block = T ? Eigen::Ref<const MatX>(out.Wxx) : Eigen::Ref<const MatX>(V.topLeftCorner(nx, nx));
   const auto Vxx = Vxx_block.selfadjointView<Eigen::Lower>();
-  out.VP.resize(to.size(), nx);
-  out.VP.topRows(nx).noalias() = Vxx * t.P;
-  out.VP.bottomRows(below).noalias() = V.bottomLeftCorner(below, nx) * t.P;
-  // PᵀV_xxP is symmetric: its lower triangle from the product, the upper mirrored (half the #x³ flops).
-  out.PtVP.resize(nx, nx);
-  out.PtVP.triangularView<Eigen::Lower>() = t.P.transpose() * out.VP.topRows(nx);
-  mirror_lower(out.PtVP);
-  out.XutVP.noalias() = t.Xu.transpose() * out.VP.topRows(nx);
-  if (control_shift) out.XutVP += out.VP.middleRows(to.control_offset(0), nc);
+  const bool general = !t.Y.empty();  // strain-rate damping: one block per lag
+  if (general) {
+    out.VY.resize(static_cast<size_t>(hist));
+    out.XutVY.resize(static_cast<size_t>(hist));
+    out.YtVY.resize(static_cast<size_t>(hist * hist));
+    for (int l = 0; l < hist; ++l) {
+      const MatX& Y = t.Y[static_cast<size_t>(l)];
+      MatX& VY = out.VY[static_cast<size_t>(l)];
+      VY.resize(to.size(), nx);
+      VY.topRows(nx).noalias() = Vxx * Y;
+      VY.bottomRows(below).noalias() = V.bottomLeftCorner(below, nx) * Y;
+      out.XutVY[static_cast<size_t>(l)].noalias() = t.Xu.transpose() * VY.topRows(nx);
+      if (control_shift) out.XutVY[static_cast<size_t>(l)] += VY.middleRows(to.control_offset(0), nc);
+    }
+    for (int l = 0; l < hist; ++l)
+      for (int m = 0; m <= l; ++m) {
+        MatX& E = out.YtVY[static_cast<size_t>(l * hist + m)];
+        E.noalias() = t.Y[static_cast<size_t>(l)].transpose() * out.VY[static_cast<size_t>(m)].topRows(nx);
+        if (m < l) out.YtVY[static_cast<size_t>(m * hist + l)] = E.transpose();
+      }
+  } else {
+    out.VP.resize(to.size(), nx);
+    out.VP.topRows(nx).noalias() = Vxx * t.P;
+    out.VP.bottomRows(below).noalias() = V.bottomLeftCorner(below, nx) * t.P;
+    // PᵀV_xxP is symmetric: its lower triangle from the product, the upper mirrored (half the #x³ flops).
+    out.PtVP.resize(nx, nx);
+    out.PtVP.triangularView<Eigen::Lower>() = t.P.transpose() * out.VP.topRows(nx);
+    mirror_lower(out.PtVP);
+    out.XutVP.noalias() = t.Xu.transpose() * out.VP.topRows(nx);
+    if (control_shift) out.XutVP += out.VP.middleRows(to.control_offset(0), nc);
+  }
   if (viscous) {
     out.VQ.resize(to.size(), nx);
     out.VQ.topRows(nx).noalias() = Vxx * t.Q;
@@ -146,7 +199,8 @@ void riccati_products(const Problem& p, const StageLayout& L, int i, const Stage
     // F_uᵀ V F_z's columns b: F_uᵀ V A_b + (V F_u)_{shift b}ᵀ.
     auto fu = out.FuVFz.middleCols(b.offset, b.size);
     if (b.lag > 0) {
-      fu = -cb * out.XutVP;
+      if (general) fu = -out.XutVY[static_cast<size_t>(b.lag - 1)];
+      else fu = -cb * out.XutVP;
       if (viscous) fu -= wb * out.XutVQ;
       if (b.shift >= 0) fu += out.VFu.middleRows(b.shift, b.size).transpose();
     } else if (b.shift >= 0) {
@@ -171,6 +225,13 @@ void riccati_products(const Problem& p, const StageLayout& L, int i, const Stage
         written = true;
       };
       if (a.shift >= 0 && b.shift >= 0) add(V.block(a.shift, b.shift, a.size, b.size));
+      if (general) {
+        if (a.shift >= 0 && b.lag > 0) add(-out.VY[static_cast<size_t>(b.lag - 1)].middleRows(a.shift, a.size));
+        if (a.lag > 0 && b.shift >= 0) add(-out.VY[static_cast<size_t>(a.lag - 1)].middleRows(b.shift, b.size).transpose());
+        if (a.lag > 0 && b.lag > 0) add(out.YtVY[static_cast<size_t>((a.lag - 1) * hist + b.lag - 1)]);
+        if (!written) E.setZero();
+        continue;
+      }
       if (a.shift >= 0 && b.lag > 0) {
         add(-cb * out.VP.middleRows(a.shift, a.size));
         if (viscous) add(-wb * out.VQ.middleRows(a.shift, a.size));
@@ -224,23 +285,69 @@ void transition_curvature_pieces(const Problem& p, Trajectory& traj, const MatX&
   control_jacobian(*p.model, x, points, cd);
   control_second_derivatives(*p.model, *p.points, x, w.lambda, points, cd);
   assemble_hessian_directional(p.model->system(), p.model->pattern(), x, points.a, w.lambda, w.T, w.scratch);
+  if (p.model->has_strain_rate_damping()) {
+    std::vector<const VecX*> states(static_cast<size_t>(p.model->scheme().history_size()) + 1);
+    for (size_t l = 0; l < states.size(); ++l) states[l] = &traj.state(i + 1 - static_cast<int>(l));
+    p.model->add_strain_rate_tensor_terms(states, w.lambda, w.T, w.cross, w.own, w.scratch);
+  }
 }
 
+namespace {
+
+/// Strain-rate damping's lag curvature seen through G: with C_l = ∂²(μᵀg)/∂x_{i+1}∂x_{i+1−l} and
+/// O_l = ∂²(μᵀg)/∂x_{i+1−l}², G's x rows −Y_m (lag m) and X_u, the (lag m, lag l) block gains
+/// −(Y_mᵀC_l + C_mᵀY_l) + δ_ml O_l and Q_uz's lag-l columns X_uᵀC_l. `lower`: only the blocks on and below
+/// the block diagonal (riccati_products' Q_zz), else every block (an exactly symmetric Q_zz).
+void add_lag_curvature(const Problem& p, const StageLayout& L, int i, const StageTransition& t, CurvatureWorkspace& w,
+                       Eigen::Ref<MatX> zz, Eigen::Ref<MatX> uz, bool lower) {
+  if (t.Y.empty() || w.cross.empty()) return;
+  const StageShape from = L.at(i);
+  const int nx = L.num_dofs, hist = p.model->scheme().history_size();
+  std::vector<MatX> YtC(static_cast<size_t>(hist * hist));  // YtC[m·k + l] = Y_mᵀ C_l
+  for (int m = 0; m < hist; ++m)
+    for (int l = 0; l < hist; ++l) {
+      // Y_mᵀ C_l = (C_lᵀ Y_m)ᵀ, by whole-column axpys.
+      MatX& out = YtC[static_cast<size_t>(m * hist + l)];
+      out.setZero(nx, nx);
+      add_transposed_product(w.cross[static_cast<size_t>(l)], t.Y[static_cast<size_t>(m)].transpose(), 1.0, out, true);
+    }
+  for (int m = 0; m < hist; ++m)
+    for (int l = 0; l < hist; ++l) {
+      if (lower && l > m) continue;  // lag m's block lies after lag l's: (m, l) is on or below the diagonal
+      auto E = zz.block(from.state_offset(m), from.state_offset(l), nx, nx);
+      E -= YtC[static_cast<size_t>(m * hist + l)] + YtC[static_cast<size_t>(l * hist + m)].transpose();
+      if (l == m) E += MatX(w.own[static_cast<size_t>(l)]);
+    }
+  for (int l = 0; l < hist; ++l) {
+    w.YtC.setZero(t.Xu.cols(), nx);  // X_uᵀ C_l
+    add_transposed_product(w.cross[static_cast<size_t>(l)], t.Xu.transpose(), 1.0, w.YtC, true);
+    uz.middleCols(from.state_offset(l), nx) += w.YtC;
+  }
+}
+
+}  // namespace
+
 void add_control_curvature(const Problem& p, const StageLayout& L, int i, const StageTransition& t,
-                           CurvatureWorkspace& w, Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu) {
+                           CurvatureWorkspace& w, Eigen::Ref<MatX> zz, Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu) {
   const StageShape from = L.at(i);
   const int nx = L.num_dofs;
   const int hist = p.model->scheme().history_size();
   const std::vector<double>& c = p.model->scheme().c;
   const ControlDerivativesData& cd = *w.control;
-  // Gᵀ [0, d2g_xu; d2g_xuᵀ, d2g_uu] G: lag l's x rows −(c_l P + w_l Q) against d2g_xu, and X_u's.
-  w.xu.noalias() = t.P.transpose() * cd.d2g_xu;
-  const bool viscous = t.Q.size() > 0;
-  if (viscous) w.Qt_xu.noalias() = t.Q.transpose() * cd.d2g_xu;
-  for (int l = 1; l <= hist; ++l) {
-    const int ol = from.state_offset(l - 1);
-    uz.middleCols(ol, nx) -= c[l] * w.xu.transpose();
-    if (viscous) uz.middleCols(ol, nx) -= p.model->viscous_weight(l) * w.Qt_xu.transpose();
+  // Gᵀ [0, d2g_xu; d2g_xuᵀ, d2g_uu] G: lag l's x rows −(c_l P + w_l Q) (or −Y_l) against d2g_xu, and X_u's.
+  if (!t.Y.empty()) {
+    for (int l = 1; l <= hist; ++l)
+      uz.middleCols(from.state_offset(l - 1), nx).noalias() -= cd.d2g_xu.transpose() * t.Y[static_cast<size_t>(l - 1)];
+    add_lag_curvature(p, L, i, t, w, zz, uz, true);
+  } else {
+    w.xu.noalias() = t.P.transpose() * cd.d2g_xu;
+    const bool viscous = t.Q.size() > 0;
+    if (viscous) w.Qt_xu.noalias() = t.Q.transpose() * cd.d2g_xu;
+    for (int l = 1; l <= hist; ++l) {
+      const int ol = from.state_offset(l - 1);
+      uz.middleCols(ol, nx) -= c[l] * w.xu.transpose();
+      if (viscous) uz.middleCols(ol, nx) -= p.model->viscous_weight(l) * w.Qt_xu.transpose();
+    }
   }
   w.Xut_d2g_xu.noalias() = t.Xu.transpose() * cd.d2g_xu;
   w.u2 = w.Xut_d2g_xu + w.Xut_d2g_xu.transpose();
@@ -260,6 +367,40 @@ void add_implicit_transition_curvature(const Problem& p, const StageLayout& L, T
   // PᵀTP, PᵀT X_u and X_uᵀ T X_u (one #x³ product instead of a (#z + n_c)² · #x one). The #x-square pieces are
   // symmetrized before they are added, so Q_zz stays exactly symmetric without a pass over all of it.
   const std::vector<double>& c = p.model->scheme().c;
+  if (!t.Y.empty()) {
+    // Strain-rate damping: lag l's x rows are −Y_l, each its own block.
+    w.TXu.noalias() = w.T * t.Xu;
+    w.TXu += cd.d2g_xu;
+    std::vector<MatX> YtT(static_cast<size_t>(hist));
+    for (int l = 1; l <= hist; ++l) transpose_times_sparse(t.Y[static_cast<size_t>(l - 1)], w.T, w.At, YtT[static_cast<size_t>(l - 1)]);
+    for (int l = 1; l <= hist; ++l) {
+      const int ol = from.state_offset(l - 1);
+      for (int m = 1; m <= hist; ++m)
+        zz.block(ol, from.state_offset(m - 1), nx, nx).noalias() += YtT[static_cast<size_t>(l - 1)] * t.Y[static_cast<size_t>(m - 1)];
+      uz.middleCols(ol, nx).noalias() -= w.TXu.transpose() * t.Y[static_cast<size_t>(l - 1)];
+    }
+    w.Xut_d2g_xu.noalias() = t.Xu.transpose() * cd.d2g_xu;
+    w.u2.noalias() = t.Xu.transpose() * w.TXu;
+    w.u2 += w.Xut_d2g_xu.transpose();
+    w.u2 += cd.d2g_uu;
+    add_lag_curvature(p, L, i, t, w, zz, uz, false);
+    // Y_lᵀTY_m and Y_mᵀTY_l are each other's transposes only up to round-off: keep Q_zz exactly symmetric.
+    for (int l = 1; l <= hist; ++l)
+      for (int m = 1; m < l; ++m) {
+        auto a = zz.block(from.state_offset(l - 1), from.state_offset(m - 1), nx, nx);
+        auto b = zz.block(from.state_offset(m - 1), from.state_offset(l - 1), nx, nx);
+        const MatX mean = 0.5 * (a + b.transpose());
+        a = mean;
+        b = mean.transpose();
+      }
+    for (int l = 1; l <= hist; ++l) {
+      auto d = zz.block(from.state_offset(l - 1), from.state_offset(l - 1), nx, nx);
+      const MatX mean = 0.5 * (d + d.transpose());
+      d = mean;
+    }
+    uu += 0.5 * (w.u2 + w.u2.transpose());
+    return;
+  }
   transpose_times_sparse(t.P, w.T, w.At, w.PtT);
   w.TXu.noalias() = w.T * t.Xu;
   w.PtTP.resize(nx, nx);  // symmetric: the lower triangle from the product, the upper mirrored

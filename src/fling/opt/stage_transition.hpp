@@ -23,6 +23,9 @@ struct StageTransition {
   MatX P;   ///< (∂g_i/∂x_{i+1})⁻¹ M / h²
   MatX Q;   ///< (∂g_i/∂x_{i+1})⁻¹ D, empty without viscous damping
   MatX Xu;  ///< −(∂g_i/∂x_{i+1})⁻¹ ∂g_i/∂u_i
+  /// With strain-rate damping the lag blocks depend on the step's states, so no lags share a block: per lag
+  /// l = 1…k, Y[l−1] = (∂g_i/∂x_{i+1})⁻¹ B_l^{(i)} (F_z's x_{i+1} rows are −Y_l); P and Q are then empty.
+  std::vector<MatX> Y;
 };
 
 /// Stage i's blocks. Independent across stages (each step has its own factor): callers may run stages in
@@ -58,6 +61,7 @@ struct RiccatiProducts {
   MatX FuVFz;  ///< F_uᵀ V F_z, n_c × #z
   MatX FuVFu;  ///< F_uᵀ V F_u
   MatX VP, PtVP, VQ, PtVQ, QtVQ, XutVP, XutVQ, Wxx;  ///< scratch
+  std::vector<MatX> VY, XutVY, YtVY;  ///< scratch with strain-rate damping (YtVY[(l−1)·k + m−1] = Y_lᵀVY_m)
   std::vector<TransitionBlock> blocks;         ///< z_i's blocks, scratch
 };
 /// With T (DDP's ∂²(μᵀg)/∂x_{i+1}², transition_curvature_pieces), V's x–x block is taken as V_xx + T: the
@@ -69,7 +73,8 @@ void riccati_products(const Problem& problem, const StageLayout& layout, int i, 
 /// w = (z_i, u_i), for v = V'_x (the x_{i+1} part of the next value gradient). By the implicit function
 /// theorem, with λ = −(∂g_i/∂x_{i+1})⁻¹ v and G = ∂(x_{i+1}, u_i)/∂w = [F_z, F_u (x rows); 0, I]:
 ///   vᵀ x_ww = Gᵀ [∂²(λᵀg)/∂x², ∂²(λᵀg)/∂x∂u; ·ᵀ, ∂²(λᵀg)/∂u²] G
-/// (g is linear in the lagged states). (#z_i + n_c) square.
+/// (g is linear in the lagged states, except with strain-rate damping, whose ∂²(λᵀg)/∂x∂x_lag and
+/// ∂²(λᵀg)/∂x_lag² join the Hessian in the middle). (#z_i + n_c) square.
 MatX implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
                                    const MatX& U, int i, const StageTransition& t, const VecX& v);
 /// Every buffer of the curvature's evaluation, made at its first use and reused by the stages after it (the
@@ -83,15 +88,18 @@ struct CurvatureWorkspace {
   AssemblyScratch scratch;
   VecX lambda;
   MatX At, PtT, TXu, PtTP, xu, Xut_d2g_xu, u2, QtT, PtTQ, QtTQ, Qt_xu, uz;
+  std::vector<SpMat> cross, own;  ///< strain-rate damping's lag second derivatives (StepModel::add_strain_rate_tensor_terms)
+  MatX YtT, YtC, CtY;             ///< scratch with strain-rate damping
 };
 
 /// The curvature's pieces at stage i for v: μ = −A_i⁻¹v, w.T = T(μ), and w.control's d2g_xu, d2g_uu.
 void transition_curvature_pieces(const Problem& problem, Trajectory& traj, const MatX& U, int i, const VecX& v,
                                  CurvatureWorkspace& w);
 /// The curvature but its Gᵀ T G part (which riccati_products(…, &w.T) took over), from the pieces: the d2g_xu
-/// and d2g_uu terms, into Q_uz (n_c × #z) and Q_uu.
+/// and d2g_uu terms into Q_uz (n_c × #z) and Q_uu, and with strain-rate damping its lag terms into Q_zz (on and
+/// below the block diagonal only, as riccati_products fills it) and Q_uz.
 void add_control_curvature(const Problem& problem, const StageLayout& layout, int i, const StageTransition& t,
-                           CurvatureWorkspace& w, Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu);
+                           CurvatureWorkspace& w, Eigen::Ref<MatX> zz, Eigen::Ref<MatX> uz, Eigen::Ref<MatX> uu);
 
 /// H += implicit_transition_curvature(…), without the (#z + n_c)-square temporary; H stays exactly symmetric.
 void add_implicit_transition_curvature(const Problem& problem, const StageLayout& layout, Trajectory& traj,
