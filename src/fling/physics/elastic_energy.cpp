@@ -8,27 +8,10 @@
 
 namespace fling {
 
-ElasticEnergy::ElasticEnergy(const TetMesh& mesh, double mu, double kappa, int node_offset) : mu_(mu), kappa_(kappa) {
+ElasticEnergy::ElasticEnergy(const TetMesh& mesh, double mu, double kappa, int node_offset)
+    : tets_(mesh, node_offset), mu_(mu), kappa_(kappa) {
   FLING_CHECK(mu > 0, "", "material/shear_modulus", std::to_string(mu), "must be positive");
   FLING_CHECK(kappa >= 0, "", "material/bulk_modulus", std::to_string(kappa), "must be non-negative");
-  tets_.resize(mesh.num_tets());
-  rest_.resize(mesh.num_tets());
-  for (int t = 0; t < mesh.num_tets(); ++t) {
-    Vec3 c[4];
-    for (int k = 0; k < 4; ++k) {
-      tets_[t][k] = mesh.tets(t, k) + node_offset;
-      c[k] = mesh.rest.row(mesh.tets(t, k)).transpose();
-    }
-    rest_[t] = make_tet_rest(c[0], c[1], c[2], c[3]);
-    FLING_CHECK(rest_[t].volume > 0, "", detail::concat("mesh/tets[", t, "]"), detail::concat("volume ", rest_[t].volume),
-                "tetrahedron must have positive rest volume");
-  }
-}
-
-Eigen::Matrix<double, 3, 4> ElasticEnergy::corners(const VecX& x, int t) const {
-  Eigen::Matrix<double, 3, 4> X;
-  for (int k = 0; k < 4; ++k) X.col(k) = x.segment<3>(3 * tets_[t][k]);
-  return X;
 }
 
 namespace {
@@ -47,9 +30,9 @@ constexpr size_t kParallelTetsDirectional = 20000;  // the exact Hessian's third
 double ElasticEnergy::value(const VecX& x, const VecX& /*anchors*/) const {
   double sum = 0.0;
   bool inverted = false;
-#pragma omp parallel for reduction(+ : sum) reduction(|| : inverted) schedule(static) if (rest_.size() > kParallelTetsEnergy)
+#pragma omp parallel for reduction(+ : sum) reduction(|| : inverted) schedule(static) if (tets_.rest.size() > kParallelTetsEnergy)
   for (int t = 0; t < num_tets(); ++t) {
-    const double e = tet_energy(corners(x, t), rest_[t], mu_, kappa_);
+    const double e = tet_energy(tets_.corners(x, t), tets_.rest[t], mu_, kappa_);
     if (std::isfinite(e))
       sum += e;
     else
@@ -61,46 +44,39 @@ double ElasticEnergy::value(const VecX& x, const VecX& /*anchors*/) const {
 void ElasticEnergy::add_gradient(const VecX& x, const VecX& /*anchors*/, VecX& g) const {
   // Serial scatter: the per-element work is small next to the Hessian's; keeps g free of races.
   for (int t = 0; t < num_tets(); ++t) {
-    const Vec12 ge = tet_gradient(corners(x, t), rest_[t], mu_, kappa_);
-    for (int k = 0; k < 4; ++k) g.segment<3>(3 * tets_[t][k]) += ge.segment<3>(3 * k);
+    const Vec12 ge = tet_gradient(tets_.corners(x, t), tets_.rest[t], mu_, kappa_);
+    for (int k = 0; k < 4; ++k) g.segment<3>(3 * tets_.nodes[t][k]) += ge.segment<3>(3 * k);
   }
 }
 
 void ElasticEnergy::add_parameter_gradients(const VecX& x, VecX& g_mu, VecX& g_kappa) const {
   for (int t = 0; t < num_tets(); ++t) {
-    const Eigen::Matrix<double, 3, 4> X = corners(x, t);
-    const Vec12 gm = tet_gradient(X, rest_[t], 1.0, 0.0);
-    const Vec12 gk = tet_gradient(X, rest_[t], 0.0, 1.0);
+    const Eigen::Matrix<double, 3, 4> X = tets_.corners(x, t);
+    const Vec12 gm = tet_gradient(X, tets_.rest[t], 1.0, 0.0);
+    const Vec12 gk = tet_gradient(X, tets_.rest[t], 0.0, 1.0);
     for (int k = 0; k < 4; ++k) {
-      g_mu.segment<3>(3 * tets_[t][k]) += gm.segment<3>(3 * k);
-      g_kappa.segment<3>(3 * tets_[t][k]) += gk.segment<3>(3 * k);
+      g_mu.segment<3>(3 * tets_.nodes[t][k]) += gm.segment<3>(3 * k);
+      g_kappa.segment<3>(3 * tets_.nodes[t][k]) += gk.segment<3>(3 * k);
     }
   }
 }
 
-void ElasticEnergy::hessian_pattern(std::vector<SparseEntry>& entries) const {
-  entries.reserve(entries.size() + 144 * tets_.size());
-  for (const auto& tet : tets_)
-    for (int b = 0; b < 4; ++b)
-      for (int j = 0; j < 3; ++j)
-        for (int a = 0; a < 4; ++a)
-          for (int i = 0; i < 3; ++i) entries.push_back({3 * tet[a] + i, 3 * tet[b] + j});
-}
+void ElasticEnergy::hessian_pattern(std::vector<SparseEntry>& entries) const { tets_.append_block_pattern(entries); }
 
 void ElasticEnergy::hessian_values(const VecX& x, const VecX& /*anchors*/, HessianMode mode, double* out) const {
   const bool project = mode == HessianMode::projected;
   const size_t parallel_from = project ? kParallelTetsProjected : kParallelTetsExact;
-#pragma omp parallel for schedule(static) if (rest_.size() > parallel_from)
+#pragma omp parallel for schedule(static) if (tets_.rest.size() > parallel_from)
   for (int t = 0; t < num_tets(); ++t) {
-    const Mat12 K = tet_hessian(corners(x, t), rest_[t], mu_, kappa_, project);
+    const Mat12 K = tet_hessian(tets_.corners(x, t), tets_.rest[t], mu_, kappa_, project);
     Eigen::Map<Mat12>(out + 144 * static_cast<size_t>(t)) = K;  // column-major = the pattern's order
   }
 }
 
 void ElasticEnergy::hessian_directional_values(const VecX& x, const VecX& /*anchors*/, const VecX& v, double* out) const {
-#pragma omp parallel for schedule(static) if (rest_.size() > kParallelTetsDirectional)
+#pragma omp parallel for schedule(static) if (tets_.rest.size() > kParallelTetsDirectional)
   for (int t = 0; t < num_tets(); ++t) {
-    const Mat12 dK = tet_hessian_directional(corners(x, t), corners(v, t), rest_[t], mu_, kappa_);
+    const Mat12 dK = tet_hessian_directional(tets_.corners(x, t), tets_.corners(v, t), tets_.rest[t], mu_, kappa_);
     Eigen::Map<Mat12>(out + 144 * static_cast<size_t>(t)) = dK;
   }
 }

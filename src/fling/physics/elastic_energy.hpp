@@ -7,6 +7,7 @@
 #include "fling/mesh/tet_mesh.hpp"
 #include "fling/physics/energy_term.hpp"
 #include "fling/physics/neo_hookean.hpp"
+#include "fling/physics/tet_elements.hpp"
 
 namespace fling {
 
@@ -28,15 +29,12 @@ class ElasticEnergy final : public EnergyTerm {
   /// (0, 1). For material identification (ident/parameter_sensitivity.hpp). @param x admissible (no inverted tet)
   void add_parameter_gradients(const VecX& x, VecX& g_mu, VecX& g_kappa) const;
 
-  int num_tets() const { return static_cast<int>(rest_.size()); }
+  int num_tets() const { return tets_.size(); }
   double mu() const { return mu_; }
   double kappa() const { return kappa_; }
 
  private:
-  Eigen::Matrix<double, 3, 4> corners(const VecX& x, int t) const;
-
-  std::vector<std::array<int, 4>> tets_;  ///< system node indices
-  std::vector<TetRest> rest_;
+  TetElements tets_;
   double mu_, kappa_;
 };
 

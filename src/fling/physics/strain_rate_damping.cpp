@@ -47,71 +47,45 @@ Mat3 positive_part(const Mat3& S) {
 
 }  // namespace
 
-StrainRateDamping::StrainRateDamping(const TetMesh& mesh, double viscosity, int node_offset) : eta_(viscosity) {
+StrainRateDamping::StrainRateDamping(const TetMesh& mesh, double viscosity, int node_offset)
+    : tets_(mesh, node_offset), eta_(viscosity) {
   FLING_CHECK(viscosity > 0 && std::isfinite(viscosity), "", "material/strain_rate_viscosity",
               std::to_string(viscosity), "must be a finite number > 0 (Pa·s)");
-  tets_.resize(mesh.num_tets());
-  rest_.resize(mesh.num_tets());
-  for (int t = 0; t < mesh.num_tets(); ++t) {
-    Vec3 c[4];
-    for (int k = 0; k < 4; ++k) {
-      tets_[t][k] = mesh.tets(t, k) + node_offset;
-      c[k] = mesh.rest.row(mesh.tets(t, k)).transpose();
-    }
-    rest_[t] = make_tet_rest(c[0], c[1], c[2], c[3]);
-  }
 }
 
-Eigen::Matrix<double, 3, 4> StrainRateDamping::corners(const VecX& x, int t) const {
-  Eigen::Matrix<double, 3, 4> X;
-  for (int k = 0; k < 4; ++k) X.col(k) = x.segment<3>(3 * tets_[t][k]);
-  return X;
-}
-
-Mat3 StrainRateDamping::deformation(const VecX& x, int t) const { return corners(x, t) * rest_[t].shape_gradients; }
-
-void StrainRateDamping::scatter(int t, const Eigen::Matrix<double, 3, 4>& f, double scale, VecX& out) const {
-  for (int k = 0; k < 4; ++k) out.segment<3>(3 * tets_[t][k]) += scale * f.col(k);
-}
+Mat3 StrainRateDamping::deformation(const VecX& x, int t) const { return tets_.corners(x, t) * tets_.rest[t].shape_gradients; }
 
 void StrainRateDamping::add_strain(const VecX& x, double w, TetStrains& lag) const {
-  if (lag.empty()) lag.assign(tets_.size(), Mat3::Zero());
-  assert(lag.size() == tets_.size());
+  if (lag.empty()) lag.assign(static_cast<size_t>(tets_.size()), Mat3::Zero());
+  assert(lag.size() == static_cast<size_t>(tets_.size()));
   for (int t = 0; t < num_tets(); ++t) lag[t] += w * green_strain(deformation(x, t));
 }
 
 double StrainRateDamping::value(const VecX& x, double w0, const TetStrains& lag) const {
-  assert(w0 > 0 && lag.size() == tets_.size());
+  assert(w0 > 0 && lag.size() == static_cast<size_t>(tets_.size()));
   double sum = 0.0;
   for (int t = 0; t < num_tets(); ++t)
-    sum += rest_[t].volume * (w0 * green_strain(deformation(x, t)) + lag[t]).squaredNorm();
+    sum += tets_.rest[t].volume * (w0 * green_strain(deformation(x, t)) + lag[t]).squaredNorm();
   return 0.5 * eta_ / w0 * sum;
 }
 
 void StrainRateDamping::add_gradient(const VecX& x, double w0, const TetStrains& lag, VecX& g) const {
-  assert(lag.size() == tets_.size());
+  assert(lag.size() == static_cast<size_t>(tets_.size()));
   for (int t = 0; t < num_tets(); ++t) {
     const Mat3 F = deformation(x, t);
     const Mat3 rate = w0 * green_strain(F) + lag[t];
     const Mat3 P = F * rate;  // ∂Ψ_t/∂F / (η V)
-    scatter(t, P * rest_[t].shape_gradients.transpose(), eta_ * rest_[t].volume, g);
+    tets_.scatter(t, P * tets_.rest[t].shape_gradients.transpose(), eta_ * tets_.rest[t].volume, g);
   }
 }
 
-void StrainRateDamping::hessian_pattern(std::vector<SparseEntry>& entries) const {
-  entries.reserve(entries.size() + 144 * tets_.size());
-  for (const auto& tet : tets_)
-    for (int b = 0; b < 4; ++b)
-      for (int j = 0; j < 3; ++j)
-        for (int a = 0; a < 4; ++a)
-          for (int i = 0; i < 3; ++i) entries.push_back({3 * tet[a] + i, 3 * tet[b] + j});
-}
+void StrainRateDamping::hessian_pattern(std::vector<SparseEntry>& entries) const { tets_.append_block_pattern(entries); }
 
 void StrainRateDamping::hessian_values(const VecX& x, double w0, const TetStrains& lag, HessianMode mode,
                                        double* out) const {
-  assert(lag.size() == tets_.size());
+  assert(lag.size() == static_cast<size_t>(tets_.size()));
   for (int t = 0; t < num_tets(); ++t) {
-    const Eigen::Matrix<double, 4, 3>& G = rest_[t].shape_gradients;
+    const Eigen::Matrix<double, 4, 3>& G = tets_.rest[t].shape_gradients;
     const Mat3 F = deformation(x, t);
     Mat3 rate = w0 * green_strain(F) + lag[t];
     if (mode == HessianMode::projected) rate = positive_part(rate);
@@ -119,22 +93,22 @@ void StrainRateDamping::hessian_values(const VecX& x, double w0, const TetStrain
     Mat12 H = w0 * (B.transpose() * B);
     add_geometric(G, rate, 1.0, H);
     Eigen::Map<Mat12> block(out);
-    block = (eta_ * rest_[t].volume) * H;  // column-major, the pattern's order
+    block = (eta_ * tets_.rest[t].volume) * H;  // column-major, the pattern's order
     out += 144;
   }
 }
 
 void StrainRateDamping::tensor_values(const VecX& x, double w0, const VecX& lambda, double* out) const {
   for (int t = 0; t < num_tets(); ++t) {
-    const Eigen::Matrix<double, 4, 3>& G = rest_[t].shape_gradients;
+    const Eigen::Matrix<double, 4, 3>& G = tets_.rest[t].shape_gradients;
     const Mat3 F = deformation(x, t);
-    const Mat3 Lambda = corners(lambda, t) * G;
+    const Mat3 Lambda = tets_.corners(lambda, t) * G;
     const Voigt12 B = symmetric_derivatives(F, G), C = symmetric_derivatives(Lambda, G);
     Mat12 T = B.transpose() * C;
     T += T.transpose().eval();
     add_geometric(G, symmetric_part(F.transpose() * Lambda), 1.0, T);
     Eigen::Map<Mat12> block(out);
-    block = (eta_ * rest_[t].volume * w0) * T;
+    block = (eta_ * tets_.rest[t].volume * w0) * T;
     out += 144;
   }
 }
@@ -142,10 +116,10 @@ void StrainRateDamping::tensor_values(const VecX& x, double w0, const VecX& lamb
 void StrainRateDamping::lag_tensor_values(const VecX& x, const VecX& x_lag, double w, const VecX& lambda,
                                           double* cross, double* own) const {
   for (int t = 0; t < num_tets(); ++t) {
-    const Eigen::Matrix<double, 4, 3>& G = rest_[t].shape_gradients;
+    const Eigen::Matrix<double, 4, 3>& G = tets_.rest[t].shape_gradients;
     const Mat3 F = deformation(x, t);
-    const Mat3 Lambda = corners(lambda, t) * G;
-    const double scale = eta_ * rest_[t].volume * w;
+    const Mat3 Lambda = tets_.corners(lambda, t) * G;
+    const double scale = eta_ * tets_.rest[t].volume * w;
     Eigen::Map<Mat12> c(cross);
     c = scale * (symmetric_derivatives(Lambda, G).transpose() * symmetric_derivatives(deformation(x_lag, t), G));
     Mat12 geometric = Mat12::Zero();
@@ -160,30 +134,30 @@ void StrainRateDamping::lag_tensor_values(const VecX& x, const VecX& x_lag, doub
 void StrainRateDamping::add_lag_product(const VecX& x, const VecX& x_lag, double w, const VecX& v, double scale,
                                         VecX& out, bool transpose) const {
   for (int t = 0; t < num_tets(); ++t) {
-    const Eigen::Matrix<double, 4, 3>& G = rest_[t].shape_gradients;
+    const Eigen::Matrix<double, 4, 3>& G = tets_.rest[t].shape_gradients;
     const Mat3 F = deformation(x, t);
     const Mat3 F_lag = deformation(x_lag, t);
-    const Mat3 dF = corners(v, t) * G;
+    const Mat3 dF = tets_.corners(v, t) * G;
     const Mat3 P = transpose ? Mat3(F_lag * symmetric_part(F.transpose() * dF))
                              : Mat3(F * symmetric_part(F_lag.transpose() * dF));
-    scatter(t, P * G.transpose(), scale * w * eta_ * rest_[t].volume, out);
+    tets_.scatter(t, P * G.transpose(), scale * w * eta_ * tets_.rest[t].volume, out);
   }
 }
 
 void StrainRateDamping::lag_block_values(const VecX& x, const VecX& x_lag, double w, double* out) const {
   for (int t = 0; t < num_tets(); ++t) {
-    const Eigen::Matrix<double, 4, 3>& G = rest_[t].shape_gradients;
+    const Eigen::Matrix<double, 4, 3>& G = tets_.rest[t].shape_gradients;
     Eigen::Map<Mat12> block(out);
-    block = (eta_ * rest_[t].volume * w) *
+    block = (eta_ * tets_.rest[t].volume * w) *
             (symmetric_derivatives(deformation(x, t), G).transpose() * symmetric_derivatives(deformation(x_lag, t), G));
     out += 144;
   }
 }
 
 double StrainRateDamping::dissipation(const TetStrains& rate) const {
-  assert(rate.size() == tets_.size());
+  assert(rate.size() == static_cast<size_t>(tets_.size()));
   double sum = 0.0;
-  for (int t = 0; t < num_tets(); ++t) sum += rest_[t].volume * rate[t].squaredNorm();
+  for (int t = 0; t < num_tets(); ++t) sum += tets_.rest[t].volume * rate[t].squaredNorm();
   return 0.5 * eta_ * sum;
 }
 

@@ -16,7 +16,7 @@
 
 #include "fling/mesh/tet_mesh.hpp"
 #include "fling/physics/energy_term.hpp"
-#include "fling/physics/neo_hookean.hpp"
+#include "fling/physics/tet_elements.hpp"
 
 namespace fling {
 
@@ -29,7 +29,7 @@ class StrainRateDamping {
   StrainRateDamping(const TetMesh& mesh, double viscosity, int node_offset = 0);
 
   double viscosity() const { return eta_; }
-  int num_tets() const { return static_cast<int>(tets_.size()); }
+  int num_tets() const { return tets_.size(); }
 
   /// lag[t] += w · E_t(x) (the lagged part L of Ė, one state at a time); an empty `lag` starts at zero.
   void add_strain(const VecX& x, double w, TetStrains& lag) const;
@@ -64,11 +64,8 @@ class StrainRateDamping {
 
  private:
   Mat3 deformation(const VecX& x, int t) const;
-  Eigen::Matrix<double, 3, 4> corners(const VecX& x, int t) const;
-  void scatter(int t, const Eigen::Matrix<double, 3, 4>& f, double scale, VecX& out) const;
 
-  std::vector<std::array<int, 4>> tets_;  ///< system node indices
-  std::vector<TetRest> rest_;
+  TetElements tets_;
   double eta_;
 };
 

@@ -13,6 +13,7 @@
 
 #include "fling/mesh/tet_mesh.hpp"
 #include "fling/physics/energy_term.hpp"
+#include "fling/physics/tet_elements.hpp"
 
 namespace fling {
 
@@ -33,7 +34,7 @@ class ViscousDamping {
   void add_product(const VecX& v, VecX& out) const;
 
  private:
-  std::vector<std::array<int, 4>> tets_;
+  TetElements tets_;
   std::vector<Eigen::Matrix4d> blocks_;  ///< η V G Gᵀ per tet (the 12×12 block is this ⊗ I₃)
   double eta_;
 };
