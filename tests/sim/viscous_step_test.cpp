@@ -84,8 +84,11 @@ TEST_P(ViscousStep, BlocksMatchFiniteDifferencesOfTheResidual) {
     EXPECT_TRUE(r.passes(1e-6)) << "lag " << l << ": " << r.summary();
     const MatX I = MatX::Identity(bar.x0.size(), bar.x0.size());
     MatX product = MatX::Zero(I.rows(), I.cols());
-    model.add_lag_block_times(l, I, 1.0, product);
+    model.add_lag_block_times(state_ptrs, l, I, 1.0, product, false);
     EXPECT_LT((product - MatX(B)).norm(), 1e-12 * product.norm()) << "lag " << l;
+    VecX column = VecX::Zero(I.rows());
+    model.add_lag_block_times(state_ptrs, l, VecX(I.col(5)), 1.0, column, true);  // D symmetric: Bᵀ = B
+    EXPECT_LT((column - MatX(B).col(5)).norm(), 1e-12 * product.norm()) << "lag " << l;
   }
   EXPECT_NE(model.viscous_weight(1), 0.0);
 }

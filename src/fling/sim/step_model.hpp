@@ -55,12 +55,9 @@ class StepModel {
   /// The lagged part L = Σ_{l≥1} (b_l/h) E(x_{i+1−l}) of the strain rate, with states[l] = x_{i+1−l}
   /// (states[0] unused); empty without strain-rate damping.
   void strain_rate_lag(std::span<const VecX* const> states, TetStrains& lag) const;
-  /// out += scale · B_l · in, B_l = ∂g/∂x_{i+1−l} = (c_l/h²) M + (b_l/h) D (l = 1…k). @param in #x × m
-  /// Without strain-rate damping only (its lag blocks depend on the states: the overload below).
-  void add_lag_block_times(int l, const MatX& in, double scale, MatX& out) const;
-  void add_lag_block_times(int l, const VecX& in, double scale, VecX& out) const;
-  /// out += scale · B_l · in (`transpose`: B_lᵀ · in) for the step whose states are states[0] = x_{i+1},
-  /// states[l] = x_{i+1−l}: the constant part above plus, with strain-rate damping, ∂∇Ψ/∂x_{i+1−l}.
+  /// out += scale · B_l · in (`transpose`: B_lᵀ · in), B_l = ∂g/∂x_{i+1−l} = (c_l/h²) M + (b_l/h) D (l = 1…k)
+  /// plus, with strain-rate damping, ∂∇Ψ/∂x_{i+1−l}, for the step whose states are states[0] = x_{i+1},
+  /// states[l] = x_{i+1−l}. @param in #x × m
   void add_lag_block_times(std::span<const VecX* const> states, int l, const MatX& in, double scale, MatX& out,
                            bool transpose) const;
   void add_lag_block_times(std::span<const VecX* const> states, int l, const VecX& in, double scale, VecX& out,
@@ -99,6 +96,10 @@ class StepModel {
   std::vector<VecX> lag_mass_;
   VecX mass_over_h2_;
   double force_scale_;
+  /// The constant part alone (no strain-rate damping).
+  void add_lag_block_times(int l, const MatX& in, double scale, MatX& out) const;
+  void add_lag_block_times(int l, const VecX& in, double scale, VecX& out) const;
+
   bool has_viscosity_ = false;
   SpMat viscous_;
   std::vector<double> viscous_weight_;
