@@ -23,6 +23,16 @@ void add_strain_rate_hessian(const StepModel& model, const VecX& x, double w0, c
   for (size_t e = 0; e < slots.size(); ++e) values[slots[e]] += scratch.values[e];
 }
 
+/// matrix := (c_l/h²) M + (b_l/h) D, the lag block's part that does not depend on the states.
+void fill_constant_lag_block(const StepModel& model, int l, SpMat& matrix) {
+  assert(matrix.nonZeros() == model.viscous_matrix().nonZeros());
+  const SpMat& D = model.viscous_matrix();
+  Eigen::Map<VecX>(matrix.valuePtr(), matrix.nonZeros()) =
+      model.viscous_weight(l) * Eigen::Map<const VecX>(D.valuePtr(), D.nonZeros());
+  const std::vector<int>& diagonal = model.pattern().diagonal_slots();
+  for (size_t r = 0; r < diagonal.size(); ++r) matrix.valuePtr()[diagonal[r]] += model.lag_mass(l)[static_cast<Eigen::Index>(r)];
+}
+
 }  // namespace
 
 StepModel::StepModel(MechanicalSystem system, BdfScheme scheme, double time_step, NewtonOptions options)
@@ -131,21 +141,13 @@ void StepModel::add_strain_rate_tensor_terms(std::span<const VecX* const> states
 
 void StepModel::lag_block(int l, SpMat& matrix) const {
   require_constant_lag_blocks("direct collocation (Ipopt)");
-  assert(matrix.nonZeros() == viscous_.nonZeros());
-  const double w = viscous_weight(l);
-  Eigen::Map<VecX>(matrix.valuePtr(), matrix.nonZeros()) = w * Eigen::Map<const VecX>(viscous_.valuePtr(), viscous_.nonZeros());
-  const std::vector<int>& diagonal = pattern_->diagonal_slots();
-  for (size_t r = 0; r < diagonal.size(); ++r) matrix.valuePtr()[diagonal[r]] += lag_mass(l)[static_cast<Eigen::Index>(r)];
+  fill_constant_lag_block(*this, l, matrix);
 }
 
 void StepModel::lag_block(std::span<const VecX* const> states, int l, SpMat& matrix) const {
-  if (!has_strain_rate_damping()) return lag_block(l, matrix);
-  assert(matrix.nonZeros() == pattern_->hessian_structure().nonZeros());
+  fill_constant_lag_block(*this, l, matrix);
+  if (!has_strain_rate_damping()) return;
   double* values = matrix.valuePtr();
-  const double w = viscous_weight(l);
-  Eigen::Map<VecX>(values, matrix.nonZeros()) = w * Eigen::Map<const VecX>(viscous_.valuePtr(), viscous_.nonZeros());
-  const std::vector<int>& diagonal = pattern_->diagonal_slots();
-  for (size_t r = 0; r < diagonal.size(); ++r) values[diagonal[r]] += lag_mass(l)[static_cast<Eigen::Index>(r)];
   const double rate = rate_weight_[static_cast<size_t>(l)];
   if (rate == 0.0) return;
   const std::vector<int>& slots = pattern_->strain_rate_slots();
