@@ -7,6 +7,8 @@
 #include "fling/core/error.hpp"
 #include "fling/core/finite_diff.hpp"
 #include "fling/mesh/box_mesh.hpp"
+#include "fling/physics/strain_rate_damping.hpp"
+#include "fling/physics/viscous_damping.hpp"
 #include "fling/sim/rollout.hpp"
 #include "support/systems.hpp"
 
@@ -185,6 +187,12 @@ TEST(Step, ConvergedAtAnUnstableEquilibriumIsNotDifferentiable) {
   const Trajectory t = rollout(model, hist, step_anchors, keep);
   EXPECT_EQ(t.failed_step, 0);
   EXPECT_NE(t.failure_message(1.0).find("unstable_solution"), std::string::npos) << t.failure_message(1.0);
+  // Factored afterwards (a line search's accepted candidate), the plain rollout fails there the same way.
+  Trajectory later = rollout(model, hist, step_anchors);
+  EXPECT_FALSE(factor_trajectory(model, step_anchors, later));
+  EXPECT_EQ(later.failed_step, 0);
+  EXPECT_EQ(later.failure_message(1.0), t.failure_message(1.0));
+  EXPECT_EQ(later.states.size(), t.states.size());
 }
 
 // With branch selection (the default) the same step meets the saddle's negative curvature, takes the step as
@@ -333,6 +341,57 @@ TEST(Step, ARolloutInRecycledStepDataIsTheFreshOneAndReusesIt) {
     ASSERT_TRUE(t.ok());
     EXPECT_EQ(pool.size(), anchors.size());
     for (size_t i = 0; i < anchors.size(); ++i) EXPECT_EQ(t.data[i].model, &other);
+  }
+}
+
+// A plain rollout given its step data afterwards (factor_trajectory: what a line search does for the one
+// candidate it accepts) is the kept rollout bit for bit — states, residuals, matrices, factors, counters —
+// with Kelvin–Voigt and strain-rate damping (whose lags the step's matrix reads) and both backends.
+TEST(Step, APlainRolloutFactoredAfterwardsIsTheKeptOne) {
+  SmallBar s;
+  for (const auto kind : {LinearSolverKind::eigen_ldlt, LinearSolverKind::cholmod_supernodal}) {
+    NewtonOptions options;
+    options.linear_solver = kind;
+    MechanicalSystem system = elastic_body(s.mesh, s.spec);
+    system.viscosity = std::make_shared<const ViscousDamping>(s.mesh, 2.0);
+    system.strain_rate_damping = std::make_shared<const StrainRateDamping>(s.mesh, 50.0);
+    const StepModel model(std::move(system), BdfScheme::bdf2(), 0.025, options);
+    const History start = history_at_rest(flatten(s.mesh.rest), model.scheme());
+    std::vector<VecX> anchors;
+    for (int i = 0; i < 8; ++i)
+      anchors.push_back(rest_anchors(s.mesh, s.spec) + VecX::Constant(3 * s.spec.clamped.size(), 0.004 * (i + 1)));
+    RolloutOptions keep;
+    keep.keep_step_data = true;
+    const Trajectory kept = rollout(model, start, anchors, keep);
+    ASSERT_TRUE(kept.ok());
+
+    Trajectory plain = rollout(model, start, anchors);
+    EXPECT_TRUE(plain.data.empty());
+    std::vector<StepData> pool;
+    Trajectory other = rollout(model, start, std::vector<VecX>(anchors.rbegin(), anchors.rend()), keep);
+    recycle_step_data(other, pool);  // buffers full of another trajectory's values
+    ASSERT_TRUE(factor_trajectory(model, anchors, plain, &pool));
+    EXPECT_TRUE(pool.empty());
+    ASSERT_EQ(plain.data.size(), kept.data.size());
+    for (size_t i = 0; i < anchors.size(); ++i) {
+      const StepData& d = plain.data[i];
+      const StepData& k = kept.data[i];
+      EXPECT_EQ(plain.states[i + 1], kept.states[i + 1]) << model.linear_solver_name() << " step " << i;
+      EXPECT_EQ(d.x, k.x);
+      EXPECT_EQ(d.g, k.g);
+      EXPECT_EQ(d.residual_norm, k.residual_norm);
+      EXPECT_TRUE(d.factor_exact_at_x);
+      EXPECT_EQ(MatX(d.dg_dx), MatX(k.dg_dx));
+      EXPECT_EQ(plain.steps[i].factorizations, kept.steps[i].factorizations);
+      EXPECT_EQ(d.factorizations, k.factorizations);
+      EXPECT_EQ(d.iterations, k.iterations);
+      const VecX rhs = VecX::LinSpaced(d.x.size(), -1.0, 2.0);
+      VecX y, y_kept;
+      d.factor->solve(rhs, y);
+      k.factor->solve(rhs, y_kept);
+      EXPECT_EQ(y, y_kept) << model.linear_solver_name() << " step " << i;
+    }
+    EXPECT_THROW(factor_trajectory(model, anchors, plain), InputError) << "it has its step data already";
   }
 }
 

@@ -173,7 +173,8 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
             const double actual = result.objective - value;
             return actual > 0 && actual >= options.armijo * expected(alpha);
           },
-          result, &spare_step_data);
+          [&](Candidate& c) { return keep_step_data(problem, c.controls, c.trajectory, &spare_step_data); }, result,
+          &spare_step_data);
       rollouts += step.rollouts;
       if (step.accepted) {
         const double alpha = step.alpha, previous = step.previous_objective;

@@ -152,19 +152,31 @@ void start_forward_pass(const Trajectory& nominal, int num_steps, Trajectory& ne
   new_traj.states.push_back(nominal.states[0]);
 }
 
+StepData take_forward_scratch(const Problem& problem, std::vector<StepData>* recycled) {
+  if (recycled && !recycled->empty() && recycled->back().model == problem.model.get()) {
+    StepData data = std::move(recycled->back());
+    recycled->pop_back();
+    return data;
+  }
+  return StepData(*problem.model);
+}
+
+void return_forward_scratch(StepData&& scratch, std::vector<StepData>* recycled) {
+  if (recycled) recycled->push_back(std::move(scratch));
+}
+
 bool forward_step(const Problem& p, int i, const MatX& new_U, RobotPointsData& points, VecX& previous_anchors,
-                  Trajectory& new_traj, std::vector<StepData>* recycled) {
+                  Trajectory& new_traj, StepData& data) {
   const int hist = p.model->scheme().history_size();
   if (i > 0) previous_anchors = points.a;
   robot_points_forward(*p.points, new_U.row(i).transpose(), points);
   std::vector<const VecX*> history(hist);
   for (int j = 0; j < hist; ++j) history[j] = &new_traj.state(i - j);
-  StepData& data = add_step_data(*p.model, recycled, new_traj.data);
   // From the usual start (the extrapolation), as rollout() does: the nominal trajectory was made the same
   // way, so unchanged controls reproduce it bit for bit, and every accepted trajectory is the one a replay
   // of its controls gives. (A warm start from the nominal state held branches of the sheet's step that the
   // usual start does not reach: a two-arm toss replayed 3.8 cm away, docs/experiments.md.)
-  solve_step(*p.model, history, points.a, data, true, nullptr, i > 0 ? &previous_anchors : nullptr);
+  solve_step(*p.model, history, points.a, data, false, nullptr, i > 0 ? &previous_anchors : nullptr);
   new_traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status, data.factorizations});
   if (data.status != StepStatus::converged) {
     new_traj.failed_step = i;
@@ -181,13 +193,16 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
   start_forward_pass(traj, n, new_traj);
   RobotPointsData points(*p.points);
   VecX previous_anchors;  // the last step's: where a branch choice's half steps start (as in rollout())
-  for (int i = 0; i < n; ++i) {
+  StepData scratch = take_forward_scratch(p, recycled);
+  bool ok = true;
+  for (int i = 0; i < n && ok; ++i) {
     const VecX dz = stage_state(L, new_traj, new_U, p.initial_controls, p.control_before_start, i) -
                     stage_state(L, traj, U, p.initial_controls, p.control_before_start, i);
     new_U.row(i) = (U.row(i).transpose() + alpha * bp.k[i] + bp.K[i] * dz).transpose();
-    if (!forward_step(p, i, new_U, points, previous_anchors, new_traj, recycled)) return false;
+    ok = forward_step(p, i, new_U, points, previous_anchors, new_traj, scratch);
   }
-  return true;
+  return_forward_scratch(std::move(scratch), recycled);
+  return ok;
 }
 
 }  // namespace fling

@@ -62,9 +62,9 @@ bool backward_pass(const Problem& problem, const StageLayout& layout, Trajectory
                    const std::vector<StageTransition>& transitions, double lambda, bool second_order,
                    SweepWorkspace& w, BackwardPass& out);
 
-/// The forward pass of Eq. 32: ū_i = u_i + α k_i + K_i (z̄_i − z_i), each step simulated with ū_i (in step data
-/// from `recycled` where it has some: RolloutOptions::recycled). Returns false when a step fails (the
-/// candidate is rejected).
+/// The forward pass of Eq. 32: ū_i = u_i + α k_i + K_i (z̄_i − z_i), each step simulated with ū_i, without
+/// step data (keep_step_data gives an accepted candidate its own; the scratch of the steps comes from
+/// `recycled` and goes back there). Returns false when a step fails (the candidate is rejected).
 bool forward_pass(const Problem& problem, const StageLayout& layout, const Trajectory& traj, const MatX& U,
                   const BackwardPass& bp, double alpha, Trajectory& new_traj, MatX& new_U,
                   std::vector<StepData>* recycled = nullptr);
@@ -72,10 +72,15 @@ bool forward_pass(const Problem& problem, const StageLayout& layout, const Traje
 /// A forward pass's empty trajectory: the nominal's start (x_0 and the history before it), room for n steps.
 void start_forward_pass(const Trajectory& nominal, int num_steps, Trajectory& new_traj);
 
+/// A forward pass's step scratch: the back of `recycled` when it has data of the problem's model, else fresh.
+/// Return it with `return_forward_scratch`.
+StepData take_forward_scratch(const Problem& problem, std::vector<StepData>* recycled);
+void return_forward_scratch(StepData&& scratch, std::vector<StepData>* recycled);
+
 /// One step of a forward pass: x_{i+1} from the history in new_traj and the control new_U.row(i), started as
-/// rollout() starts it (so unchanged controls reproduce the nominal trajectory bit for bit). False when the
-/// step fails (new_traj.failed_step set).
+/// rollout() starts it (so unchanged controls reproduce the nominal trajectory bit for bit), solved in
+/// `scratch`. False when the step fails (new_traj.failed_step set).
 bool forward_step(const Problem& problem, int i, const MatX& new_U, RobotPointsData& points, VecX& previous_anchors,
-                  Trajectory& new_traj, std::vector<StepData>* recycled = nullptr);
+                  Trajectory& new_traj, StepData& scratch);
 
 }  // namespace fling

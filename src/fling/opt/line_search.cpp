@@ -28,8 +28,8 @@ bool Damping::grow(double by) {
 }
 
 LineSearchStep backtracking_line_search(const Problem& problem, int halvings, const CandidateMaker& make,
-                                        const DecreaseTest& sufficient, SolveResult& result,
-                                        std::vector<StepData>* recycled) {
+                                        const DecreaseTest& sufficient, const CandidateKeeper& keep,
+                                        SolveResult& result, std::vector<StepData>* recycled) {
   LineSearchStep step;
   Candidate candidate;
   double alpha = 1.0;
@@ -44,7 +44,7 @@ LineSearchStep backtracking_line_search(const Problem& problem, int halvings, co
       value += spline_terms_value(problem, candidate.knots, &spline_terms);
       terms.insert(terms.end(), spline_terms.begin(), spline_terms.end());
     }
-    if (!sufficient(alpha, value)) continue;
+    if (!sufficient(alpha, value) || !keep(candidate)) continue;
     step.accepted = true;
     step.alpha = alpha;
     step.previous_objective = result.objective;

@@ -49,16 +49,19 @@ struct LineSearchStep {
 
 /// Makes the candidate at step length α; false when its rollout failed (the candidate is rejected).
 using CandidateMaker = std::function<bool(double alpha, Candidate& candidate)>;
+/// Makes an accepted candidate's rollout ready for the derivatives (its step data: keep_step_data); false
+/// when that fails (the candidate is rejected after all). Rejected candidates never need it.
+using CandidateKeeper = std::function<bool(Candidate& candidate)>;
 /// The solver's sufficient-decrease test of a candidate at α with objective O(α).
 using DecreaseTest = std::function<bool(double alpha, double objective)>;
 
-/// Tries α = 1, ½, ¼, … (`halvings` candidates); the first candidate that `sufficient` accepts becomes
-/// result's iterate (controls, knots, trajectory, objective, term values). With `recycled`, the step data of
+/// Tries α = 1, ½, ¼, … (`halvings` candidates); the first candidate that `sufficient` accepts and `keep`
+/// makes ready becomes result's iterate (controls, knots, trajectory, objective, term values). With `recycled`, the step data of
 /// each rejected candidate and of the iterate an accepted one replaces go there, for `make`'s next rollouts
 /// (RolloutOptions::recycled).
 LineSearchStep backtracking_line_search(const Problem& problem, int halvings, const CandidateMaker& make,
-                                        const DecreaseTest& sufficient, SolveResult& result,
-                                        std::vector<StepData>* recycled = nullptr);
+                                        const DecreaseTest& sufficient, const CandidateKeeper& keep,
+                                        SolveResult& result, std::vector<StepData>* recycled = nullptr);
 
 /// The log entry of an accepted step (the iterate's own fields — objective, gradient — come later).
 IterationLog accepted_step_log(double lambda, double alpha, bool exact_hessian, int rollouts, double solve_seconds,

@@ -234,11 +234,12 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
             const VecX v = u + alpha * direction;
             c.controls = map.controls(v);
             if (map.is_spline()) c.knots = map.unflatten(v);
-            c.trajectory = simulate(problem, c.controls, true, &spare_step_data);
+            c.trajectory = simulate(problem, c.controls, false);
             return c.trajectory.ok();
           },
           [&](double alpha, double value) { return value <= result.objective + options.armijo * alpha * slope; },
-          result, &spare_step_data);
+          [&](Candidate& c) { return keep_step_data(problem, c.controls, c.trajectory, &spare_step_data); }, result,
+          &spare_step_data);
       rollouts += step.rollouts;
       if (step.accepted) {
         const double alpha = step.alpha;

@@ -20,6 +20,10 @@ Trajectory simulate(const Problem& problem, const MatX& U, bool keep_step_data, 
   return rollout(*problem.model, problem.initial_history, control_anchors(problem, U), options);
 }
 
+bool keep_step_data(const Problem& problem, const MatX& U, Trajectory& traj, std::vector<StepData>* recycled) {
+  return factor_trajectory(*problem.model, control_anchors(problem, U), traj, recycled);
+}
+
 TrajectoryRef trajectory_ref(const Problem& problem, const Trajectory& traj, const MatX& U) {
   TrajectoryRef t;
   t.states = &traj.states;

@@ -46,6 +46,10 @@ std::vector<VecX> control_anchors(const Problem& problem, const MatX& U);
 Trajectory simulate(const Problem& problem, const MatX& U, bool keep_step_data,
                     std::vector<StepData>* recycled = nullptr);
 
+/// Gives `traj`, simulated for U without step data, the step data `simulate` with keep_step_data gives
+/// (factor_trajectory): false when a step's matrix is not positive definite, and `traj` fails there.
+bool keep_step_data(const Problem& problem, const MatX& U, Trajectory& traj, std::vector<StepData>* recycled = nullptr);
+
 /// What objective terms read of (trajectory, U). Valid while `traj` and `U` live.
 TrajectoryRef trajectory_ref(const Problem& problem, const Trajectory& traj, const MatX& U);
 

@@ -39,6 +39,34 @@ StepData& add_step_data(const StepModel& model, std::vector<StepData>* recycled,
   return data.back();
 }
 
+bool factor_trajectory(const StepModel& model, const std::vector<VecX>& anchors, Trajectory& trajectory,
+                       std::vector<StepData>* recycled) {
+  const int n = trajectory.num_steps();
+  FLING_CHECK(trajectory.ok() && trajectory.data.empty() && n <= static_cast<int>(anchors.size()), "", "trajectory",
+              "", "factor_trajectory needs a complete rollout without step data");
+  const int k = model.scheme().history_size();
+  std::vector<const VecX*> history(k);
+  trajectory.data.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < k; ++j) history[j] = &trajectory.state(i - j);
+    StepData& data = add_step_data(model, recycled, trajectory.data);
+    const StepStatus status = factor_step_solution(model, history, anchors[i], trajectory.states[i + 1], data);
+    StepRecord& record = trajectory.steps[i];
+    record.factorizations += data.factorizations;
+    data.iterations = record.iterations;
+    data.line_search_halvings = record.line_search_halvings;
+    data.factorizations = record.factorizations;
+    if (status != StepStatus::converged) {
+      record.status = status;
+      trajectory.failed_step = i;
+      trajectory.states.resize(i + 1);
+      trajectory.steps.resize(i + 1);
+      return false;
+    }
+  }
+  return true;
+}
+
 Trajectory rollout(const StepModel& model, const History& initial_history, const std::vector<VecX>& anchors,
                    const RolloutOptions& options) {
   const int k = model.scheme().history_size();

@@ -61,6 +61,14 @@ StepData& add_step_data(const StepModel& model, std::vector<StepData>* recycled,
 /// RolloutOptions::recycled; the trajectory keeps its states.
 void recycle_step_data(Trajectory& trajectory, std::vector<StepData>& pool);
 
+/// Gives `trajectory`, rolled out from `anchors` without keep_step_data, the step data a kept rollout has —
+/// bit for bit: each step's exact factorization at its solution — e.g. for the one candidate of a line search
+/// that is accepted, where the rejected ones never need theirs. A step whose matrix is not positive definite
+/// ends the trajectory there, as a kept rollout ends (failed_step, status unstable_solution). Each step's
+/// record counts the factorization. Returns trajectory.ok().
+bool factor_trajectory(const StepModel& model, const std::vector<VecX>& anchors, Trajectory& trajectory,
+                       std::vector<StepData>* recycled = nullptr);
+
 /// Runs anchors.size() steps. Stops at the first step whose Newton solve does not converge (recorded in
 /// failed_step; the states up to it are kept).
 Trajectory rollout(const StepModel& model, const History& initial_history, const std::vector<VecX>& anchors,

@@ -304,6 +304,16 @@ ChordResult chord_step(const IncrementalPotential& U, StepData& data, double& va
   return trial_residual <= opt.chord_contraction * previous_residual ? ChordResult::contracting : ChordResult::accepted;
 }
 
+/// Factorizes U's exact Hessian at data.x, a solution: what the implicit-function-theorem derivatives need.
+/// Not positive definite: data.status = unstable_solution.
+void factor_exact_at_x(const IncrementalPotential& U, StepData& data) {
+  U.hessian(data.x, HessianMode::exact, data, 0.0);
+  ++data.factorizations;
+  data.factor_valid = data.factor->factorize(data.dg_dx);
+  data.factor_exact_at_x = data.factor_valid;
+  if (!data.factor_valid) data.status = StepStatus::unstable_solution;
+}
+
 /// Minimizes U from data.x, whose value U(data.x) the caller has already evaluated (`value`). With
 /// `nonconvex`, stops at the first Hessian that is not positive definite and sets *nonconvex (data.x is
 /// then wherever Newton got to).
@@ -326,13 +336,7 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
   for (;;) {
     if (data.residual_norm <= tolerance || stagnated) {
       data.status = StepStatus::converged;
-      if (factor_at_solution) {
-        U.hessian(data.x, HessianMode::exact, data, 0.0);
-        ++data.factorizations;
-        data.factor_valid = data.factor->factorize(data.dg_dx);
-        data.factor_exact_at_x = data.factor_valid;
-        if (!data.factor_valid) data.status = StepStatus::unstable_solution;
-      }
+      if (factor_at_solution) factor_exact_at_x(U, data);
       return data.status;
     }
     if (data.iterations == opt.max_iterations) return data.status = StepStatus::max_iterations;
@@ -402,6 +406,25 @@ BdfScheme half_step_scheme(const BdfScheme& scheme, double h) {
   return half;
 }
 
+/// The potential of a step of size h with `scheme` from `history` to `anchors`; its targets (and the
+/// strain-rate damping's lag) live in data.
+IncrementalPotential step_potential(const StepModel& model, const BdfScheme& scheme, double h,
+                                    std::span<const VecX* const> history, const VecX& anchors, StepData& data) {
+  inertial_target(scheme, history, data.target);
+  const bool viscous = model.has_viscosity();
+  if (viscous) viscous_target(scheme, history, data.viscous_target);
+  const bool strain_rate = model.has_strain_rate_damping();
+  if (strain_rate) {  // L = Σ_{j≥1} (b_j/h) E(x_{i+1−j}) at this (maybe half) step's h
+    data.strain_rate_lag.clear();
+    for (size_t j = 1; j < scheme.b.size() && j <= history.size(); ++j)
+      model.system().strain_rate_damping->add_strain(*history[j - 1], scheme.b[j] / h, data.strain_rate_lag);
+  }
+  return IncrementalPotential{model,           scheme.inertia_weight(h),
+                              data.target,     anchors,
+                              viscous ? scheme.b[0] / h : 0.0, &data.viscous_target,
+                              strain_rate ? scheme.b[0] / h : 0.0, &data.strain_rate_lag};
+}
+
 struct StepCounts {
   int iterations = 0;
   int halvings = 0;
@@ -416,19 +439,7 @@ struct StepCounts {
 StepStatus solve_step_at(const StepModel& model, const BdfScheme& scheme, double h,
                          std::span<const VecX* const> history, const VecX& anchors, const VecX& previous_anchors,
                          int depth, StepData& data, bool factor_at_solution, const VecX* guess, StepCounts& counts) {
-  inertial_target(scheme, history, data.target);
-  const bool viscous = model.has_viscosity();
-  if (viscous) viscous_target(scheme, history, data.viscous_target);
-  const bool strain_rate = model.has_strain_rate_damping();
-  if (strain_rate) {  // L = Σ_{j≥1} (b_j/h) E(x_{i+1−j}) at this (maybe half) step's h
-    data.strain_rate_lag.clear();
-    for (size_t j = 1; j < scheme.b.size() && j <= history.size(); ++j)
-      model.system().strain_rate_damping->add_strain(*history[j - 1], scheme.b[j] / h, data.strain_rate_lag);
-  }
-  const IncrementalPotential U{model,           scheme.inertia_weight(h),
-                               data.target,     anchors,
-                               viscous ? scheme.b[0] / h : 0.0, &data.viscous_target,
-                               strain_rate ? scheme.b[0] / h : 0.0, &data.strain_rate_lag};
+  const IncrementalPotential U = step_potential(model, scheme, h, history, anchors, data);
   const auto start_value = [&]() {  // U at data.x, else at x_i (an inverted element at the start)
     double value = U.value(data.x);
     if (!std::isfinite(value)) {
@@ -493,6 +504,19 @@ StepStatus solve_step(const StepModel& model, std::span<const VecX* const> histo
   data.line_search_halvings = counts.halvings;
   data.factorizations = counts.factorizations;
   return status;
+}
+
+StepStatus factor_step_solution(const StepModel& model, std::span<const VecX* const> history, const VecX& anchors,
+                                const VecX& x, StepData& data) {
+  const std::span<const VecX* const> used = history.first(static_cast<size_t>(model.scheme().history_size()));
+  const IncrementalPotential U = step_potential(model, model.scheme(), model.time_step(), used, anchors, data);
+  data.x = x;
+  U.gradient(data.x, data.g);
+  data.residual_norm = data.g.norm();
+  data.status = StepStatus::converged;
+  data.iterations = data.line_search_halvings = data.factorizations = 0;
+  factor_exact_at_x(U, data);
+  return data.status;
 }
 
 StepStatus solve_static_equilibrium(const StepModel& model, const VecX& guess, const VecX& anchors, StepData& data) {

@@ -153,6 +153,13 @@ StepStatus solve_step(const StepModel& model, std::span<const VecX* const> histo
                       StepData& data, bool factor_at_solution = false, const VecX* guess = nullptr,
                       const VecX* previous_anchors = nullptr);
 
+/// What solve_step with `factor_at_solution` leaves in data, for a step that was solved without it: x, g(x)
+/// and the factorization of the exact ∂g/∂x_{i+1} at x = `x`, the step's converged solution (from the same
+/// history and anchors) — bit for bit the same. Returns unstable_solution (as solve_step would have) when
+/// that matrix is not positive definite. data's counters count this factorization alone.
+StepStatus factor_step_solution(const StepModel& model, std::span<const VecX* const> history, const VecX& anchors,
+                                const VecX& x, StepData& data);
+
 /// Static equilibrium ∇W(x, a) = 0 (no inertia) from `guess`: proximal (heavily damped implicit) steps with a
 /// shrinking mass-weighted damping, then Newton on W; fails (not converged) when W has no minimum, e.g. a
 /// free body under gravity. data.iterations counts every Newton iteration.

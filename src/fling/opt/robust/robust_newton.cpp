@@ -89,9 +89,10 @@ SolveResult solve_robust_newton(const RobustProblem& problem, const MatX& U0, co
       alpha = 1;
       for (int k = 0; k <= halvings; ++k, alpha *= 0.5) {
         Uc = U + alpha * reshaped(step, n, nc);
-        candidate = robust_evaluate(problem, Uc, true);
+        candidate = robust_evaluate(problem, Uc, false);
         ++rollouts;
-        if (candidate.ok && candidate.objective <= e.objective + options.armijo * alpha * slope) {
+        if (candidate.ok && candidate.objective <= e.objective + options.armijo * alpha * slope &&
+            keep_step_data(problem, Uc, candidate)) {
           accepted = true;
           break;
         }

@@ -43,6 +43,20 @@ RobustEvaluation robust_evaluate(const RobustProblem& p, const MatX& U, bool kee
   return e;
 }
 
+bool keep_step_data(const RobustProblem& p, const MatX& U, RobustEvaluation& e) {
+  const int V = static_cast<int>(p.variants.size());
+  std::vector<char> ok(V, 0);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int v = 0; v < V; ++v) ok[v] = keep_step_data(p.variants[v], U, e.trajectories[v]);
+  for (int v = 0; v < V; ++v)
+    if (!ok[v]) {
+      e.ok = false;
+      e.failed_variant = v;
+      return false;
+    }
+  return true;
+}
+
 RobustDerivatives robust_derivatives(const RobustProblem& p, RobustEvaluation& e, const MatX& U, bool hessian) {
   const int V = static_cast<int>(p.variants.size());
   const Eigen::Index m = static_cast<Eigen::Index>(p.num_steps()) * p.num_controls();

@@ -38,6 +38,9 @@ struct RobustEvaluation {
   double objective = 0;                  ///< A + R
 };
 RobustEvaluation robust_evaluate(const RobustProblem& problem, const MatX& U, bool keep_step_data);
+/// Gives an evaluation made without step data every variant's (keep_step_data), for the derivatives: false
+/// (and e.ok false, e.failed_variant set) when some variant's step matrix is not positive definite.
+bool keep_step_data(const RobustProblem& problem, const MatX& U, RobustEvaluation& e);
 
 /// dO/dU (n·n_c) and, with `hessian`, the Gauss–Newton Hessian Σ_v w_v H_v + H_R (+ for the smooth maximum
 /// β (Σ_v w_v g_v g_vᵀ − ḡḡᵀ), the curvature of the aggregate itself, positive semi-definite). Requires an

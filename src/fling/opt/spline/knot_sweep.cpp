@@ -209,7 +209,9 @@ bool knot_forward_pass(const Problem& p, const StageLayout& L, const std::vector
   start_forward_pass(traj, n, new_traj);
   RobotPointsData points(*p.points);
   VecX previous_anchors, dz;
-  for (int i = 0; i < n; ++i) {
+  StepData scratch = take_forward_scratch(p, recycled);
+  bool ok = true;
+  for (int i = 0; i < n && ok; ++i) {
     const KnotStage& stage = stages[i];
     if (stage.new_knot) {
       dz.resize(L.size(i) + 4 * nc);
@@ -222,9 +224,10 @@ bool knot_forward_pass(const Problem& p, const StageLayout& L, const std::vector
     VecX u = VecX::Zero(nc);
     for (int r = 0; r < 4; ++r) u += stage.w[r] * spline.control_point(new_K, stage.first + r);
     new_U.row(i) = u.transpose();
-    if (!forward_step(p, i, new_U, points, previous_anchors, new_traj, recycled)) return false;
+    ok = forward_step(p, i, new_U, points, previous_anchors, new_traj, scratch);
   }
-  return true;
+  return_forward_scratch(std::move(scratch), recycled);
+  return ok;
 }
 
 }  // namespace fling
