@@ -15,6 +15,7 @@
 #include "fling/opt/full_newton_hessian.hpp"
 #include "fling/opt/gauss_newton.hpp"
 #include "fling/opt/linearization.hpp"
+#include "fling/opt/newton_solver.hpp"
 #include "fling/scene/scene_problem.hpp"
 
 namespace fling {
@@ -137,6 +138,50 @@ void StagewiseIteration(benchmark::State& state) {
 }
 
 // Arg: nodes along the rod (17: 68 nodes, 41: 1025, 101: 10100; run.sh runs 101 only with --full).
+/// The pendulum scenes (pendulum_hit_<hits>.json: a point mass, 7 joints, a control per step): a plain
+/// rollout of the solved plan against the dense Cholesky factorization of Newton's (n_t·n_c)² Hessian there,
+/// which every Newton direction needs: the floor of a Newton iteration in rollouts on these scenes
+/// (docs/benchmarks.md).
+struct PendulumFixture {
+  explicit PendulumFixture(int hits)
+      : scene(build_scene(read_scene(std::string(FLING_SOURCE_DIR) + "/scenes/pendulum_hit_" + std::to_string(hits) + ".json"))) {
+    bool held = false;
+    U = solve_newton(problem, scene_controls(scene, "", held)).controls;  // the plan: a swing, not the rest
+    Trajectory traj = simulate(problem, U, true);
+    const ObjectiveDerivatives d = objective_derivatives(problem, trajectory_ref(problem, traj, U), true);
+    const TrajectoryLinearization lin = linearize(problem, traj, U);
+    const std::vector<int> rows = hessian_state_rows(d);
+    H = gauss_newton_hessian(sensitivity_rows(problem, traj, lin, rows), rows, d);
+    H.diagonal().array() += 1e-6 * H.diagonal().cwiseAbs().mean();  // Newton's smallest λ
+  }
+  Scene scene;
+  Objective objective = scene_objective(scene);
+  Problem problem = build_problem(scene, objective);
+  MatX U, H;
+};
+
+PendulumFixture& pendulum(int hits) {
+  static std::map<int, std::unique_ptr<PendulumFixture>> fixtures;
+  auto& f = fixtures[hits];
+  if (!f) f = std::make_unique<PendulumFixture>(hits);
+  return *f;
+}
+
+void PendulumRollout(benchmark::State& state) {
+  PendulumFixture& f = pendulum(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(simulate(f.problem, f.U, false));
+  state.counters["n_t"] = f.problem.num_steps;
+}
+void PendulumNewtonDirection(benchmark::State& state) {
+  PendulumFixture& f = pendulum(static_cast<int>(state.range(0)));
+  const VecX g = VecX::Ones(f.H.rows());
+  for (auto _ : state) {
+    const Eigen::LLT<MatX> llt(f.H);
+    benchmark::DoNotOptimize(VecX(llt.solve(g)));
+  }
+  state.counters["n_u"] = static_cast<double>(f.H.rows());
+}
+
 // Process CPU time (every OpenMP thread), as the sweep reports.
 #define FLING_WHIP_SIZES \
   ArgName("along")->Arg(17)->Arg(41)->Arg(101)->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond)
@@ -148,6 +193,8 @@ BENCHMARK(GaussNewtonFromFullS)->FLING_WHIP_SIZES;
 BENCHMARK(GaussNewtonFromRowsOfS)->FLING_WHIP_SIZES;
 BENCHMARK(GaussNewtonFromCurvatureRange)->FLING_WHIP_SIZES;
 BENCHMARK(TensorTerms)->FLING_WHIP_SIZES;
+BENCHMARK(PendulumRollout)->ArgName("hits")->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(PendulumNewtonDirection)->ArgName("hits")->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(StagewiseIteration)->ArgNames({"along", "ddp"})->Args({17, 0})->Args({17, 1})->UseManualTime()
     ->Iterations(3)->Unit(benchmark::kMillisecond);
 

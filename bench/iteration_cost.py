@@ -5,11 +5,14 @@ rollouts"; "DDP ≤ 5× Newton per iteration").
     bench/iteration_cost.py BUILD_DIR OUT_DIR [--scenes a,b] [--solvers newton,ddp] [--table FILE]
 
 Runs `fling solve SCENE --solver S -q` for each scene and solver (outputs in OUT_DIR/<scene>_<solver>/) and
-reads its convergence.csv and summary.json. One rollout is the line search's mean rollout time (a rollout
-that keeps every step's factor, as the optimizers need); an iteration costs its derivatives, its linear
+reads its convergence.csv and summary.json. One rollout is the line search's mean rollout time (its
+candidates, plain, and the accepted one's step factors); an iteration costs its derivatives, its linear
 solves and its line search, so
 
     iteration / rollout = (Σ derivatives + Σ solves + Σ line-search rollouts) / iterations / one rollout
+
+The same iteration over a fixed unit, one plain simulation of the final plan (summary.json's
+replay.rollout_seconds: the unit does not shrink when the line search gets cheaper), is the last column.
 
 (wall seconds of the solver's own log, so a ratio on a loaded machine is fair where absolute times are not).
 CPU s / iteration is the process CPU time over the iterations (summary.json's cpu_seconds), and with two
@@ -37,6 +40,7 @@ def iteration_cost(folder):
     derivative_s = sum(float(r["derivative_seconds"]) for r in rows[:-1])
     solve_s = sum(float(r["solve_seconds"]) + float(r["transition_seconds"]) for r in rows[1:])
     one = rollout_s / rollouts if rollouts else float("nan")
+    plain = summary.get("replay", {}).get("rollout_seconds", float("nan"))
     exact = sum(int(r["exact_hessian"]) for r in rows[1:])
     return {
         "iterations": its,
@@ -48,6 +52,8 @@ def iteration_cost(folder):
         "iteration_in_rollouts": (derivative_s + solve_s + rollout_s) / its / one if its else float("nan"),
         "exact_iterations": exact,
         "rollout_s": one,
+        "plain_rollout_s": plain,
+        "iteration_in_plain_rollouts": (derivative_s + solve_s + rollout_s) / its / plain if its else float("nan"),
         "cpu_s": summary["cpu_seconds"],
         "cpu_per_iteration": summary["cpu_seconds"] / its if its else float("nan"),
     }
@@ -81,7 +87,8 @@ def main():
             results[(scene, solver)] = iteration_cost(folder)
 
     head = ("| scene | solver | status | iterations | one rollout (s) | rollouts per line search | derivatives "
-            "(rollouts) | iteration (rollouts) | exact-Hessian iterations | CPU s | CPU s / iteration |")
+            "(rollouts) | iteration (rollouts) | exact-Hessian iterations | CPU s | CPU s / iteration | plain "
+            "rollout (s) | iteration (plain rollouts) |")
     if len(solvers) > 1:
         head += f" CPU / iteration against {solvers[0]} |"
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
@@ -89,7 +96,7 @@ def main():
         line = (f"| {scene} | {solver} | {r['status']} | {r['iterations']} | {r['rollout_s']:.3g} | "
                 f"{r['rollouts_per_line_search']:.2f} | {r['derivatives_in_rollouts']:.2f} | "
                 f"**{r['iteration_in_rollouts']:.2f}** | {r['exact_iterations']} | {r['cpu_s']:.1f} | "
-                f"{r['cpu_per_iteration']:.3g} |")
+                f"{r['cpu_per_iteration']:.3g} | {r['plain_rollout_s']:.3g} | {r['iteration_in_plain_rollouts']:.2f} |")
         if len(solvers) > 1:
             base = results.get((scene, solvers[0]))
             line += f" {r['cpu_per_iteration'] / base['cpu_per_iteration']:.1f} |" if base else " — |"

@@ -90,6 +90,7 @@ fi
 [[ -x $build/bench/bench_fk ]] && run bench_fk fk "$reps" '.' --benchmark_min_time=0.1
 run bench_solvers solvers_68 "$reps" 'along:17/' --benchmark_min_time=0.2
 run bench_solvers solvers_1k 1 'along:41/'
+run bench_solvers pendulum_floor "$reps" 'Pendulum'  # a Newton direction's Cholesky against a rollout
 [[ $mode == full ]] && run bench_solvers solvers_10k 1 'along:101/'
 
 echo "loadavg_end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$base.machine.txt"

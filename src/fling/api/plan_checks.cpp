@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "fling/core/stopwatch.hpp"
 #include "fling/opt/spline/knot_objective.hpp"
 #include "fling/opt/spline/spline_samples.hpp"
 #include "fling/scene/refined_scene.hpp"
@@ -23,8 +24,10 @@ double max_difference(const std::vector<VecX>& coarse, const std::vector<VecX>& 
 }  // namespace
 
 ReplayCheck replay_check(const Problem& problem, const SolveResult& result) {
+  const auto start = Clock::now();
   const Trajectory replay = simulate(problem, result.controls, false);
   ReplayCheck c;
+  c.rollout_seconds = seconds_since(start);
   c.ok = replay.ok();
   if (!c.ok) {
     c.failed_step = replay.failed_step;

@@ -20,6 +20,7 @@ struct ReplayCheck {
   bool reproduced = false;  ///< states within 1e-6 m of the solver's (the step tolerance gives ≈ 1e-13)
   double max_state_difference = 0;  ///< m
   double objective = 0;             ///< O of the replay (with a spline's terms)
+  double rollout_seconds = 0;       ///< wall time of the replay's rollout: one plain simulation of the plan
 };
 ReplayCheck replay_check(const Problem& problem, const SolveResult& result);
 

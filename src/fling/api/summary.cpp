@@ -22,7 +22,10 @@ void add_files(json& summary, const ResultFiles* files) {
 
 json replay_json(const ReplayCheck& c) {
   if (!c.ok) return {{"reproduced", false}, {"failed_step", c.failed_step}};
-  return {{"reproduced", c.reproduced}, {"max_state_difference", c.max_state_difference}, {"objective", c.objective}};
+  return {{"reproduced", c.reproduced},
+          {"max_state_difference", c.max_state_difference},
+          {"objective", c.objective},
+          {"rollout_seconds", c.rollout_seconds}};
 }
 
 json refined_json(const RefinedCheck& c) {
