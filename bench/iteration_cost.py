@@ -12,7 +12,7 @@ solves and its line search, so
     iteration / rollout = (Σ derivatives + Σ solves + Σ line-search rollouts) / iterations / one rollout
 
 The same iteration over a fixed unit, one plain simulation of the final plan (summary.json's
-replay.rollout_seconds: the unit does not shrink when the line search gets cheaper), is the last column.
+plain_rollout_seconds, the replay's rollout: the unit does not shrink when the line search gets cheaper), is the last column.
 
 (wall seconds of the solver's own log, so a ratio on a loaded machine is fair where absolute times are not).
 CPU s / iteration is the process CPU time over the iterations (summary.json's cpu_seconds), and with two
@@ -40,7 +40,7 @@ def iteration_cost(folder):
     derivative_s = sum(float(r["derivative_seconds"]) for r in rows[:-1])
     solve_s = sum(float(r["solve_seconds"]) + float(r["transition_seconds"]) for r in rows[1:])
     one = rollout_s / rollouts if rollouts else float("nan")
-    plain = summary.get("replay", {}).get("rollout_seconds", float("nan"))
+    plain = summary.get("plain_rollout_seconds", float("nan"))
     exact = sum(int(r["exact_hessian"]) for r in rows[1:])
     return {
         "iterations": its,

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <limits>
 
 #include "fling/core/finite_diff.hpp"
 #include "support/energy_cases.hpp"
@@ -26,6 +27,26 @@ TEST_P(EnergyDerivatives, GradientMatchesFiniteDifferences) {
   auto f = [&](const VecX& x) { return c.term->value(x, c.anchors); };
   const FdReport r = check_gradient(f, c.x, gradient_of(*c.term, c.x, c.anchors), {.step = c.fd_step});
   EXPECT_TRUE(r.passes(1e-6)) << c.name << ": " << r.summary();
+}
+
+// One pass (what every trial point of a step's Newton solve evaluates) gives the two passes' values bit for
+// bit, adds to g like add_gradient, and says +inf where the value does (an inverted tet).
+TEST_P(EnergyDerivatives, ValueAndGradientInOnePassAreTheTwoPasses) {
+  const EnergyCase& c = GetParam();
+  const VecX offset = VecX::LinSpaced(c.x.size(), -1.0, 1.0);
+  VecX g = offset;
+  const double value = c.term->add_value_and_gradient(c.x, c.anchors, g);
+  EXPECT_EQ(value, c.term->value(c.x, c.anchors)) << c.name;
+  VecX expected = offset;
+  c.term->add_gradient(c.x, c.anchors, expected);
+  EXPECT_EQ(g, expected) << c.name;
+  if (c.name.rfind("elastic", 0) == 0) {  // flip the first tet's first corner through its opposite face
+    VecX inverted = c.x;
+    inverted.head<3>() = 3.0 * c.x.segment<3>(3) - 2.0 * c.x.head<3>();
+    const double inf = std::numeric_limits<double>::infinity();
+    ASSERT_EQ(c.term->value(inverted, c.anchors), inf) << c.name << ": no tet inverted";
+    EXPECT_EQ(c.term->add_value_and_gradient(inverted, c.anchors, g), inf) << c.name;
+  }
 }
 
 TEST_P(EnergyDerivatives, HessianMatchesFiniteDifferences) {

@@ -22,10 +22,7 @@ void add_files(json& summary, const ResultFiles* files) {
 
 json replay_json(const ReplayCheck& c) {
   if (!c.ok) return {{"reproduced", false}, {"failed_step", c.failed_step}};
-  return {{"reproduced", c.reproduced},
-          {"max_state_difference", c.max_state_difference},
-          {"objective", c.objective},
-          {"rollout_seconds", c.rollout_seconds}};
+  return {{"reproduced", c.reproduced}, {"max_state_difference", c.max_state_difference}, {"objective", c.objective}};
 }
 
 json refined_json(const RefinedCheck& c) {
@@ -165,7 +162,10 @@ std::string solve_summary_json(const ScenePlan& plan, const ResultFiles* files) 
                              {"max_velocity_fraction", jl.max_velocity_fraction},
                              {"max_velocity_joint", jl.max_velocity_joint},
                              {"within_limits", jl.within_limits()}};
-  if (plan.replay) summary["replay"] = replay_json(*plan.replay);
+  if (plan.replay) {
+    summary["replay"] = replay_json(*plan.replay);
+    summary["plain_rollout_seconds"] = plan.replay->rollout_seconds;  // a timing: beside seconds, not in replay
+  }
   if (plan.refined) summary["refined"] = refined_json(*plan.refined);
   add_files(summary, files);
   return summary.dump(2) + "\n";

@@ -49,6 +49,19 @@ void ElasticEnergy::add_gradient(const VecX& x, const VecX& /*anchors*/, VecX& g
   }
 }
 
+double ElasticEnergy::add_value_and_gradient(const VecX& x, const VecX& anchors, VecX& g) const {
+  if (tets_.rest.size() > kParallelTetsEnergy) return EnergyTerm::add_value_and_gradient(x, anchors, g);
+  double sum = 0.0;
+  Vec12 ge;
+  for (int t = 0; t < num_tets(); ++t) {
+    const double e = tet_energy_and_gradient(tets_.corners(x, t), tets_.rest[t], mu_, kappa_, ge);
+    if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
+    sum += e;
+    for (int k = 0; k < 4; ++k) g.segment<3>(3 * tets_.nodes[t][k]) += ge.segment<3>(3 * k);
+  }
+  return sum;
+}
+
 void ElasticEnergy::add_parameter_gradients(const VecX& x, VecX& g_mu, VecX& g_kappa) const {
   for (int t = 0; t < num_tets(); ++t) {
     const Eigen::Matrix<double, 3, 4> X = tets_.corners(x, t);

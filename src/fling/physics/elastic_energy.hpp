@@ -20,6 +20,8 @@ class ElasticEnergy final : public EnergyTerm {
   std::string_view name() const override { return "elastic"; }
   double value(const VecX& x, const VecX& anchors) const override;
   void add_gradient(const VecX& x, const VecX& anchors, VecX& g) const override;
+  /// One pass: each tet's deformation gradient once, for its energy and its stress.
+  double add_value_and_gradient(const VecX& x, const VecX& anchors, VecX& g) const override;
   void hessian_pattern(std::vector<SparseEntry>& entries) const override;
   void hessian_values(const VecX& x, const VecX& anchors, HessianMode mode, double* out) const override;
   /// Per tet, tet_hessian_directional with dX the corners of v (analytic third derivative of Eq. 1).

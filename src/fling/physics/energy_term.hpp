@@ -11,6 +11,7 @@
 /// (`*_pattern`), and every evaluation writes exactly that many values in the same order (`*_values`),
 /// zeros included (an inactive contact or a slack cable), so the assembled matrices keep one sparsity
 /// pattern and the sparse factorization's symbolic analysis runs once per model.
+#include <cmath>
 #include <string_view>
 #include <vector>
 
@@ -31,6 +32,13 @@ class EnergyTerm {
   virtual double value(const VecX& x, const VecX& anchors) const = 0;
   /// g += ∂W_k/∂x (#nodes·3).
   virtual void add_gradient(const VecX& x, const VecX& anchors, VecX& g) const = 0;
+  /// value and add_gradient in one pass over the term (what every Newton trial point needs), the same values
+  /// bit for bit; g is unspecified when the value is not finite. Default: the two calls.
+  virtual double add_value_and_gradient(const VecX& x, const VecX& anchors, VecX& g) const {
+    const double e = value(x, anchors);
+    if (std::isfinite(e)) add_gradient(x, anchors, g);
+    return e;
+  }
 
   /// Appends the entries of ∂²W_k/∂x² this term writes (rows and columns index x).
   virtual void hessian_pattern(std::vector<SparseEntry>& entries) const = 0;

@@ -27,6 +27,17 @@ void MechanicalSystem::gradient(const VecX& x, const VecX& anchors, VecX& g) con
   for (const auto& term : terms) term->add_gradient(x, anchors, g);
 }
 
+double MechanicalSystem::energy_and_gradient(const VecX& x, const VecX& anchors, VecX& g) const {
+  g.setZero(num_dofs());
+  double sum = 0.0;
+  for (const auto& term : terms) {
+    const double e = term->add_value_and_gradient(x, anchors, g);
+    if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
+    sum += e;
+  }
+  return sum;
+}
+
 void MechanicalSystem::anchor_second_contractions(const VecX& x, const VecX& anchors, const VecX& lambda, MatX& d2_aa,
                                                   MatX& d2_xa) const {
   d2_aa.setZero(3 * num_anchors, 3 * num_anchors);

@@ -32,6 +32,8 @@ struct MechanicalSystem {
   double energy(const VecX& x, const VecX& anchors) const;
   /// g = ∂W/∂x (overwrites g).
   void gradient(const VecX& x, const VecX& anchors, VecX& g) const;
+  /// energy and gradient in one pass over each term, bit for bit theirs; g is unspecified when W is +inf.
+  double energy_and_gradient(const VecX& x, const VecX& anchors, VecX& g) const;
   /// d2_aa = ∂²(λᵀ∇ₓW)/∂a² (#anchors·3 square) and d2_xa = ∂²(λᵀ∇ₓW)/∂x∂a (#nodes·3 × #anchors·3), summed
   /// over the terms (EnergyTerm::add_anchor_second_contractions); overwrites both, resizing only when their
   /// shapes differ. @param lambda #nodes·3

@@ -83,6 +83,17 @@ Vec12 tet_gradient(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, do
   return Eigen::Map<const Vec12>(G.data());
 }
 
+double tet_energy_and_gradient(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, double mu, double kappa,
+                               Vec12& gradient) {
+  const Mat3 F = deformation_gradient(X, rest);
+  const double e = rest.volume * neo_hookean_energy(F, mu, kappa);
+  if (!std::isfinite(e)) return e;
+  const Mat3 P = neo_hookean_stress(F, mu, kappa);
+  const Eigen::Matrix<double, 3, 4> G = rest.volume * P * rest.shape_gradients.transpose();
+  gradient = Eigen::Map<const Vec12>(G.data());
+  return e;
+}
+
 namespace {
 
 /// K(i+3a, k+3b) = V Σ_jl H(i+3j, k+3l) G_aj G_bl, for any 9×9 H (∂²Ψ/∂F² or its directional derivative).

@@ -35,6 +35,9 @@ Mat3 deformation_gradient(const Eigen::Matrix<double, 3, 4>& X, const TetRest& r
 double tet_energy(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, double mu, double kappa);
 /// ∂(V·Ψ)/∂X as a 12-vector ordered corner by corner (x0, y0, z0, x1, …).
 Vec12 tet_gradient(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, double mu, double kappa);
+/// tet_energy, and where it is finite tet_gradient into `gradient`, from one deformation gradient.
+double tet_energy_and_gradient(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, double mu, double kappa,
+                               Vec12& gradient);
 /// ∂²(V·Ψ)/∂X², 12×12, same ordering; with `project`, ∂²Ψ/∂F² is projected to PSD first (so is the result).
 Mat12 tet_hessian(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, double mu, double kappa, bool project);
 /// d/dε ∂²(V·Ψ)/∂X²(X + ε dX) at ε = 0, 12×12, same ordering: the element's third derivative contracted with

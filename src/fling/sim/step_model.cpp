@@ -222,6 +222,10 @@ struct IncrementalPotential {
   double value(const VecX& x) const {
     const double W = model.system().energy(x, anchors);
     if (!std::isfinite(W)) return std::numeric_limits<double>::infinity();
+    return with_damped_inertia(x, W);
+  }
+  /// U(x) from W(x, a).
+  double with_damped_inertia(const VecX& x, double W) const {
     if (w == 0.0) return W;
     double U = 0.5 * w * (x - y).cwiseAbs2().dot(model.mass_diagonal()) + W;
     if (wv != 0.0) {
@@ -234,6 +238,18 @@ struct IncrementalPotential {
   }
   void gradient(const VecX& x, VecX& g) const {
     model.system().gradient(x, anchors, g);
+    add_damped_inertia_gradient(x, g);
+  }
+  /// value(x), and gradient(x) into g where it is finite: the system's energy and gradient in one pass, the
+  /// same values bit for bit.
+  double value_and_gradient(const VecX& x, VecX& g) const {
+    const double W = model.system().energy_and_gradient(x, anchors, g);
+    if (!std::isfinite(W)) return std::numeric_limits<double>::infinity();
+    add_damped_inertia_gradient(x, g);
+    return with_damped_inertia(x, W);
+  }
+  /// g += the gradient of every term but W.
+  void add_damped_inertia_gradient(const VecX& x, VecX& g) const {
     if (w != 0.0) g.array() += w * model.mass_diagonal().array() * (x - y).array();
     if (wv != 0.0) {
       const VecX d = x - *z;
@@ -288,9 +304,8 @@ ChordResult chord_step(const IncrementalPotential& U, StepData& data, double& va
   const double slope = data.g.dot(data.direction);
   if (!(slope < 0)) return ChordResult::rejected;
   data.trial = data.x + data.direction;
-  const double trial_value = U.value(data.trial);
+  const double trial_value = U.value_and_gradient(data.trial, data.trial_g);
   if (!std::isfinite(trial_value)) return ChordResult::rejected;
-  U.gradient(data.trial, data.trial_g);
   const double trial_residual = data.trial_g.norm();
   bool ok = trial_value <= value + opt.armijo * slope;
   if (!ok && std::abs(trial_value - value) <= 1e-12 * std::max(1.0, std::abs(value)))
@@ -372,7 +387,7 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
     bool accepted = false;
     for (int halving = 0; halving <= opt.max_line_search; ++halving, alpha *= 0.5) {
       data.trial = data.x + alpha * data.direction;
-      const double trial_value = U.value(data.trial);
+      const double trial_value = U.value_and_gradient(data.trial, data.trial_g);
       if (!std::isfinite(trial_value)) {
         ++data.line_search_halvings;
         continue;  // an inverted element: infinite energy, never accepted
@@ -380,12 +395,11 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
       bool ok = trial_value <= value + opt.armijo * alpha * slope;
       // Near the solution the decrease drops below the round-off of U itself; there a step that reduces
       // the residual is accepted.
-      if (!ok && std::abs(trial_value - value) <= 1e-12 * std::max(1.0, std::abs(value))) {
-        U.gradient(data.trial, data.trial_g);
+      if (!ok && std::abs(trial_value - value) <= 1e-12 * std::max(1.0, std::abs(value)))
         ok = data.trial_g.norm() < data.residual_norm;
-      }
       if (ok) {
         data.x.swap(data.trial);
+        data.g.swap(data.trial_g);
         value = trial_value;
         accepted = true;
         break;
@@ -393,7 +407,6 @@ StepStatus newton_minimize(const IncrementalPotential& U, StepData& data, bool f
       ++data.line_search_halvings;
     }
     if (!accepted) return data.status = StepStatus::line_search_failed;
-    U.gradient(data.x, data.g);
     data.residual_norm = data.g.norm();
     chord = opt.chord_contraction > 0 && unshifted && alpha == 1.0;
   }
