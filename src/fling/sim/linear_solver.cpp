@@ -31,21 +31,54 @@ LinearSolverKind parse_linear_solver(const std::string& name, const std::string&
 
 namespace {
 
-/// Eigen's simplicial LDLᵀ with AMD ordering. Eigen's solvers cannot be copied, so a clone repeats the
-/// (cheap, for the sizes this backend is chosen for) symbolic analysis.
+/// A pattern's AMD ordering P (Eigen's, computed as SimplicialLDLT computes it) and the upper triangle of
+/// P A Pᵀ with, for each of its entries, the slot of A's values it comes from: analysed once per model and
+/// shared by every factorization of it, so a factorization gathers its matrix in one indexed copy where
+/// Eigen's ordered LDLᵀ permutes it entry by entry (with a fresh matrix) at every call.
+struct PermutedPattern {
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P, Pinv;
+  SpMat upper;              ///< the upper triangle of P A Pᵀ (its values: scratch for the gather)
+  std::vector<int> source;  ///< upper.valuePtr()[k] = A.valuePtr()[source[k]]
+};
+
+std::shared_ptr<const PermutedPattern> permuted_pattern(const SpMat& pattern) {
+  auto p = std::make_shared<PermutedPattern>();
+  {
+    SpMat C;
+    C = pattern.selfadjointView<Eigen::Lower>();
+    Eigen::AMDOrdering<int>()(C, p->Pinv);
+  }
+  p->P = p->Pinv.inverse();
+  SpMat slots = pattern;  // values = their own slots, permuted exactly as the values would be
+  for (Eigen::Index k = 0; k < slots.nonZeros(); ++k) slots.valuePtr()[k] = static_cast<double>(k);
+  p->upper.resize(pattern.rows(), pattern.cols());
+  p->upper.selfadjointView<Eigen::Upper>() = slots.selfadjointView<Eigen::Lower>().twistedBy(p->P);
+  p->source.resize(static_cast<size_t>(p->upper.nonZeros()));
+  for (size_t k = 0; k < p->source.size(); ++k) p->source[k] = static_cast<int>(p->upper.valuePtr()[k]);
+  return p;
+}
+
+/// Eigen's simplicial LDLᵀ in AMD order, on the pre-permuted upper triangle (PermutedPattern): the factor and
+/// the solves are those of Eigen's ordered SimplicialLDLT, operation for operation. Eigen's solvers cannot be
+/// copied, so a clone repeats the (cheap: no ordering) elimination-tree analysis.
 class EigenLdlt final : public SpdFactorization {
  public:
-  explicit EigenLdlt(std::shared_ptr<const SpMat> pattern) : pattern_(std::move(pattern)) {
-    ldlt_.analyzePattern(*pattern_);
+  explicit EigenLdlt(std::shared_ptr<const PermutedPattern> pattern)
+      : pattern_(std::move(pattern)), permuted_(pattern_->upper) {
+    ldlt_.analyzePattern(permuted_);
   }
   std::string_view name() const override { return "eigen_ldlt"; }
   bool factorize(const SpMat& A) override {
-    ldlt_.factorize(A);
+    const double* from = A.valuePtr();
+    double* to = permuted_.valuePtr();
+    const std::vector<int>& source = pattern_->source;
+    for (size_t k = 0; k < source.size(); ++k) to[k] = from[source[k]];
+    ldlt_.factorize(permuted_);
     return ldlt_.info() == Eigen::Success && (ldlt_.vectorD().array() > 0.0).all();
   }
-  void solve(const VecX& b, VecX& x) override { x = ldlt_.solve(b); }
+  void solve(const VecX& b, VecX& x) override { solve_ordered(b, x); }
   void solve(const MatX& B, MatX& X) override {
-    if (B.cols() < kColumnsAcross) X = ldlt_.solve(B);
+    if (B.cols() < kColumnsAcross) solve_ordered(B, X);
     else solve_across(B, X);
   }
   std::unique_ptr<SpdFactorization> clone_symbolic() const override { return std::make_unique<EigenLdlt>(pattern_); }
@@ -53,6 +86,17 @@ class EigenLdlt final : public SpdFactorization {
  private:
   /// From this many right-hand sides on, the triangular solves run across them (solve_across).
   static constexpr Eigen::Index kColumnsAcross = 16;
+
+  /// X ← A⁻¹B as Eigen's SimplicialLDLT solves: P, L, D⁻¹, Lᵀ, P⁻¹.
+  template <typename Matrix>
+  void solve_ordered(const Matrix& B, Matrix& X) const {
+    X = pattern_->P * B;
+    const bool unit = ldlt_.matrixL().nestedExpression().nonZeros() == 0;  // L = I: Eigen skips the solves
+    if (!unit) ldlt_.matrixL().solveInPlace(X);
+    X = ldlt_.vectorD().asDiagonal().inverse() * X;
+    if (!unit) ldlt_.matrixU().solveInPlace(X);
+    X = pattern_->Pinv * X;
+  }
 
   /// X ← A⁻¹B with the right-hand sides side by side: each entry of L then updates one contiguous row of all
   /// of them (a vectorized axpy), where Eigen's solve walks L's indices once per right-hand side with scalar
@@ -64,7 +108,7 @@ class EigenLdlt final : public SpdFactorization {
     // Y = (P B)ᵀ, one column per unknown. Per thread (stages solve in parallel), so its pages are kept.
     thread_local MatX Y;
     Y.resize(m, n);
-    const auto& perm = ldlt_.permutationP().indices();
+    const auto& perm = pattern_->P.indices();
     for (Eigen::Index i = 0; i < n; ++i) Y.col(perm(i)) = B.row(i).transpose();
     for (Eigen::Index j = 0; j < n; ++j)  // L y = b: column j of L scatters y_j
       for (SpMat::InnerIterator it(L, j); it; ++it)
@@ -75,12 +119,13 @@ class EigenLdlt final : public SpdFactorization {
       for (SpMat::InnerIterator it(L, j); it; ++it)
         if (it.index() > j) Y.col(j) -= it.value() * Y.col(it.index());
     X.resize(n, m);
-    const auto& inverse = ldlt_.permutationPinv().indices();
+    const auto& inverse = pattern_->Pinv.indices();
     for (Eigen::Index i = 0; i < n; ++i) X.row(inverse(i)) = Y.col(i).transpose();
   }
 
-  std::shared_ptr<const SpMat> pattern_;
-  Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  std::shared_ptr<const PermutedPattern> pattern_;
+  SpMat permuted_;  ///< P A Pᵀ's upper triangle, gathered from A at each factorization
+  Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
 };
 
 /// A non-owning cholmod_sparse view of an Eigen matrix; stype 1: only the upper triangle is read.
@@ -297,7 +342,7 @@ std::unique_ptr<SpdFactorization> make_factorization(LinearSolverKind kind, cons
   if (kind == LinearSolverKind::automatic)
     kind = supernodal_pays(pattern) ? LinearSolverKind::cholmod_supernodal : LinearSolverKind::eigen_ldlt;
   switch (kind) {
-    case LinearSolverKind::eigen_ldlt: return std::make_unique<EigenLdlt>(std::make_shared<const SpMat>(pattern));
+    case LinearSolverKind::eigen_ldlt: return std::make_unique<EigenLdlt>(permuted_pattern(pattern));
     case LinearSolverKind::cholmod_simplicial:
     case LinearSolverKind::cholmod_supernodal: {
       const bool supernodal = kind == LinearSolverKind::cholmod_supernodal;
