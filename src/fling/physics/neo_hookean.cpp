@@ -9,17 +9,27 @@
 
 namespace fling {
 
+namespace {
+
+/// Ψ and P = ∂Ψ/∂F given ln J (J = det F > 0): what the energy, the stress and their one-pass pair share.
+double energy_at(const Mat3& F, double logJ, double mu, double kappa) {
+  return 0.5 * mu * (F.squaredNorm() - 3.0) - mu * logJ + 0.5 * kappa * logJ * logJ;
+}
+Mat3 stress_at(const Mat3& F, double logJ, double mu, double kappa) {
+  const Mat3 FinvT = F.inverse().transpose();
+  return mu * (F - FinvT) + kappa * logJ * FinvT;
+}
+
+}  // namespace
+
 double neo_hookean_energy(const Mat3& F, double mu, double kappa) {
   const double J = F.determinant();
   if (!(J > 0.0)) return std::numeric_limits<double>::infinity();
-  const double logJ = std::log(J);
-  return 0.5 * mu * (F.squaredNorm() - 3.0) - mu * logJ + 0.5 * kappa * logJ * logJ;
+  return energy_at(F, std::log(J), mu, kappa);
 }
 
 Mat3 neo_hookean_stress(const Mat3& F, double mu, double kappa) {
-  const double logJ = std::log(F.determinant());
-  const Mat3 FinvT = F.inverse().transpose();
-  return mu * (F - FinvT) + kappa * logJ * FinvT;
+  return stress_at(F, std::log(F.determinant()), mu, kappa);
 }
 
 Mat9 neo_hookean_hessian(const Mat3& F, double mu, double kappa) {
@@ -86,9 +96,12 @@ Vec12 tet_gradient(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, do
 double tet_energy_and_gradient(const Eigen::Matrix<double, 3, 4>& X, const TetRest& rest, double mu, double kappa,
                                Vec12& gradient) {
   const Mat3 F = deformation_gradient(X, rest);
-  const double e = rest.volume * neo_hookean_energy(F, mu, kappa);
+  const double J = F.determinant();
+  if (!(J > 0.0)) return std::numeric_limits<double>::infinity();
+  const double logJ = std::log(J);
+  const double e = rest.volume * energy_at(F, logJ, mu, kappa);
   if (!std::isfinite(e)) return e;
-  const Mat3 P = neo_hookean_stress(F, mu, kappa);
+  const Mat3 P = stress_at(F, logJ, mu, kappa);
   const Eigen::Matrix<double, 3, 4> G = rest.volume * P * rest.shape_gradients.transpose();
   gradient = Eigen::Map<const Vec12>(G.data());
   return e;
