@@ -74,11 +74,17 @@ class EigenLdlt final : public SpdFactorization {
     const std::vector<int>& source = pattern_->source;
     for (size_t k = 0; k < source.size(); ++k) to[k] = from[source[k]];
     ldlt_.factorize(permuted_);
-    return ldlt_.info() == Eigen::Success && (ldlt_.vectorD().array() > 0.0).all();
+    if (ldlt_.info() != Eigen::Success || !(ldlt_.vectorD().array() > 0.0).all()) return false;
+    inverse_d_ = ldlt_.vectorD().cwiseInverse();  // the 1/d_i Eigen's solve forms at every call
+    return true;
   }
-  void solve(const VecX& b, VecX& x) override { solve_ordered(b, x); }
+  void solve(const VecX& b, VecX& x) override {
+    thread_local VecX work;  // P b: no in-place permutation (which allocates) on the way back
+    solve_ordered(b, work, x);
+  }
   void solve(const MatX& B, MatX& X) override {
-    if (B.cols() < kColumnsAcross) solve_ordered(B, X);
+    thread_local MatX work;
+    if (B.cols() < kColumnsAcross) solve_ordered(B, work, X);
     else solve_across(B, X);
   }
   std::unique_ptr<SpdFactorization> clone_symbolic() const override { return std::make_unique<EigenLdlt>(pattern_); }
@@ -87,15 +93,15 @@ class EigenLdlt final : public SpdFactorization {
   /// From this many right-hand sides on, the triangular solves run across them (solve_across).
   static constexpr Eigen::Index kColumnsAcross = 16;
 
-  /// X ← A⁻¹B as Eigen's SimplicialLDLT solves: P, L, D⁻¹, Lᵀ, P⁻¹.
+  /// X ← A⁻¹B as Eigen's SimplicialLDLT solves: P, L, D⁻¹, Lᵀ, P⁻¹ (in `work`).
   template <typename Matrix>
-  void solve_ordered(const Matrix& B, Matrix& X) const {
-    X = pattern_->P * B;
+  void solve_ordered(const Matrix& B, Matrix& work, Matrix& X) const {
+    work = pattern_->P * B;
     const bool unit = ldlt_.matrixL().nestedExpression().nonZeros() == 0;  // L = I: Eigen skips the solves
-    if (!unit) ldlt_.matrixL().solveInPlace(X);
-    X = ldlt_.vectorD().asDiagonal().inverse() * X;
-    if (!unit) ldlt_.matrixU().solveInPlace(X);
-    X = pattern_->Pinv * X;
+    if (!unit) ldlt_.matrixL().solveInPlace(work);
+    work = inverse_d_.asDiagonal() * work;
+    if (!unit) ldlt_.matrixU().solveInPlace(work);
+    X = pattern_->Pinv * work;
   }
 
   /// X ← A⁻¹B with the right-hand sides side by side: each entry of L then updates one contiguous row of all
@@ -113,8 +119,7 @@ class EigenLdlt final : public SpdFactorization {
     for (Eigen::Index j = 0; j < n; ++j)  // L y = b: column j of L scatters y_j
       for (SpMat::InnerIterator it(L, j); it; ++it)
         if (it.index() > j) Y.col(it.index()) -= it.value() * Y.col(j);
-    const VecX& d = ldlt_.vectorD();
-    for (Eigen::Index j = 0; j < n; ++j) Y.col(j) *= 1.0 / d(j);
+    for (Eigen::Index j = 0; j < n; ++j) Y.col(j) *= inverse_d_(j);
     for (Eigen::Index j = n - 1; j >= 0; --j)  // Lᵀ x = y: column j of L gathers into x_j
       for (SpMat::InnerIterator it(L, j); it; ++it)
         if (it.index() > j) Y.col(j) -= it.value() * Y.col(it.index());
@@ -125,6 +130,7 @@ class EigenLdlt final : public SpdFactorization {
 
   std::shared_ptr<const PermutedPattern> pattern_;
   SpMat permuted_;  ///< P A Pᵀ's upper triangle, gathered from A at each factorization
+  VecX inverse_d_;  ///< 1/D of the factor
   Eigen::SimplicialLDLT<SpMat, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
 };
 
