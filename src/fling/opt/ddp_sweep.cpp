@@ -152,19 +152,6 @@ void start_forward_pass(const Trajectory& nominal, int num_steps, Trajectory& ne
   new_traj.states.push_back(nominal.states[0]);
 }
 
-StepData take_forward_scratch(const Problem& problem, std::vector<StepData>* recycled) {
-  if (recycled && !recycled->empty() && recycled->back().model == problem.model.get()) {
-    StepData data = std::move(recycled->back());
-    recycled->pop_back();
-    return data;
-  }
-  return StepData(*problem.model);
-}
-
-void return_forward_scratch(StepData&& scratch, std::vector<StepData>* recycled) {
-  if (recycled) recycled->push_back(std::move(scratch));
-}
-
 bool forward_step(const Problem& p, int i, const MatX& new_U, RobotPointsData& points, VecX& previous_anchors,
                   Trajectory& new_traj, StepData& data) {
   const int hist = p.model->scheme().history_size();
@@ -193,7 +180,7 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
   start_forward_pass(traj, n, new_traj);
   RobotPointsData points(*p.points);
   VecX previous_anchors;  // the last step's: where a branch choice's half steps start (as in rollout())
-  StepData scratch = take_forward_scratch(p, recycled);
+  StepData scratch = take_step_data(*p.model, recycled);
   bool ok = true;
   for (int i = 0; i < n && ok; ++i) {
     const VecX dz = stage_state(L, new_traj, new_U, p.initial_controls, p.control_before_start, i) -
@@ -201,7 +188,7 @@ bool forward_pass(const Problem& p, const StageLayout& L, const Trajectory& traj
     new_U.row(i) = (U.row(i).transpose() + alpha * bp.k[i] + bp.K[i] * dz).transpose();
     ok = forward_step(p, i, new_U, points, previous_anchors, new_traj, scratch);
   }
-  return_forward_scratch(std::move(scratch), recycled);
+  if (recycled) recycled->push_back(std::move(scratch));
   return ok;
 }
 

@@ -72,11 +72,6 @@ bool forward_pass(const Problem& problem, const StageLayout& layout, const Traje
 /// A forward pass's empty trajectory: the nominal's start (x_0 and the history before it), room for n steps.
 void start_forward_pass(const Trajectory& nominal, int num_steps, Trajectory& new_traj);
 
-/// A forward pass's step scratch: the back of `recycled` when it has data of the problem's model, else fresh.
-/// Return it with `return_forward_scratch`.
-StepData take_forward_scratch(const Problem& problem, std::vector<StepData>* recycled);
-void return_forward_scratch(StepData&& scratch, std::vector<StepData>* recycled);
-
 /// One step of a forward pass: x_{i+1} from the history in new_traj and the control new_U.row(i), started as
 /// rollout() starts it (so unchanged controls reproduce the nominal trajectory bit for bit), solved in
 /// `scratch`. False when the step fails (new_traj.failed_step set).

@@ -29,13 +29,17 @@ void recycle_step_data(Trajectory& trajectory, std::vector<StepData>& pool) {
   trajectory.data.clear();
 }
 
-StepData& add_step_data(const StepModel& model, std::vector<StepData>* recycled, std::vector<StepData>& data) {
+StepData take_step_data(const StepModel& model, std::vector<StepData>* recycled) {
   if (recycled && !recycled->empty() && recycled->back().model == &model) {
-    data.push_back(std::move(recycled->back()));
+    StepData data = std::move(recycled->back());
     recycled->pop_back();
-  } else {
-    data.emplace_back(model);
+    return data;
   }
+  return StepData(model);
+}
+
+StepData& add_step_data(const StepModel& model, std::vector<StepData>* recycled, std::vector<StepData>& data) {
+  data.push_back(take_step_data(model, recycled));
   return data.back();
 }
 

@@ -53,8 +53,10 @@ struct Trajectory {
   std::string failure_message(double time_step) const;
 };
 
-/// Appends step data for `model` to `data`: the last entry of `recycled` when it belongs to `model`, else a
-/// fresh one. Returns it.
+/// Step data for `model`: the last entry of `recycled` (taken from it) when that belongs to `model`, else fresh.
+StepData take_step_data(const StepModel& model, std::vector<StepData>* recycled);
+
+/// Appends take_step_data(model, recycled) to `data`. Returns it.
 StepData& add_step_data(const StepModel& model, std::vector<StepData>* recycled, std::vector<StepData>& data);
 
 /// Moves `trajectory`'s step data (if any) to the back of `pool`, for a later rollout's

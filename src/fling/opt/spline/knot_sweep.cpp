@@ -209,7 +209,7 @@ bool knot_forward_pass(const Problem& p, const StageLayout& L, const std::vector
   start_forward_pass(traj, n, new_traj);
   RobotPointsData points(*p.points);
   VecX previous_anchors, dz;
-  StepData scratch = take_forward_scratch(p, recycled);
+  StepData scratch = take_step_data(*p.model, recycled);
   bool ok = true;
   for (int i = 0; i < n && ok; ++i) {
     const KnotStage& stage = stages[i];
@@ -226,7 +226,7 @@ bool knot_forward_pass(const Problem& p, const StageLayout& L, const std::vector
     new_U.row(i) = u.transpose();
     ok = forward_step(p, i, new_U, points, previous_anchors, new_traj, scratch);
   }
-  return_forward_scratch(std::move(scratch), recycled);
+  if (recycled) recycled->push_back(std::move(scratch));
   return ok;
 }
 
