@@ -333,6 +333,19 @@ TEST(Step, ARolloutInRecycledStepDataIsTheFreshOneAndReusesIt) {
       EXPECT_EQ(y, y_fresh) << model.linear_solver_name() << " step " << i;
     }
 
+    // A plain rollout solves in one scratch from the pool and gives it back: the same states.
+    Trajectory filled = rollout(model, start, other_anchors, keep);
+    recycle_step_data(filled, pool);
+    const SpdFactorization* back = pool.back().factor.get();
+    RolloutOptions plain_pooled;
+    plain_pooled.recycled = &pool;
+    const Trajectory plain = rollout(model, start, anchors, plain_pooled);
+    ASSERT_EQ(pool.size(), anchors.size());
+    EXPECT_EQ(pool.back().factor.get(), back);
+    EXPECT_TRUE(plain.data.empty());
+    for (size_t i = 0; i < anchors.size(); ++i) EXPECT_EQ(plain.states[i + 1], fresh.states[i + 1]);
+    pool.clear();
+
     Trajectory spent = rollout(model, start, anchors, keep);
     recycle_step_data(spent, pool);
     RolloutOptions elsewhere = keep;

@@ -234,7 +234,7 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
             const VecX v = u + alpha * direction;
             c.controls = map.controls(v);
             if (map.is_spline()) c.knots = map.unflatten(v);
-            c.trajectory = simulate(problem, c.controls, false);
+            c.trajectory = simulate(problem, c.controls, false, &spare_step_data);
             return c.trajectory.ok();
           },
           [&](double alpha, double value) { return value <= result.objective + options.armijo * alpha * slope; },

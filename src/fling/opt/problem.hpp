@@ -42,7 +42,7 @@ std::vector<VecX> control_anchors(const Problem& problem, const MatX& U);
 
 /// The rollout for controls U; with `keep_step_data`, each step keeps its factorization of the exact
 /// ∂g/∂x_{i+1} at its solution, for the derivatives, in step data taken from `recycled` where it has some
-/// (RolloutOptions::recycled).
+/// (RolloutOptions::recycled; without it, the one scratch the steps are solved in comes from there).
 Trajectory simulate(const Problem& problem, const MatX& U, bool keep_step_data,
                     std::vector<StepData>* recycled = nullptr);
 

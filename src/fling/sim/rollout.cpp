@@ -2,6 +2,7 @@
 #include "fling/sim/rollout.hpp"
 
 #include <cstdio>
+#include <optional>
 
 #include "fling/core/error.hpp"
 
@@ -82,12 +83,14 @@ Trajectory rollout(const StepModel& model, const History& initial_history, const
   traj.states.push_back(initial_history[0]);
   traj.steps.reserve(anchors.size());
 
-  StepData scratch(model);
+  // A plain rollout solves every step in one scratch, from the pool too; a kept one needs none.
+  std::optional<StepData> scratch;
+  if (!options.keep_step_data) scratch.emplace(take_step_data(model, options.recycled));
   std::vector<const VecX*> history(k);
   for (size_t i = 0; i < anchors.size(); ++i) {
     const int step = static_cast<int>(i);
     for (int j = 0; j < k; ++j) history[j] = &traj.state(step - j);
-    StepData& data = options.keep_step_data ? add_step_data(model, options.recycled, traj.data) : scratch;
+    StepData& data = options.keep_step_data ? add_step_data(model, options.recycled, traj.data) : *scratch;
     solve_step(model, history, anchors[i], data, options.keep_step_data, nullptr, i > 0 ? &anchors[i - 1] : nullptr);
     traj.steps.push_back({data.iterations, data.line_search_halvings, data.residual_norm, data.status, data.factorizations});
     if (options.on_step) options.on_step(step, data);
@@ -97,6 +100,7 @@ Trajectory rollout(const StepModel& model, const History& initial_history, const
     }
     traj.states.push_back(data.x);
   }
+  if (scratch && options.recycled) options.recycled->push_back(std::move(*scratch));
   return traj;
 }
 

@@ -21,9 +21,9 @@ struct RolloutOptions {
   /// Keep every step's data, with the factorization of the exact ∂g/∂x_{i+1} at its solution, for the
   /// implicit-function-theorem derivatives (memory: one factor per step).
   bool keep_step_data = false;
-  /// With `keep_step_data`: step data of earlier rollouts (`recycle_step_data`), reused from the back instead
-  /// of allocated — no fresh factor, scratch and matrix per step, and for Eigen's LDLᵀ no repeated symbolic
-  /// analysis. Entries of another model are left alone. (A solver's pool holds the replaced iterate's data
+  /// Step data of earlier rollouts (`recycle_step_data`), reused from the back instead of allocated — no fresh
+  /// factor, scratch and matrix per step, and for Eigen's LDLᵀ no repeated symbolic analysis; a plain rollout
+  /// takes its one scratch from here and gives it back. Entries of another model are left alone. (A solver's pool holds the replaced iterate's data
   /// until its next rollout: one trajectory's factors more while the derivatives are formed.)
   std::vector<StepData>* recycled = nullptr;
   /// Called after every step (converged or not) with its index i (x_i → x_{i+1}) and data: for progress.
