@@ -16,7 +16,16 @@ option(FLING_BUILD_BENCH "Build the benchmarks" ON)
 option(FLING_BUILD_VIEWER "Bundle the browser viewer into fling (web/viewer; needs Node.js and npm)" ON)
 option(FLING_BUILD_PYTHON "Build the Python module fling (pybind11 and numpy from Debian)" ON)
 option(FLING_BUILD_FUZZ "Build the libFuzzer targets (fuzz/; needs clang; `make fuzz`)" OFF)
-option(FLING_NATIVE_ARCH "Compile for this machine's vector units (-march=native: AVX2/AVX-512 and FMA in Eigen's dense products, 2.6-3.8x SSE2's GEMM here); PUBLIC, so code built against fling sees the same Eigen alignment" ON)
+# The instruction set fling (and, through fling::fling's interface, everything built against it) is compiled
+# for. The default is a portable baseline, so installed binaries and the Python package run on any x86-64 CPU
+# of the last decade (AVX2 and FMA: Haswell, Zen and later); `native` tunes for the building machine only.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(fling_default_arch "x86-64-v3")
+else()
+  set(fling_default_arch "none")
+endif()
+set(FLING_ARCH "${fling_default_arch}" CACHE STRING
+    "-march for fling and its consumers: x86-64-v3 (default, portable: AVX2 + FMA), native (this CPU only), x86-64 (SSE2, no FMA), any -march value, or none (the compiler's default)")
 option(FLING_WITH_IPOPT "Build the direct-collocation solver on Ipopt (fling_ipopt, `fling solve --solver ipopt`)" ON)
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
@@ -63,19 +72,9 @@ target_link_libraries(fling
           $<BUILD_INTERFACE:fling_warnings>)
 target_include_directories(fling SYSTEM PRIVATE ${FLING_TINYXML_INCLUDE_DIR})
 set_target_properties(fling PROPERTIES POSITION_INDEPENDENT_CODE ON)
-if(FLING_NATIVE_ARCH)
-  include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag(-march=native FLING_HAS_MARCH_NATIVE)
-  if(FLING_HAS_MARCH_NATIVE)
-    # Eigen's vector width and alignment follow these flags: everything linking fling must use them too.
-    target_compile_options(fling PUBLIC -march=native)
-    # GCC 12's AVX-512 intrinsics (_mm512_undefined_pd: `__Y = __Y`) trip -Wmaybe-uninitialized in every
-    # Eigen product: a false positive inside the compiler's own header.
-    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-      target_compile_options(fling_warnings INTERFACE -Wno-maybe-uninitialized)
-    endif()
-  endif()
-endif()
+include(FlingArch)
+fling_set_arch(fling "${FLING_ARCH}")
+set_source_files_properties(src/fling/core/build_info.cpp PROPERTIES COMPILE_DEFINITIONS FLING_VERSION="${PROJECT_VERSION}")
 
 if(FLING_WITH_IPOPT)
   add_library(fling_ipopt ${FLING_IPOPT_SOURCES})

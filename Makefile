@@ -3,15 +3,19 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps configure build build-demo demo test sanitize-build sanitize sanitize-ci fuzz bench experiments install clean
+.PHONY: all deps configure build build-demo demo test test-baseline sanitize-build sanitize sanitize-ci fuzz bench experiments install clean
 
 all: build
 
 deps:
 	@bash scripts/install-deps.sh
 
+# ARCH: the instruction set (CMake FLING_ARCH): empty keeps the portable default (x86-64-v3: AVX2 + FMA) or
+# what the build folder was configured with; ARCH=native for this machine's own (faster dense products, but
+# binaries and installed packages then run only on CPUs like it).
+ARCH ?=
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(if $(ARCH),-DFLING_ARCH=$(ARCH)) > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
@@ -30,6 +34,17 @@ demo: build-demo
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+# The test suite in a second floating-point configuration (CI runs it after `make test`): SSE2 without FMA
+# (-march=x86-64), two doubles per instruction and separately rounded products where the default build has
+# four and fused multiply-adds. What passes in both does not hang on one CPU's round-off (docs/reliability.md).
+BASELINE_BUILD ?= build-baseline
+test-baseline: deps
+	@cmake -S . -B $(BASELINE_BUILD) -DCMAKE_BUILD_TYPE=Release -DFLING_ARCH=x86-64 -DFLING_BUILD_BENCH=OFF \
+	  -DFLING_BUILD_VIEWER=OFF -DFLING_BUILD_PYTHON=OFF > $(BASELINE_BUILD).configure.log 2>&1 \
+	  || (cat $(BASELINE_BUILD).configure.log; exit 1)
+	@cmake --build $(BASELINE_BUILD) -j $(JOBS)
+	ctest --test-dir $(BASELINE_BUILD) --output-on-failure -j $(JOBS)
 
 # The whole test suite built with AddressSanitizer + UndefinedBehaviorSanitizer (g++, -O1, asserts on) in its
 # own build folder; benchmarks, the browser viewer and the Python module off. SANITIZE_TESTS (a regex on the
@@ -93,4 +108,4 @@ install: build
 	@bash scripts/python-path.sh $(PREFIX)
 
 clean:
-	rm -rf $(BUILD) $(BUILD).configure.log $(SANITIZE_BUILD) $(SANITIZE_BUILD).configure.log build-sanitize-ci build-sanitize-ci.configure.log $(FUZZ_BUILD) $(FUZZ_BUILD).configure.log
+	rm -rf $(BUILD) $(BUILD).configure.log $(BASELINE_BUILD) $(BASELINE_BUILD).configure.log $(SANITIZE_BUILD) $(SANITIZE_BUILD).configure.log build-sanitize-ci build-sanitize-ci.configure.log $(FUZZ_BUILD) $(FUZZ_BUILD).configure.log

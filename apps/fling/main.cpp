@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "fling/core/build_info.hpp"
 #include "fling/core/error.hpp"
 #include "fling/core/heap_reuse.hpp"
 
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   setenv("OMP_WAIT_POLICY", "passive", 0);
   fling::keep_freed_heap_for_reuse();
   CLI::App app{"fling: plans dynamic robot manipulation of deformable objects (implicit FEM, trajectory optimization)"};
+  app.set_version_flag("--version", fling::build_description());
   app.require_subcommand(1);
   fling::cli::add_simulate(app);
   fling::cli::add_check(app);

@@ -116,10 +116,20 @@ void resume_from(SolveArgs& args, SolveSettings& settings) {
   if (cap) settings.max_iterations = cap;
   settings.initial_controls = std::move(c.decision);
   settings.resume = std::move(c.resume);
-  if (!args.quiet)
-    std::fprintf(stderr, "fling solve: resuming %s at iteration %d (O = %.6e) from %s/checkpoint.json\n",
-                 args.scene.c_str(), settings.resume->state.iteration, settings.resume->log.back().objective,
-                 args.resume.c_str());
+  settings.resume_levels = std::move(c.accuracy_levels);
+  if (args.quiet) return;
+  std::string where;
+  if (settings.resume_levels) where = "accuracy level " + std::to_string(settings.resume_levels->size()) + ", ";
+  if (settings.resume) {
+    char at[96];
+    std::snprintf(at, sizeof at, "iteration %d (O = %.6e)", settings.resume->state.iteration,
+                  settings.resume->log.back().objective);
+    where += at;
+  } else {
+    where += "its start";
+  }
+  std::fprintf(stderr, "fling solve: resuming %s at %s from %s/checkpoint.json\n", args.scene.c_str(), where.c_str(),
+               args.resume.c_str());
 }
 
 void run_solve(SolveArgs args) {

@@ -15,7 +15,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "support/cli_run.hpp"
 
@@ -24,16 +26,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Starts `fling solve SCENE --out DIR --quiet --refine 1`, kills it with SIGKILL after `delay` (or lets it
-/// finish first), and waits for it.
-void solve_and_kill(const std::string& scene, const fs::path& dir, std::chrono::microseconds delay) {
+/// Starts `fling solve SCENE --out DIR --quiet --refine 1 [EXTRA...]`, kills it with SIGKILL after `delay` (or
+/// lets it finish first), and waits for it.
+void solve_and_kill(const std::string& scene, const fs::path& dir, std::chrono::microseconds delay,
+                    const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {FLING_CLI_PATH, "solve", scene, "--out", dir.string(), "--quiet", "--refine", "1"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     const int null = ::open("/dev/null", O_WRONLY);
     dup2(null, 1), dup2(null, 2);
-    execl(FLING_CLI_PATH, FLING_CLI_PATH, "solve", scene.c_str(), "--out", dir.c_str(), "--quiet", "--refine", "1",
-          static_cast<char*>(nullptr));
+    execv(FLING_CLI_PATH, argv.data());
     _exit(127);
   }
   std::this_thread::sleep_for(delay);
@@ -45,6 +52,11 @@ void solve_and_kill(const std::string& scene, const fs::path& dir, std::chrono::
 nlohmann::json read_json(const fs::path& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);  // throws on a partial file
+}
+
+std::string read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 TEST(KillResume, EveryKillLeavesACompleteResultOrAResumableCheckpoint) {
@@ -89,6 +101,54 @@ TEST(KillResume, EveryKillLeavesACompleteResultOrAResumableCheckpoint) {
   std::printf("[kill/resume] %.2f s per solve; 20 kills: %d complete, %d resumed, %d before the first iteration\n",
               seconds, complete, resumed, nothing);
   EXPECT_GT(resumed, 0);
+  fs::remove_all(root);
+}
+
+// The accuracy loop (whip_1's rod on knots every 25 ms, three levels: 40, 80, 160 steps) checkpoints every
+// iteration of every level and the start of each further level: killed anywhere, --resume makes the same plan,
+// bit for bit (controls.csv is the knots' samples, printed to 17 digits), and the same levels.
+TEST(KillResume, AnAccuracySolveKilledAnywhereResumesToTheSamePlanBitForBit) {
+  const std::string scene = kScenes + "whip_1.json";
+  const std::vector<std::string> accuracy = {"--knot-spacing", "0.025", "--accuracy", "1e-4", "--accuracy-levels", "3"};
+  std::string flags;
+  for (const std::string& a : accuracy) flags += " " + a;
+  const fs::path root = fs::temp_directory_path() / ("fling_kill_accuracy_" + std::to_string(getpid()));
+  fs::remove_all(root);
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliRun reference = run_cli("solve " + scene + " --out " + (root / "reference").string() + " --quiet --refine 1" + flags);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(reference.code == 0 || reference.code == 1) << reference.output;  // 1: not agreed within 3 levels
+  const nlohmann::json summary = read_json(root / "reference" / "summary.json");
+  ASSERT_EQ(summary["accuracy"]["levels"].size(), 3u) << "the loop should reach its third level";
+  const std::string controls = read_bytes(root / "reference" / "controls.csv");
+
+  std::mt19937 rng(20261225);
+  std::uniform_real_distribution<double> moment(0.0, seconds);
+  int resumed = 0, at_a_level_start = 0, later_levels = 0;
+  for (int k = 0; k < 10; ++k) {
+    const fs::path dir = root / ("run" + std::to_string(k));
+    solve_and_kill(scene, dir, std::chrono::microseconds(static_cast<long>(1e6 * moment(rng))), accuracy);
+    if (fs::exists(dir / "summary.json") || !fs::exists(dir / "checkpoint.json")) continue;
+    const nlohmann::json checkpoint = read_json(dir / "checkpoint.json");
+    ASSERT_TRUE(checkpoint.contains("accuracy")) << "run " << k;
+    if (!checkpoint["accuracy"]["levels"].empty()) ++later_levels;
+    if (!checkpoint.contains("state")) ++at_a_level_start;
+    const CliRun again = run_cli("solve --resume " + dir.string() + " --quiet");
+    ASSERT_TRUE(again.code == reference.code) << "run " << k << ": " << again.output;
+    EXPECT_EQ(read_bytes(dir / "controls.csv"), controls) << "run " << k;
+    const nlohmann::json resumed_summary = read_json(dir / "summary.json");
+    EXPECT_EQ(resumed_summary["objective"].get<double>(), summary["objective"].get<double>()) << "run " << k;
+    ASSERT_EQ(resumed_summary["accuracy"]["levels"].size(), summary["accuracy"]["levels"].size()) << "run " << k;
+    for (size_t l = 0; l < summary["accuracy"]["levels"].size(); ++l)
+      EXPECT_EQ(resumed_summary["accuracy"]["levels"][l]["objective"], summary["accuracy"]["levels"][l]["objective"])
+          << "run " << k << ", level " << l;
+    EXPECT_FALSE(fs::exists(dir / "checkpoint.json"));
+    ++resumed;
+  }
+  std::printf("[kill/resume accuracy] %.2f s per solve; 10 kills: %d resumed (%d in a later level, %d at a level's start)\n",
+              seconds, resumed, later_levels, at_a_level_start);
+  EXPECT_GT(resumed, 0);
+  EXPECT_GT(later_levels, 0);
   fs::remove_all(root);
 }
 

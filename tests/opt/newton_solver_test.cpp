@@ -10,6 +10,7 @@
 #include "fling/core/finite_diff.hpp"
 #include "fling/core/interrupt.hpp"
 #include "fling/opt/gauss_newton.hpp"
+#include "fling/opt/line_search.hpp"
 #include "fling/opt/linearization.hpp"
 #include "fling/opt/terms/node_target_term.hpp"
 #include "fling/opt/terms/node_velocity_term.hpp"
@@ -311,6 +312,30 @@ TEST(NewtonSolver, AdaptiveTakesTheExactHessianInGaussNewtonsLinearTail) {
   EXPECT_GT(shortest, 0.25);  // not the trigger after a short step
   EXPECT_LT(2 * adaptive.iterations(), gn.iterations());
   EXPECT_LE(adaptive.objective, gn.objective * (1 + 1e-10));
+}
+
+// The stall test reads the last kStallWindow decreases, each relative to the objective before it.
+TEST(LineSearch, AnObjectiveStallsAfterThreeTinyDecreasesInARow) {
+  const auto log_of = [](std::vector<double> objectives) {
+    std::vector<IterationLog> log;
+    for (size_t i = 0; i < objectives.size(); ++i) {
+      IterationLog l;
+      l.iteration = static_cast<int>(i);
+      l.objective = objectives[i];
+      log.push_back(l);
+    }
+    return log;
+  };
+  const double tol = 1e-9;
+  EXPECT_TRUE(objective_stalled(log_of({1.0, 0.5, 0.5 - 1e-10, 0.5 - 2e-10}), 0.5 - 3e-10, tol));
+  EXPECT_FALSE(objective_stalled(log_of({1.0, 0.5, 0.5 - 1e-10}), 0.5 - 2e-10, tol));    // only two tiny ones
+  EXPECT_FALSE(objective_stalled(log_of({0.5, 0.5 - 1e-6, 0.5 - 2e-6}), 0.5 - 3e-6, tol));  // still moving
+  EXPECT_FALSE(objective_stalled(log_of({0.5, 0.5 - 1e-10, 0.4}), 0.4 - 1e-11, tol));    // one real step inside
+  EXPECT_TRUE(objective_stalled(log_of({0.5, 0.5, 0.5}), 0.5, tol));                      // no decrease at all
+  EXPECT_FALSE(objective_stalled(log_of({}), 0.5, tol));
+  // Relative to |O|: the same absolute decrease is tiny for a large objective, not for a small one.
+  EXPECT_TRUE(objective_stalled(log_of({1e3, 1e3 - 1e-7, 1e3 - 2e-7}), 1e3 - 3e-7, tol));
+  EXPECT_FALSE(objective_stalled(log_of({1e-3, 1e-3 - 1e-7, 1e-3 - 2e-7}), 1e-3 - 3e-7, tol));
 }
 
 }  // namespace

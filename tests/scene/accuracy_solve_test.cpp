@@ -33,7 +33,7 @@ TEST(AccuracySolve, PendulumHalvesTheStepUntilTheMetricsAgreeAndStopsThere) {
   int levels_seen = 0;
   const AccuracyResult a = solve_to_accuracy(
       scene, ControlSpline(0.025, spec.steps * spec.time_step, scene.initial_controls).held_knots(), options,
-      [](const Scene&, const Problem& p, const MatX& K) { return solve_newton(p, K); },
+      [](const Scene&, const Problem& p, const MatX& K, int) { return solve_newton(p, K); },
       [&](const AccuracyLevel&) { ++levels_seen; });
   ASSERT_EQ(a.levels.size(), 2u);
   EXPECT_EQ(levels_seen, 2);
@@ -58,6 +58,50 @@ TEST(AccuracySolve, PendulumHalvesTheStepUntilTheMetricsAgreeAndStopsThere) {
   std::printf("[accuracy] h %.4g: %d its, change %.3f mm; h %.4g: %d its, change %.3f mm; extrapolated %.3f mm\n",
               a.levels[0].time_step, a.levels[0].iterations, 1e3 * a.levels[0].change.position, a.levels[1].time_step,
               a.levels[1].iterations, 1e3 * a.levels[1].change.position, 1e3 * a.extrapolated[0].distance);
+}
+
+// A loop continued from the levels done and the next level's initial decision (what a checkpoint holds at
+// a level's end) makes the same plan as the uninterrupted loop, bit for bit; a checkpoint of another scene or
+// one that should have stopped is refused.
+TEST(AccuracySolve, ContinuedAfterALevelItMakesTheSamePlanBitForBit) {
+  SceneSpec spec = read_scene(kScenes + "pendulum_hit_1.json");
+  spec.solver.spline = SplineSpec{0.025, "/solver/controls/spline/knot_spacing"};
+  const Scene scene = build_scene(spec);
+  AccuracyOptions options;
+  options.tolerance = 1e-5;
+  options.max_levels = 3;
+  const LevelSolver newton = [](const Scene&, const Problem& p, const MatX& K, int) { return solve_newton(p, K); };
+  const MatX K0 = ControlSpline(0.025, spec.steps * spec.time_step, scene.initial_controls).held_knots();
+  std::vector<std::pair<std::vector<AccuracyLevel>, MatX>> boundaries;
+  const AccuracyResult whole = solve_to_accuracy(scene, K0, options, newton, {},
+                                                 [&](const std::vector<AccuracyLevel>& done, const MatX& next) {
+                                                   boundaries.emplace_back(done, next);
+                                                 });
+  ASSERT_GE(boundaries.size(), 1u);
+  for (const auto& [done, next] : boundaries) {
+    std::vector<int> levels_run;
+    const AccuracyResult continued = solve_to_accuracy(
+        scene, next, options,
+        [&](const Scene& s, const Problem& p, const MatX& K, int level) {
+          levels_run.push_back(level);
+          return newton(s, p, K, level);
+        },
+        {}, {}, &done);
+    ASSERT_EQ(continued.levels.size(), whole.levels.size());
+    EXPECT_EQ(levels_run.front(), static_cast<int>(done.size()));
+    EXPECT_EQ(continued.solve.knots, whole.solve.knots);  // bit for bit
+    EXPECT_EQ(continued.solve.controls, whole.solve.controls);
+    EXPECT_EQ(continued.reached, whole.reached);
+    EXPECT_EQ(continued.scene.spec.steps, whole.scene.spec.steps);
+    for (size_t l = 0; l < whole.levels.size(); ++l) EXPECT_EQ(continued.levels[l].objective, whole.levels[l].objective);
+  }
+  // Levels of another scene (other steps), and levels past the loop's end, are refused by name.
+  std::vector<AccuracyLevel> other = boundaries.front().first;
+  other.back().steps += 1;
+  EXPECT_THROW(solve_to_accuracy(scene, K0, options, newton, {}, {}, &other), InputError);
+  std::vector<AccuracyLevel> agreed = boundaries.front().first;
+  agreed.back().agreed = true;
+  EXPECT_THROW(solve_to_accuracy(scene, K0, options, newton, {}, {}, &agreed), InputError);
 }
 
 TEST(AccuracySolve, VelocityMetricsAreTheSchemesVelocityWithSplinesAndTheBackwardDifferenceOtherwise) {

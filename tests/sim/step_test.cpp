@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include "fling/core/error.hpp"
 #include "fling/core/finite_diff.hpp"
@@ -155,23 +156,61 @@ struct BuckledBar {
     for (size_t j = 0; j < spec.clamped.size(); ++j)
       if (mesh.rest(spec.clamped[j], 0) >= x_max - 1e-9) anchors[3 * j] -= 0.025;
   }
+  /// The straight compressed state, by construction: Newton's method on the root of g (full steps
+  /// x ← x − (∂g/∂x)⁻¹g, with a dense LU, halved while ‖g‖ grows) from the straight start. The saddle is a
+  /// nondegenerate root, so this converges to it quadratically whatever the curvature. A minimizing Newton
+  /// (solve_step's) reaches it only in exact arithmetic: on the saddle the asymmetric part of its round-off
+  /// grows, and whether it converges before the bar buckles depends on the CPU (it did here with SSE2, AVX2 and
+  /// AVX-512, not on another AVX-512 machine). `settled`: the bar at rest there (the history follows the
+  /// iterate: ∇W = 0 itself); else the root of the step's g from rest.
+  VecX straight_equilibrium(bool settled) const {
+    const StepModel model(elastic_body(mesh, spec), BdfScheme::bdf1(), 1.0);
+    const double tolerance = model.options().tolerance * model.force_scale();
+    const VecX x0 = flatten(mesh.rest);
+    VecX x = x0;
+    StepData data(model);
+    const auto residual_at = [&](const VecX& at) {
+      const History hist = history_at_rest(settled ? at : x0, model.scheme());
+      const std::vector<const VecX*> ptrs = {&hist[0], &hist[1]};
+      factor_step_solution(model, ptrs, anchors, at, data);  // g and ∂g/∂x at `at`, whatever its curvature
+      return data.residual_norm;
+    };
+    double residual = residual_at(x);
+    for (int k = 0; k < 50 && residual > 1e-2 * tolerance; ++k) {
+      const VecX step = MatX(data.dg_dx).partialPivLu().solve(-data.g);
+      double alpha = 1;
+      VecX trial = x + step;
+      double trial_residual = residual_at(trial);
+      while (!(trial_residual < residual) && alpha > 1e-3) {
+        alpha *= 0.5;
+        trial = x + alpha * step;
+        trial_residual = residual_at(trial);
+      }
+      if (!(trial_residual < residual)) break;  // at round-off
+      x = trial;
+      residual = trial_residual;
+    }
+    EXPECT_LE(residual, tolerance) << "Newton on g did not reach the straight root";
+    residual_at(x);  // leave data at x
+    return x;
+  }
 };
 
 TEST(Step, ConvergedAtAnUnstableEquilibriumIsNotDifferentiable) {
-  // Without branch selection Newton from the straight start stays straight and converges to the saddle
-  // (from 2.8 cm on it leaves it and does not converge in 50 iterations).
+  // The bar at rest in its straight compressed state: the extrapolated start is already the solution, so
+  // plain Newton converges there at once, on a saddle.
   const BuckledBar bar;
-  const TetMesh& mesh = bar.mesh;
   const VecX& anchors = bar.anchors;
   NewtonOptions plain_newton;
   plain_newton.branch_selection_depth = 0;
-  StepModel model(elastic_body(mesh, bar.spec), BdfScheme::bdf1(), 1.0, plain_newton);
-  const VecX x0 = flatten(mesh.rest);
-  const History hist = history_at_rest(x0, model.scheme());
+  StepModel model(elastic_body(bar.mesh, bar.spec), BdfScheme::bdf1(), 1.0, plain_newton);
+  const VecX straight = bar.straight_equilibrium(true);
+  const History hist = history_at_rest(straight, model.scheme());
   const std::vector<const VecX*> ptrs = {&hist[0], &hist[1]};
 
   StepData plain(model);
   ASSERT_EQ(solve_step(model, ptrs, anchors, plain, false), StepStatus::converged);
+  EXPECT_EQ(plain.iterations, 0);
   StepData kept(model);
   EXPECT_EQ(solve_step(model, ptrs, anchors, kept, true), StepStatus::unstable_solution);
   EXPECT_LE(kept.residual_norm, model.options().tolerance * model.force_scale());  // it did converge
@@ -195,20 +234,17 @@ TEST(Step, ConvergedAtAnUnstableEquilibriumIsNotDifferentiable) {
   EXPECT_EQ(later.states.size(), t.states.size());
 }
 
-// With branch selection (the default) the same step meets the saddle's negative curvature, takes the step as
-// half steps, and ends where the bar has buckled sideways: a stable minimum (∂g/∂x positive definite),
-// lower in U than the straight saddle, differentiable.
+// With branch selection (the default) the same step from rest meets the saddle's negative curvature, takes
+// the step as half steps, and ends where the bar has buckled sideways: a stable minimum (∂g/∂x positive
+// definite), lower in U than the straight saddle, differentiable.
 TEST(Step, BranchSelectionBucklesPastTheSaddle) {
   const BuckledBar bar;
   StepModel model(elastic_body(bar.mesh, bar.spec), BdfScheme::bdf1(), 1.0);
-  NewtonOptions plain_newton;
-  plain_newton.branch_selection_depth = 0;
-  StepModel plain_model(elastic_body(bar.mesh, bar.spec), BdfScheme::bdf1(), 1.0, plain_newton);
   const VecX x0 = flatten(bar.mesh.rest);
   const History hist = history_at_rest(x0, model.scheme());
   const std::vector<const VecX*> ptrs = {&hist[0], &hist[1]};
-  StepData straight(plain_model), buckled(model);
-  ASSERT_EQ(solve_step(plain_model, ptrs, bar.anchors, straight, false), StepStatus::converged);
+  const VecX straight = bar.straight_equilibrium(false);
+  StepData buckled(model);
   ASSERT_EQ(solve_step(model, ptrs, bar.anchors, buckled, true), StepStatus::converged);
   EXPECT_TRUE(buckled.factor_exact_at_x);
   const Eigen::SelfAdjointEigenSolver<MatX> eigen{MatX(buckled.dg_dx)};
@@ -222,16 +258,16 @@ TEST(Step, BranchSelectionBucklesPastTheSaddle) {
       if (std::abs(bar.mesh.rest(i, 0) - 0.2) < 0.02) sum += (x.segment<2>(3 * i + 1) - x0.segment<2>(3 * i + 1)), ++count;
     return (sum / count).norm();
   };
-  const double straight_lateral = mid_offset(straight.x), buckled_lateral = mid_offset(buckled.x);
-  EXPECT_LT(straight_lateral, 1e-5);  // round-off: 3e-7 measured
+  const double straight_lateral = mid_offset(straight), buckled_lateral = mid_offset(buckled.x);
+  EXPECT_LT(straight_lateral, 1e-5);  // the tets are not mirror symmetric: 3e-7 measured
   EXPECT_GT(buckled_lateral, 5e-3);
   const double w = model.scheme().inertia_weight(model.time_step());
   const auto U = [&](const VecX& x) {
     return 0.5 * w * (x - x0).cwiseAbs2().dot(model.mass_diagonal()) + model.system().energy(x, bar.anchors);
   };
-  EXPECT_LT(U(buckled.x), U(straight.x));
+  EXPECT_LT(U(buckled.x), U(straight));
   std::printf("buckled: lateral %.2f mm, smallest eigenvalue %.3g N/m, %d Newton iterations; U %.6e < %.6e\n",
-              1e3 * buckled_lateral, eigen.eigenvalues()(0), buckled.iterations, U(buckled.x), U(straight.x));
+              1e3 * buckled_lateral, eigen.eigenvalues()(0), buckled.iterations, U(buckled.x), U(straight));
 }
 
 // Chord Newton (NewtonOptions::chord_contraction) stops at the same tolerance, so each state differs from

@@ -3,9 +3,11 @@
 /// A solve's checkpoint (DIR/checkpoint.json during `fling solve`): the best iterate, the solver's state and
 /// log, and the settings it runs with, rewritten atomically after every iteration, so a kill loses at most
 /// the current iteration and `fling solve --resume DIR` continues exactly where it stopped (the same
-/// iterates, bit for bit). Newton, iLQR and DDP; Ipopt's state lives inside Ipopt.
+/// iterates, bit for bit). Newton, iLQR and DDP, single solves and the accuracy loop (with the levels done);
+/// Ipopt's state lives inside Ipopt.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fling/api/solve_settings.hpp"
 #include "fling/opt/solve_result.hpp"
@@ -14,9 +16,13 @@ namespace fling {
 
 struct SolveCheckpoint {
   std::string scene_file;
-  SolveSettings settings;  ///< solver, hessian, max_iterations, refine, knot_spacing, export_rate
-  MatX decision;           ///< the best iterate: U (n × n_c), or a spline's free knots
-  SolveResume resume;      ///< the solver state at the start of its next iteration, and the log
+  /// solver, hessian, max_iterations, refine, knot_spacing, export_rate, accuracy, accuracy_levels
+  SolveSettings settings;
+  MatX decision;  ///< the best iterate: U (n × n_c), or a spline's free knots; at a level's start its initial one
+  /// The solver state at the start of its next iteration, and the log; unset at an accuracy level's start.
+  std::optional<SolveResume> resume;
+  /// An accuracy-controlled solve: the levels done (decision and resume are the next level's).
+  std::optional<std::vector<AccuracyLevel>> accuracy_levels;
 };
 
 /// Atomically (io/output_file.hpp).

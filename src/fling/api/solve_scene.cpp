@@ -145,27 +145,45 @@ ScenePlan solve_scene(const Scene& given, const SolveSettings& settings, const I
   const std::optional<double> rate = export_rate(*plan.scene, problem, settings);
   bool held = false;
   MatX U0 = initial_guess(*plan.scene, settings, plan.initial_guess, held);
-  if (settings.resume) {
-    FLING_CHECK(settings.solver != SolverKind::ipopt && !accuracy, given.spec.file, "--resume", "",
-                "only single Newton, iLQR and DDP solves continue from a checkpoint");
+  const bool resuming = settings.resume || settings.resume_levels;
+  if (resuming) {
+    FLING_CHECK(settings.solver != SolverKind::ipopt, given.spec.file, "--resume", "",
+                "only Newton, iLQR and DDP solves continue from a checkpoint");
+    FLING_CHECK(!settings.resume_levels || accuracy, given.spec.file, "--resume", "",
+                "the checkpoint is of an accuracy-controlled solve: give its --accuracy");
+    FLING_CHECK(settings.resume_levels || !accuracy, given.spec.file, "--resume", "",
+                "the checkpoint is of a single solve, not of an accuracy-controlled one");
     FLING_CHECK(settings.initial_controls.has_value(), given.spec.file, "--resume", "", "the checkpoint has no iterate");
     plan.initial_guess = "checkpoint";
   } else if (problem.spline) {  // the knots closest to the initial guess (exact when holding)
     U0 = held ? problem.spline->held_knots() : fit_knots(problem_step_samples(problem), *problem.spline, U0);
   }
-  SolveHooks hooks;
-  if (settings.resume) hooks.resume = &*settings.resume;
-  if (!settings.checkpoint.empty() && settings.solver != SolverKind::ipopt && !accuracy)
-    hooks.on_iterate = [&](const SolveResult& best, const SolverState& state) {
-      SolveCheckpoint c;
-      c.scene_file = given.spec.file;
-      c.settings = settings;
-      c.decision = problem.spline ? best.knots : best.controls;
-      c.resume = {state, best.log};
-      write_checkpoint(settings.checkpoint, c);
-    };
+  // The accuracy loop's levels done (checkpointed with every iterate of the level after them) and the level
+  // the solver's resume state belongs to: only the first level this call runs.
+  std::vector<AccuracyLevel> levels_done = settings.resume_levels.value_or(std::vector<AccuracyLevel>{});
+  const int resumed_level = static_cast<int>(levels_done.size());
+  const bool checkpointed = !settings.checkpoint.empty() && settings.solver != SolverKind::ipopt;
+  const auto write_state = [&](const MatX& decision, std::optional<SolveResume> state) {
+    SolveCheckpoint c;
+    c.scene_file = given.spec.file;
+    c.settings = settings;
+    c.decision = decision;
+    c.resume = std::move(state);
+    if (accuracy) c.accuracy_levels = levels_done;
+    write_checkpoint(settings.checkpoint, c);
+  };
+  const auto hooks_at = [&](int level) {
+    SolveHooks hooks;
+    if (settings.resume && level == resumed_level) hooks.resume = &*settings.resume;
+    if (checkpointed)
+      hooks.on_iterate = [&write_state, spline = problem.spline != nullptr](const SolveResult& best, const SolverState& state) {
+        write_state(spline ? best.knots : best.controls, SolveResume{state, best.log});
+      };
+    return hooks;
+  };
 
-  const auto solve_once = [&](const Problem& p, const MatX& initial) {
+  const auto solve_once = [&](const Problem& p, const MatX& initial, int level) {
+    const SolveHooks hooks = hooks_at(level);
     switch (settings.solver) {
       case SolverKind::newton: return solve_newton(p, initial, newton, on_iteration, hooks);
       case SolverKind::ilqr:
@@ -183,13 +201,19 @@ ScenePlan solve_scene(const Scene& given, const SolveSettings& settings, const I
     // Halve h until the plan's task metrics at h and h/2 agree; each level from the previous one's knots.
     AccuracyResult a = solve_to_accuracy(
         *plan.scene, U0, *accuracy,
-        [&](const Scene&, const Problem& p, const MatX& initial) { return solve_once(p, initial); }, on_level);
+        [&](const Scene&, const Problem& p, const MatX& initial, int level) { return solve_once(p, initial, level); },
+        on_level,
+        [&](const std::vector<AccuracyLevel>& done, const MatX& next_initial) {
+          levels_done = done;
+          if (checkpointed) write_state(next_initial, std::nullopt);
+        },
+        settings.resume_levels ? &*settings.resume_levels : nullptr);
     plan.accuracy = AccuracyReport{*accuracy, std::move(a.levels), a.reached, std::move(a.extrapolated)};
     plan.scene = std::make_shared<const Scene>(std::move(a.scene));
     problem = build_problem(*plan.scene, scene_objective(*plan.scene));
     plan.result = std::move(a.solve);
   } else {
-    plan.result = solve_once(problem, U0);
+    plan.result = solve_once(problem, U0, 0);
   }
   plan.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   plan.term_names = problem.term_names;

@@ -12,6 +12,7 @@
 #include "fling/opt/ddp_solver.hpp"
 #include "fling/opt/newton_solver.hpp"
 #include "fling/opt/solve_result.hpp"
+#include "fling/scene/accuracy_solve.hpp"
 #include "fling/scene/scene.hpp"
 
 namespace fling {
@@ -49,12 +50,15 @@ struct SolveSettings {
   /// Spline controls: controls.csv and joint_trajectory.json sampled exactly at this rate (Hz). Else the
   /// scene's solver/export_rate, else 10 samples per knot interval.
   std::optional<double> export_rate;
-  /// Newton, iLQR, DDP (not the accuracy loop): after every iteration, the best iterate and the solver's
-  /// state are written here (api/checkpoint.hpp), atomically. Empty: none.
+  /// Newton, iLQR, DDP, also in the accuracy loop: after every iteration (and at the start of each further
+  /// level), the best iterate, the solver's state and the levels done are written here (api/checkpoint.hpp),
+  /// atomically. Empty: none.
   std::string checkpoint;
   /// Continue a checkpointed solve: its state and log; initial_controls is then its iterate (U, or a
-  /// spline's free knots, as they are).
+  /// spline's free knots, as they are). Unset with resume_levels: the level starts from initial_controls.
   std::optional<SolveResume> resume;
+  /// Continue an accuracy-controlled solve after these levels (a checkpoint's), at the next one.
+  std::optional<std::vector<AccuracyLevel>> resume_levels;
 };
 
 /// The iteration cap a solve of `scene` runs with: settings.max_iterations, else the scene's

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fling/api/metrics_json.hpp"
+#include "fling/core/build_info.hpp"
 
 namespace fling {
 namespace {
@@ -109,6 +110,7 @@ std::string solve_summary_json(const ScenePlan& plan, const ResultFiles* files) 
   summary["scene"] = scene.spec.name;
   summary["scene_file"] = scene.spec.file;
   summary["solver"] = solver;
+  summary["build"] = build_description();
   summary["linear_solver"] = std::string(scene.model->linear_solver_name());
   summary["initial_guess"] = plan.initial_guess;
   summary["status"] = std::string(to_string(r.status));

@@ -188,8 +188,9 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
         }
         // A tiny decrease means convergence only for a full step with at most the initial λ: a damped one may
         // just be short.
-        if (alpha == 1.0 && lambda <= options.lambda &&
-            previous - result.objective <= options.relative_decrease * std::abs(previous)) {
+        const bool tiny = previous - result.objective <= options.relative_decrease * std::abs(previous);
+        if ((tiny && alpha == 1.0 && lambda <= options.lambda) ||
+            objective_stalled(result.log, result.objective, options.relative_decrease)) {
           finish_solve(problem, iteration + 1, start, SolveStatus::converged_objective, result, log, on_iteration);
           return result;
         }

@@ -19,7 +19,8 @@ namespace fling {
 struct IlqrOptions {
   bool second_order = false;  ///< DDP: include the tensor terms of Eq. 19 (else iLQR)
   int max_iterations = 100;
-  /// converged when a full step with λ ≤ the initial λ decreased O by ≤ this·|O|
+  /// converged when a full step with λ ≤ the initial λ decreased O by ≤ this·|O|, or when kStallWindow
+  /// steps in a row did, whatever their λ and α (objective_stalled, line_search.hpp)
   double relative_decrease = 1e-9;
   double gradient_tolerance = 1e-9;  ///< converged when ‖dO/dU‖₂ ≤ this (adjoint gradient, as Newton's)
   int max_line_search = 30;          ///< halvings of α

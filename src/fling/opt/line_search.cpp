@@ -18,6 +18,16 @@ bool at_round_off(double predicted_decrease, double objective) {
   return predicted_decrease <= kRoundOffDecrease * std::abs(objective);
 }
 
+bool objective_stalled(const std::vector<IterationLog>& log, double objective, double relative_decrease) {
+  if (static_cast<int>(log.size()) < kStallWindow) return false;
+  double after = objective;
+  for (auto it = log.rbegin(); it != log.rbegin() + kStallWindow; ++it) {
+    if (it->objective - after > relative_decrease * std::abs(it->objective)) return false;
+    after = it->objective;
+  }
+  return true;
+}
+
 int line_search_halvings(bool last_attempt, int max_line_search) {
   return last_attempt ? max_line_search : std::min(max_line_search, kDampedHalvings);
 }

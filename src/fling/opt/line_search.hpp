@@ -16,6 +16,18 @@ constexpr double kRoundOffDecrease = 1e-12;
 /// True when `predicted_decrease` (≥ 0 for a descent step) is at round-off level of `objective`.
 bool at_round_off(double predicted_decrease, double objective);
 
+/// Accepted steps in a row that each decrease O by at most the solver's relative_decrease before the objective
+/// counts as stalled (objective_stalled).
+constexpr int kStallWindow = 3;
+
+/// True when the objective has stalled: the last kStallWindow accepted steps, the one that reached `objective`
+/// among them, each decreased O by at most relative_decrease·|O| — whatever their λ and α. A single tiny
+/// decrease of a damped or shortened step may only be a short step; three in a row say the solver no longer
+/// moves O (DDP's tail on pendulum_hit_4 at λ ≈ 1e-5 > its initial λ, where the undamped-step test never
+/// fired and the run ended at its iteration cap). `log` holds one entry per iterate before this one, the last for the
+/// iterate the step left.
+bool objective_stalled(const std::vector<IterationLog>& log, double objective, double relative_decrease);
+
 /// Halvings of α in one line search: a few (down to α = 1/64) while the solver's λ can still grow — a larger
 /// λ turns the step, a tiny α only shortens it — and `max_line_search` at its last attempt.
 int line_search_halvings(bool last_attempt, int max_line_search);

@@ -255,10 +255,11 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         // the next iterations would only repeat this step — stop rather than crawl.
         const bool tiny = previous - result.objective <= options.relative_decrease * std::abs(previous);
         const bool undamped_full_step = alpha == 1.0 && lambda <= damping.floor;
-        if (tiny && (undamped_full_step || last_attempt)) {
+        const bool stalled = objective_stalled(result.log, result.objective, options.relative_decrease);
+        if ((tiny && (undamped_full_step || last_attempt)) || stalled) {
           finish_solve(problem, iteration + 1, start,
-                       undamped_full_step ? SolveStatus::converged_objective : SolveStatus::line_search_failed, result,
-                       log, on_iteration);
+                       undamped_full_step || stalled ? SolveStatus::converged_objective : SolveStatus::line_search_failed,
+                       result, log, on_iteration);
           return result;
         }
         break;

@@ -35,7 +35,8 @@ enum class NewtonHessian {
 struct NewtonSolverOptions {
   int max_iterations = 100;
   NewtonHessian hessian = NewtonHessian::gauss_newton;
-  /// Converged when the accepted step decreased O by less than this, relative: (O_prev − O) ≤ tol·|O_prev|.
+  /// Converged when the accepted full, undamped step decreased O by less than this, relative:
+  /// (O_prev − O) ≤ tol·|O_prev|, or when kStallWindow accepted steps in a row did (objective_stalled).
   double relative_decrease = 1e-9;
   /// Converged when ‖dO/dU‖₂ ≤ this.
   double gradient_tolerance = 1e-9;

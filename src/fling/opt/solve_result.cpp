@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fling/core/error.hpp"
+
 namespace fling {
 
 std::string_view to_string(SolveStatus status) {
@@ -20,6 +22,15 @@ std::string_view to_string(SolveStatus status) {
     case SolveStatus::time_limit: return "time_limit";
   }
   return "?";
+}
+
+SolveStatus parse_solve_status(const std::string& text, const std::string& file, const std::string& field) {
+  for (SolveStatus s : {SolveStatus::converged_objective, SolveStatus::converged_gradient, SolveStatus::max_iterations,
+                        SolveStatus::line_search_failed, SolveStatus::initial_rollout_failed,
+                        SolveStatus::converged_acceptable, SolveStatus::infeasible, SolveStatus::solver_error,
+                        SolveStatus::interrupted, SolveStatus::time_limit})
+    if (to_string(s) == text) return s;
+  throw InputError(file, field, text, "not a solve status");
 }
 
 bool is_converged(SolveStatus status) {

@@ -3,6 +3,7 @@
 /// What every trajectory-optimization solver returns (Ceres-style summary): a status, the best iterate
 /// (always kept, also when stopped early), and a per-iteration log.
 #include <functional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -23,6 +24,8 @@ enum class SolveStatus {
   time_limit,            ///< the options' time_limit left no room for another iteration (a control tick's budget)
 };
 std::string_view to_string(SolveStatus status);
+/// The status named by to_string; InputError naming `file`, `field` and the text otherwise.
+SolveStatus parse_solve_status(const std::string& text, const std::string& file, const std::string& field);
 bool is_converged(SolveStatus status);
 
 struct IterationLog {

@@ -94,17 +94,33 @@ std::vector<TaskMetric> extrapolated_metrics(const Scene& coarse, const std::vec
 }
 
 AccuracyResult solve_to_accuracy(const Scene& scene0, const MatX& initial, const AccuracyOptions& options,
-                                 const LevelSolver& solve, const std::function<void(const AccuracyLevel&)>& on_level) {
+                                 const LevelSolver& solve, const std::function<void(const AccuracyLevel&)>& on_level,
+                                 const NextLevelCallback& on_next_level,
+                                 const std::vector<AccuracyLevel>* resume_levels) {
   options.validate(scene0.spec.file, "/solver/accuracy");
   AccuracyResult out;
   Scene scene = scene0;
   MatX start = initial;
-  for (int level = 0; level < options.max_levels; ++level) {
+  int first_level = 0;
+  if (resume_levels && !resume_levels->empty()) {
+    const AccuracyLevel* last = &resume_levels->back();
+    FLING_CHECK(!last->agreed && last->half_ok && static_cast<int>(resume_levels->size()) < options.max_levels,
+                scene0.spec.file, "/accuracy/levels", std::to_string(resume_levels->size()),
+                "a checkpoint continues after a level that neither agreed nor failed, below the most levels (",
+                options.max_levels, ")");
+    out.levels = *resume_levels;
+    first_level = static_cast<int>(resume_levels->size());
+    for (int level = 0; level < first_level; ++level) scene = build_scene(refined_spec(scene.spec, 2));
+    FLING_CHECK(scene.spec.steps == last->steps * 2, scene0.spec.file, "/accuracy/levels",
+                std::to_string(last->steps), "the checkpoint's levels are not this scene's (", scene0.spec.steps,
+                " steps at level 0)");
+  }
+  for (int level = first_level; level < options.max_levels; ++level) {
     const auto wall = Clock::now();
     const std::clock_t cpu = std::clock();
     const Objective objective = scene_objective(scene);
     const Problem problem = build_problem(scene, objective);
-    SolveResult r = solve(scene, problem, start);
+    SolveResult r = solve(scene, problem, start, level);
     AccuracyLevel l;
     l.time_step = scene.spec.time_step;
     l.steps = scene.spec.steps;
@@ -136,6 +152,7 @@ AccuracyResult solve_to_accuracy(const Scene& scene0, const MatX& initial, const
     out.half_scene = std::move(half);
     out.reached = l.agreed;
     if (stop) break;
+    if (on_next_level) on_next_level(out.levels, start);
     scene = out.half_scene;
   }
   const AccuracyLevel& last = out.levels.back();

@@ -69,13 +69,24 @@ struct AccuracyResult {
   std::vector<TaskMetric> extrapolated;  ///< from the last level's h and h/2 (extrapolated_metrics)
 };
 
-/// Solves `problem` of `scene` from `initial` (knots K for spline controls, else U). Must return the best
-/// iterate (and its knots with a spline).
-using LevelSolver = std::function<SolveResult(const Scene& scene, const Problem& problem, const MatX& initial)>;
+/// Solves `problem` of `scene` (level `level`: h/2^level) from `initial` (knots K for spline controls, else U).
+/// Must return the best iterate (and its knots with a spline).
+using LevelSolver =
+    std::function<SolveResult(const Scene& scene, const Problem& problem, const MatX& initial, int level)>;
+
+/// Called when the loop goes on to another level: the levels done so far and that level's initial decision —
+/// what a checkpoint needs to continue there (`resume_levels`).
+using NextLevelCallback = std::function<void(const std::vector<AccuracyLevel>& done, const MatX& next_initial)>;
 
 /// The accuracy loop from `scene` (level 0, its own h) and `initial`. on_level is called after each level.
 /// Levels continue from the previous one's best knots (spline) or its controls interpolated to the new steps.
+/// With `resume_levels` (a checkpoint's levels done; empty: none yet), the loop continues at level
+/// resume_levels->size(), whose scene it builds from `scene` as the loop does, from `initial` (that level's
+/// initial decision, or the solver's iterate when `solve` resumes one): the same levels, bit for bit, as the
+/// uninterrupted loop. A resumed level's seconds count from the resume.
 AccuracyResult solve_to_accuracy(const Scene& scene, const MatX& initial, const AccuracyOptions& options,
-                                 const LevelSolver& solve, const std::function<void(const AccuracyLevel&)>& on_level = {});
+                                 const LevelSolver& solve, const std::function<void(const AccuracyLevel&)>& on_level = {},
+                                 const NextLevelCallback& on_next_level = {},
+                                 const std::vector<AccuracyLevel>* resume_levels = nullptr);
 
 }  // namespace fling

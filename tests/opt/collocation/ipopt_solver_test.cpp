@@ -114,19 +114,31 @@ TEST(Ipopt, ProximalWeightShrinksAfterGoodStepsAndGrowsOtherwise) {
   EXPECT_DOUBLE_EQ(next_proximal_weight(p, 0.0, 0.25, 0.0, 0.0, f), 1e-8);   // and back on at the minimum
 }
 
+// L-BFGS reaches Gauss–Newton's optimum, slowly: its tail is linear, so how far it is after a fixed number of
+// iterations is round-off's business (after 150: 1.7e-4 relative with AVX2 + FMA here, 8e-3 on another
+// AVX-512 machine). After 300 it is within 1e-7 (measured: docs/reliability.md, both CI builds), where the
+// test allows 1e-4; near round-off its line search may end in Ipopt's restoration phase.
 TEST(Ipopt, SolvesWithBdf1AndTheLimitedMemoryHessian) {
   const Problem p = whip_problem(BdfScheme::bdf1(), 6);
   IpoptSolverOptions lbfgs;
-  lbfgs.max_iterations = 150;  // quasi-Newton converges slowly in the tail (measured: 500 iterations not enough for tol)
+  lbfgs.max_iterations = 300;
   lbfgs.options.push_back({"hessian_approximation", "limited-memory", "", "test"});
   const IpoptResult gn = solve_ipopt(p, hold_controls(p));
   const IpoptResult qn = solve_ipopt(p, hold_controls(p), lbfgs);
   print("ipopt bdf1 gauss-newton", gn.solve);
   print("ipopt bdf1 l-bfgs", qn.solve);
+  std::printf("[ipopt bdf1 l-bfgs] %s after %d iterations, %.3e relative to Gauss-Newton's optimum\n",
+              qn.ipopt_status.c_str(), qn.solve.iterations(), qn.solve.objective / gn.solve.objective - 1);
   ASSERT_EQ(gn.ipopt_status, "SUCCESS");
   EXPECT_LT(gn.final_violation, 1e-8);
-  EXPECT_NEAR(qn.solve.objective, gn.solve.objective, 1e-3 * gn.solve.objective);  // measured 1.03e-4 at 150
-  EXPECT_TRUE(qn.ipopt_status == "SUCCESS" || qn.ipopt_status == "MAXITER_EXCEEDED") << qn.ipopt_status;
+  EXPECT_NEAR(qn.solve.objective, gn.solve.objective, 1e-4 * gn.solve.objective);
+  EXPECT_TRUE(qn.ipopt_status == "SUCCESS" || qn.ipopt_status == "MAXITER_EXCEEDED" ||
+              qn.ipopt_status == "RESTORATION_FAILURE")
+      << qn.ipopt_status;
+  EXPECT_LT(qn.final_violation, 1e-6);
+  // Started at that optimum, it stays there.
+  const IpoptResult warm = solve_ipopt(p, gn.solve.controls, lbfgs);
+  EXPECT_NEAR(warm.solve.objective, gn.solve.objective, 1e-9 * gn.solve.objective);
 }
 
 TEST(Ipopt, ReportsAnIterationCapHonestly) {
