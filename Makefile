@@ -25,12 +25,15 @@ build: configure
 build-demo: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target fling_cli
 
-# The default scene: the YuMi whips the paper's foam rod onto a target (Table I, rod whipping 1 target).
+# The default scene: the YuMi whips the paper's foam rod onto a target (Table I, rod whipping 1 target), solved
+# as a robot gets it: smooth joint motion (knots every 25 ms), h halved until the plan holds at h/2 within 1 mm,
+# exported at the robot's rate.
 DEMO_SCENE ?= scenes/whip_1.json
+DEMO_ARGS ?= --knot-spacing 0.025 --accuracy 0.001
 
 demo: build-demo
-	./$(BUILD)/fling solve $(DEMO_SCENE) --out $(DEMO_OUT)
-	@echo "make demo: results in $(DEMO_OUT)/ — open $(DEMO_OUT)/index.html in a browser; summary.json, controls.csv, joint_trajectory.json, convergence.csv, mesh.pvd, robot.pvd"
+	./$(BUILD)/fling solve $(DEMO_SCENE) $(DEMO_ARGS) --out $(DEMO_OUT)
+	@echo "make demo: results in $(DEMO_OUT)/ — open $(DEMO_OUT)/index.html in a browser; the robot takes $(DEMO_OUT)/joint_trajectory.json (positions, velocities, accelerations at 400 Hz); summary.json, controls.csv, convergence.csv, mesh.pvd, robot.pvd"
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

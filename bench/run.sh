@@ -58,6 +58,7 @@ tmp=$out/$stamp-$mode  # raw JSON goes to $tmp.*.json.tmp (git-ignored)
   echo "blas: $(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3 2>/dev/null || echo unknown)"
   echo "build_type: $(grep -m1 '^CMAKE_BUILD_TYPE:' "$build/CMakeCache.txt" | cut -d= -f2)"
   echo "compiler: $(grep -m1 '^CMAKE_CXX_COMPILER:' "$build/CMakeCache.txt" | cut -d= -f2)"
+  echo "arch: -march=$(grep -m1 '^FLING_ARCH:' "$build/CMakeCache.txt" | cut -d= -f2) (CMake FLING_ARCH; x86-64-v3 is the portable default, native this CPU only)"
   echo "commit: $(git -C "$here/.." rev-parse --short HEAD 2>/dev/null || echo unknown)$(git -C "$here/.." diff --quiet 2>/dev/null || echo ' (dirty)')"
   echo "loadavg_start: $(cut -d' ' -f1-3 /proc/loadavg)"
   echo "repetitions: $reps (medians reported for repeated benchmarks)"

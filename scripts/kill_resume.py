@@ -53,9 +53,10 @@ def main():
     parser.add_argument("scene")
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--kills-per-run", type=int, default=1)
-    parser.add_argument("solve_args", nargs=argparse.REMAINDER)
-    a = parser.parse_args()
-    extra = a.solve_args[1:] if a.solve_args[:1] == ["--"] else a.solve_args
+    argv = sys.argv[1:]
+    split = argv.index("--") if "--" in argv else len(argv)
+    a = parser.parse_args(argv[:split])
+    extra = argv[split + 1:]
     fling = os.path.join(a.build, "fling")
     root = tempfile.mkdtemp(prefix="fling_kill_resume_")
     try:
