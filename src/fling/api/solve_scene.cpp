@@ -145,8 +145,7 @@ ScenePlan solve_scene(const Scene& given, const SolveSettings& settings, const I
   const std::optional<double> rate = export_rate(*plan.scene, problem, settings);
   bool held = false;
   MatX U0 = initial_guess(*plan.scene, settings, plan.initial_guess, held);
-  const bool resuming = settings.resume || settings.resume_levels;
-  if (resuming) {
+  if (settings.resume || settings.resume_levels) {
     FLING_CHECK(settings.solver != SolverKind::ipopt, given.spec.file, "--resume", "",
                 "only Newton, iLQR and DDP solves continue from a checkpoint");
     FLING_CHECK(!settings.resume_levels || accuracy, given.spec.file, "--resume", "",
