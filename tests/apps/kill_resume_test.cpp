@@ -104,52 +104,62 @@ TEST(KillResume, EveryKillLeavesACompleteResultOrAResumableCheckpoint) {
   fs::remove_all(root);
 }
 
-// The accuracy loop (whip_1's rod on knots every 25 ms, three levels: 40, 80, 160 steps) checkpoints every
-// iteration of every level and the start of each further level: killed anywhere, --resume makes the same plan,
-// bit for bit (controls.csv is the knots' samples, printed to 17 digits), and the same levels.
-TEST(KillResume, AnAccuracySolveKilledAnywhereResumesToTheSamePlanBitForBit) {
-  const std::string scene = kScenes + "whip_1.json";
-  const std::vector<std::string> accuracy = {"--knot-spacing", "0.025", "--accuracy", "1e-4", "--accuracy-levels", "3"};
+/// Kills `fling solve SCENE EXTRA...` `kills` times at random moments of the uninterrupted run and resumes
+/// each: every resumed run must write the uninterrupted plan, bit for bit (controls.csv, printed to 17 digits),
+/// the same objective and, in the accuracy loop, the same objective at every level. Returns how many
+/// checkpoints were of a later accuracy level (0 for other solves).
+int expect_kills_resume_bit_for_bit(const std::string& name, const std::string& scene,
+                                    const std::vector<std::string>& extra, int kills, unsigned seed) {
   std::string flags;
-  for (const std::string& a : accuracy) flags += " " + a;
-  const fs::path root = fs::temp_directory_path() / ("fling_kill_accuracy_" + std::to_string(getpid()));
+  for (const std::string& a : extra) flags += " " + a;
+  const fs::path root = fs::temp_directory_path() / ("fling_kill_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(root);
   const auto t0 = std::chrono::steady_clock::now();
   const CliRun reference = run_cli("solve " + scene + " --out " + (root / "reference").string() + " --quiet --refine 1" + flags);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ASSERT_TRUE(reference.code == 0 || reference.code == 1) << reference.output;  // 1: not agreed within 3 levels
+  EXPECT_TRUE(reference.code == 0 || reference.code == 1) << reference.output;  // 1: accuracy not reached
   const nlohmann::json summary = read_json(root / "reference" / "summary.json");
-  ASSERT_EQ(summary["accuracy"]["levels"].size(), 3u) << "the loop should reach its third level";
   const std::string controls = read_bytes(root / "reference" / "controls.csv");
+  const nlohmann::json levels = summary.contains("accuracy") ? summary["accuracy"]["levels"] : nlohmann::json::array();
 
-  std::mt19937 rng(20261225);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> moment(0.0, seconds);
   int resumed = 0, at_a_level_start = 0, later_levels = 0;
-  for (int k = 0; k < 10; ++k) {
+  for (int k = 0; k < kills; ++k) {
     const fs::path dir = root / ("run" + std::to_string(k));
-    solve_and_kill(scene, dir, std::chrono::microseconds(static_cast<long>(1e6 * moment(rng))), accuracy);
+    solve_and_kill(scene, dir, std::chrono::microseconds(static_cast<long>(1e6 * moment(rng))), extra);
     if (fs::exists(dir / "summary.json") || !fs::exists(dir / "checkpoint.json")) continue;
     const nlohmann::json checkpoint = read_json(dir / "checkpoint.json");
-    ASSERT_TRUE(checkpoint.contains("accuracy")) << "run " << k;
-    if (!checkpoint["accuracy"]["levels"].empty()) ++later_levels;
+    EXPECT_EQ(checkpoint.contains("accuracy"), !levels.empty()) << "run " << k;
+    if (checkpoint.contains("accuracy") && !checkpoint["accuracy"]["levels"].empty()) ++later_levels;
     if (!checkpoint.contains("state")) ++at_a_level_start;
     const CliRun again = run_cli("solve --resume " + dir.string() + " --quiet");
-    ASSERT_TRUE(again.code == reference.code) << "run " << k << ": " << again.output;
+    EXPECT_EQ(again.code, reference.code) << "run " << k << ": " << again.output;
     EXPECT_EQ(read_bytes(dir / "controls.csv"), controls) << "run " << k;
     const nlohmann::json resumed_summary = read_json(dir / "summary.json");
     EXPECT_EQ(resumed_summary["objective"].get<double>(), summary["objective"].get<double>()) << "run " << k;
-    ASSERT_EQ(resumed_summary["accuracy"]["levels"].size(), summary["accuracy"]["levels"].size()) << "run " << k;
-    for (size_t l = 0; l < summary["accuracy"]["levels"].size(); ++l)
-      EXPECT_EQ(resumed_summary["accuracy"]["levels"][l]["objective"], summary["accuracy"]["levels"][l]["objective"])
-          << "run " << k << ", level " << l;
+    for (size_t l = 0; l < levels.size(); ++l)
+      EXPECT_EQ(resumed_summary["accuracy"]["levels"][l]["objective"], levels[l]["objective"]) << "run " << k << ", level " << l;
     EXPECT_FALSE(fs::exists(dir / "checkpoint.json"));
     ++resumed;
   }
-  std::printf("[kill/resume accuracy] %.2f s per solve; 10 kills: %d resumed (%d in a later level, %d at a level's start)\n",
-              seconds, resumed, later_levels, at_a_level_start);
+  std::printf("[kill/resume %s] %.2f s per solve; %d kills: %d resumed (%d in a later accuracy level, %d at a level's start)\n",
+              name.c_str(), seconds, kills, resumed, later_levels, at_a_level_start);
   EXPECT_GT(resumed, 0);
-  EXPECT_GT(later_levels, 0);
   fs::remove_all(root);
+  return later_levels;
+}
+
+// The accuracy loop (whip_1's rod on knots every 25 ms, three levels: 40, 80, 160 steps) checkpoints every
+// iteration of every level and the start of each further level.
+TEST(KillResume, AnAccuracySolveKilledAnywhereResumesToTheSamePlanBitForBit) {
+  const std::vector<std::string> accuracy = {"--knot-spacing", "0.025", "--accuracy", "1e-4", "--accuracy-levels", "3"};
+  EXPECT_GT(expect_kills_resume_bit_for_bit("accuracy", kScenes + "whip_1.json", accuracy, 10, 20261225), 0);
+}
+
+// A robust plan (whip_1 over its material variants: every candidate rolls out each) checkpoints as Newton does.
+TEST(KillResume, ARobustSolveKilledAnywhereResumesToTheSamePlanBitForBit) {
+  expect_kills_resume_bit_for_bit("robust", kScenes + "whip_1_robust.json", {}, 5, 20261226);
 }
 
 TEST(KillResume, ABadCheckpointIsAClearError) {

@@ -149,6 +149,17 @@ void write_checkpoint(const std::string& path, const SolveCheckpoint& c) {
   write_text_file(path, j.dump(1) + "\n");
 }
 
+void write_solve_checkpoint(const std::string& scene_file, const SolveSettings& settings, const MatX& decision,
+                            std::optional<SolveResume> state, const std::vector<AccuracyLevel>* levels_done) {
+  SolveCheckpoint c;
+  c.scene_file = scene_file;
+  c.settings = settings;
+  c.decision = decision;
+  c.resume = std::move(state);
+  if (levels_done) c.accuracy_levels = *levels_done;
+  write_checkpoint(settings.checkpoint, c);
+}
+
 SolveCheckpoint read_checkpoint(const std::string& path) {
   std::error_code ec;  // anything but "nothing there" gets read_input_file's own message
   FLING_CHECK(std::filesystem::symlink_status(path, ec).type() != std::filesystem::file_type::not_found, path, "",

@@ -27,6 +27,10 @@ struct SolveCheckpoint {
 
 /// Atomically (io/output_file.hpp).
 void write_checkpoint(const std::string& path, const SolveCheckpoint& checkpoint);
+/// write_checkpoint to settings.checkpoint of a solve of `scene_file` at `decision`, with the solver's state
+/// (unset at an accuracy level's start) and, for an accuracy-controlled solve, the levels done.
+void write_solve_checkpoint(const std::string& scene_file, const SolveSettings& settings, const MatX& decision,
+                            std::optional<SolveResume> state, const std::vector<AccuracyLevel>* levels_done = nullptr);
 /// InputError naming the file and the field for a missing or malformed checkpoint.
 SolveCheckpoint read_checkpoint(const std::string& path);
 

@@ -3,6 +3,7 @@
 
 #include <ctime>
 
+#include "fling/api/checkpoint.hpp"
 #include "fling/api/solve_scene.hpp"
 #include "fling/core/error.hpp"
 #include "fling/opt/robust/robust_newton.hpp"
@@ -25,10 +26,18 @@ ScenePlan solve_robust_scene(const Scene& scene, const SolveSettings& settings, 
   plan.max_iterations = newton.max_iterations;
   bool held = false;
   MatX U0;
-  if (settings.initial_controls) U0 = *settings.initial_controls, plan.initial_guess = "given";
+  if (settings.initial_controls) U0 = *settings.initial_controls, plan.initial_guess = settings.resume ? "checkpoint" : "given";
   else U0 = scene_controls(scene, settings.initial_csv, held), plan.initial_guess = held ? "hold" : "scene";
+  FLING_CHECK(!settings.resume || settings.initial_controls, file, "--resume", "", "the checkpoint has no iterate");
+  FLING_CHECK(!settings.resume_levels, file, "--resume", "", "the checkpoint is of an accuracy-controlled solve");
+  SolveHooks hooks;
+  if (settings.resume) hooks.resume = &*settings.resume;
+  if (!settings.checkpoint.empty())
+    hooks.on_iterate = [&](const SolveResult& best, const SolverState& state) {
+      write_solve_checkpoint(file, settings, best.controls, SolveResume{state, best.log});
+    };
   const std::clock_t cpu = std::clock();
-  plan.result = solve_robust_newton(robust.problem, U0, newton, on_iteration);
+  plan.result = solve_robust_newton(robust.problem, U0, newton, on_iteration, hooks);
   plan.cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
   plan.term_names = robust.problem.variant_names;
   plan.term_names.push_back("joint_terms");

@@ -163,13 +163,7 @@ ScenePlan solve_scene(const Scene& given, const SolveSettings& settings, const I
   const int resumed_level = static_cast<int>(levels_done.size());
   const bool checkpointed = !settings.checkpoint.empty() && settings.solver != SolverKind::ipopt;
   const auto write_state = [&](const MatX& decision, std::optional<SolveResume> state) {
-    SolveCheckpoint c;
-    c.scene_file = given.spec.file;
-    c.settings = settings;
-    c.decision = decision;
-    c.resume = std::move(state);
-    if (accuracy) c.accuracy_levels = levels_done;
-    write_checkpoint(settings.checkpoint, c);
+    write_solve_checkpoint(given.spec.file, settings, decision, std::move(state), accuracy ? &levels_done : nullptr);
   };
   const auto hooks_at = [&](int level) {
     SolveHooks hooks;

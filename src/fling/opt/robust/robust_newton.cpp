@@ -34,10 +34,10 @@ void keep(SolveResult& r, const RobustEvaluation& e, const MatX& U) {
 }  // namespace
 
 SolveResult solve_robust_newton(const RobustProblem& problem, const MatX& U0, const NewtonSolverOptions& options,
-                                const std::function<void(const IterationLog&)>& on_iteration) {
+                                const std::function<void(const IterationLog&)>& on_iteration, const SolveHooks& hooks) {
   options.validate();
   const SerialEigenProducts serial_products;
-  const auto start = std::chrono::steady_clock::now();
+  auto start = std::chrono::steady_clock::now();
   const auto since = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const int n = problem.num_steps(), nc = problem.num_controls();
   SolveResult r;
@@ -50,15 +50,25 @@ SolveResult solve_robust_newton(const RobustProblem& problem, const MatX& U0, co
   }
   keep(r, e, U);
   RobustDerivatives d = robust_derivatives(problem, e, U, true);
-  IterationLog first;
-  first.objective = e.objective;
-  first.gradient_norm = d.gradient.norm();
-  first.seconds = since();
-  r.log.push_back(first);
-  if (on_iteration) on_iteration(first);
   double lambda_rel = 0;  // λ relative to s = mean |diag H|
+  int first_iteration = 1;
+  if (hooks.resume) {  // the iterate is U0; its log entry is the checkpoint's last
+    r.log = hooks.resume->log;
+    lambda_rel = hooks.resume->state.lambda;
+    first_iteration = hooks.resume->state.iteration + 1;
+    if (!r.log.empty())
+      start -= std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(r.log.back().seconds));
+  } else {
+    IterationLog first;
+    first.objective = e.objective;
+    first.gradient_norm = d.gradient.norm();
+    first.seconds = since();
+    r.log.push_back(first);
+    if (on_iteration) on_iteration(first);
+    if (hooks.on_iterate) hooks.on_iterate(r, SolverState{0, lambda_rel});
+  }
   r.status = SolveStatus::max_iterations;
-  for (int it = 1; it <= options.max_iterations; ++it) {
+  for (int it = first_iteration; it <= options.max_iterations; ++it) {
     if (stop_requested()) {
       r.status = SolveStatus::interrupted;
       break;
@@ -110,6 +120,7 @@ SolveResult solve_robust_newton(const RobustProblem& problem, const MatX& U0, co
     e = std::move(candidate);
     keep(r, e, U);
     d = robust_derivatives(problem, e, U, true);
+    const bool stalled = objective_stalled(r.log, e.objective, options.relative_decrease);
     IterationLog log;
     log.iteration = it;
     log.objective = e.objective;
@@ -123,7 +134,8 @@ SolveResult solve_robust_newton(const RobustProblem& problem, const MatX& U0, co
     if (alpha == 1.0) lambda_rel = lambda_rel / options.lambda_factor < options.lambda_min ? 0 : lambda_rel / options.lambda_factor;
     else if (alpha == 0.5) lambda_rel = std::max(options.lambda_min, lambda_rel * std::sqrt(options.lambda_factor));
     else lambda_rel = std::max(options.lambda_min, lambda_rel * options.lambda_factor);
-    if (alpha == 1.0 && previous - e.objective <= options.relative_decrease * std::abs(previous)) {
+    if (hooks.on_iterate) hooks.on_iterate(r, SolverState{it, lambda_rel});
+    if ((alpha == 1.0 && previous - e.objective <= options.relative_decrease * std::abs(previous)) || stalled) {
       r.status = SolveStatus::converged_objective;
       break;
     }

@@ -11,7 +11,10 @@
 namespace fling {
 
 /// The best iterate always; its trajectory is variants[0]'s, term_values are the variants' T_v then R.
+/// With hooks.resume, U0 is the checkpoint's iterate and the solve continues from its λ and log (the same
+/// iterates, bit for bit); hooks.on_iterate sees every accepted iterate with the λ the next iteration starts from.
 SolveResult solve_robust_newton(const RobustProblem& problem, const MatX& U0, const NewtonSolverOptions& options = {},
-                                const std::function<void(const IterationLog&)>& on_iteration = {});
+                                const std::function<void(const IterationLog&)>& on_iteration = {},
+                                const SolveHooks& hooks = {});
 
 }  // namespace fling
