@@ -41,6 +41,9 @@ if(FLING_WITH_IPOPT)
   target_link_libraries(fling_tests PRIVATE fling_ipopt)
 endif()
 target_compile_definitions(fling_tests PRIVATE FLING_CLI_PATH="$<TARGET_FILE:fling_cli>")
+# tests/io/c3d_reader_test.cpp runs tests/support/c3d_writer.py (the standard library only) for its C3D files.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+target_compile_definitions(fling_tests PRIVATE FLING_PYTHON3="${Python3_EXECUTABLE}")
 add_dependencies(fling_tests fling_cli)
 gtest_discover_tests(fling_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
