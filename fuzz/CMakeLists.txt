@@ -4,7 +4,7 @@
 #    any compiler.
 #  - FLING_BUILD_FUZZ=ON (clang; `make fuzz` configures build-fuzz/ for it): fuzz_<name>, the libFuzzer binary.
 #    The library is then compiled with -fsanitize=fuzzer-no-link,address,undefined (CMAKE_CXX_FLAGS).
-set(FLING_FUZZ_TARGETS scene_json msh tetgen urdf controls_csv)
+set(FLING_FUZZ_TARGETS scene_json msh tetgen urdf controls_csv c3d)
 
 foreach(name ${FLING_FUZZ_TARGETS})
   if(FLING_BUILD_TESTS)

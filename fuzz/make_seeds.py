@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
 """Writes the seed corpora of the fuzz targets (fuzz/corpus/<target>/seed_*) from the repository's own files:
 the scenes, URDFs and joint trajectories, the meshes quoted in tests/mesh/*_test.cpp, and small edits of them
-that reach each input class of issue #24 (deep nesting, huge counts, duplicates, out-of-range numbers).
+that reach each input class of issue #24 (deep nesting, huge counts, duplicates, out-of-range numbers), and
+C3D files of the tests' independent writer (tests/support/c3d_writer.py).
 Crash reproducers found by `make fuzz` are kept beside the seeds under other names (crash_*), never rewritten
 by this script. Run from anywhere: python3 fuzz/make_seeds.py"""
 import glob
 import os
 import re
+import sys
+import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CORPUS = os.path.join(ROOT, "fuzz", "corpus")
@@ -120,6 +123,19 @@ def controls_csv():
     write("controls_csv", "decreasing.csv", "time,a\n0,1\n0,2\n")
 
 
+def c3d():
+    """The small files of the C3D reader's tests (valid and bad; not the 70000-frame one, past -max_len)."""
+    sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+    sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
+    import c3d_writer
+    with tempfile.TemporaryDirectory() as folder:
+        c3d_writer.write_all(folder)
+        for name in sorted(os.listdir(folder)):
+            if name.endswith(".c3d") and os.path.getsize(os.path.join(folder, name)) <= 65536:
+                with open(os.path.join(folder, name), "rb") as f:
+                    write("c3d", name, f.read())
+
+
 if __name__ == "__main__":
     clear_seeds()
     scene_json()
@@ -127,5 +143,6 @@ if __name__ == "__main__":
     tetgen()
     urdf()
     controls_csv()
+    c3d()
     for t in sorted(os.listdir(CORPUS)):
         print(t, len(os.listdir(os.path.join(CORPUS, t))), "files")
