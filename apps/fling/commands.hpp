@@ -10,7 +10,7 @@ void add_simulate(CLI::App& app);
 void add_solve(CLI::App& app);
 /// `fling evaluate SCENE --controls FILE [--gradient]`: the objective, each term, and optionally dO/dU.
 void add_evaluate(CLI::App& app);
-/// `fling identify SCENE --data MOTION.csv --markers M.csv --params mu,kappa`: material identification.
+/// `fling identify SCENE --data MOTION.csv (or .c3d) --markers M.csv --params mu,kappa`: material identification.
 void add_identify(CLI::App& app);
 /// `fling execute SCENE --plan DIR --plant PLANT.json`: the plan on a mismatched plant (api/execute_plan.hpp).
 void add_execute(CLI::App& app);

@@ -126,8 +126,8 @@ void add_identify(CLI::App& app) {
   auto a = std::make_shared<IdentifyArgs>();
   CLI::App* cmd = app.add_subcommand("identify", "Fit material parameters to motion-capture data (docs/identification.md)");
   cmd->add_option("scene", a->scene, "scene file (.json)")->required();
-  cmd->add_option("--data", a->data, "motion CSV to fit, FILE or FILE@SCENE (its own scene); repeat to fit jointly")->required();
-  cmd->add_option("--validate", a->validate, "held-out motion CSV, FILE or FILE@SCENE: RMS only");
+  cmd->add_option("--data", a->data, "motion file to fit (.csv or .c3d), FILE or FILE@SCENE (its own scene); repeat to fit jointly")->required();
+  cmd->add_option("--validate", a->validate, "held-out motion file (.csv or .c3d), FILE or FILE@SCENE: RMS only");
   cmd->add_option("--controls", a->controls,
                   "the robot's joint trajectory CSV that drove the motions (e.g. a plan's controls.csv; default: the scene's)");
   cmd->add_option("--markers", a->markers, "markers CSV (name,x,y,z in the rest configuration, or name,node)")->required();

@@ -10,6 +10,7 @@
 
 #include "fling/core/error.hpp"
 #include "fling/core/serial_products.hpp"
+#include "fling/io/motion_file.hpp"
 #include "fling/io/output_file.hpp"
 #include "fling/scene/material_override.hpp"
 #include "fling/scene/scene.hpp"
@@ -36,7 +37,7 @@ Motion load_motion(const MotionSource& source, const SceneSpec& base, const std:
   Motion m;
   m.source = source;
   m.spec = source.scene.empty() ? base : read_scene(source.scene);
-  m.data = read_motion_csv(source.csv);
+  m.data = read_motion_file(source.csv);  // .csv or .c3d
   check_motion_markers(m.data, markers);
   FLING_CHECK(m.data.times[0] >= 0, source.csv, "row 2", std::to_string(m.data.times[0]),
               "capture times start at t >= 0 (the scene's t = 0)");
