@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include "fling/core/error.hpp"
 #include "fling/io/c3d_binary.hpp"
@@ -23,25 +24,36 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// The writer's files, written once into a temporary folder that is removed at exit.
-struct WrittenCases {
-  fs::path dir;
-  WrittenCases() {
-    dir = fs::temp_directory_path() / ("fling_c3d_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    const std::string command = std::string(FLING_PYTHON3) + " " + FLING_SOURCE_DIR + "/tests/support/c3d_writer.py " +
-                                dir.string();
-    EXPECT_EQ(std::system(command.c_str()), 0) << command;
-  }
-  ~WrittenCases() {
+/// A temporary folder for the writer's files, removed at exit.
+struct CaseFolder {
+  fs::path dir = fs::temp_directory_path() / ("fling_c3d_" + std::to_string(::getpid()));
+  CaseFolder() { fs::create_directories(dir); }
+  ~CaseFolder() {
     std::error_code ignored;
     fs::remove_all(dir, ignored);
   }
 };
 
+const fs::path& case_folder() {
+  static const CaseFolder folder;
+  return folder.dir;
+}
+
+/// Runs the writer once for those of `names` not written yet (each with its CSV of intended values).
+void write_cases(const std::vector<std::string>& names) {
+  std::string missing;
+  for (const std::string& name : names)
+    if (!fs::exists(case_folder() / (name + ".c3d"))) missing += " " + name;
+  if (missing.empty()) return;
+  const std::string command = std::string(FLING_PYTHON3) + " " + FLING_SOURCE_DIR + "/tests/support/c3d_writer.py " +
+                              case_folder().string() + missing;
+  EXPECT_EQ(std::system(command.c_str()), 0) << command;
+}
+
+/// The writer's file of case `name`, written on first use.
 std::string case_file(const std::string& name, const std::string& extension = ".c3d") {
-  static const WrittenCases cases;
-  return (cases.dir / (name + extension)).string();
+  write_cases({name});
+  return (case_folder() / (name + extension)).string();
 }
 
 std::string bytes_of(const std::string& path) {
@@ -157,6 +169,9 @@ TEST(C3dReader, BadFilesNameTheFileAndTheField) {
       {"bad_analog_rate", "ANALOG:RATE"},
       {"bad_sample_nan", "POINT data, frame 4, marker2.x"},
   };
+  std::vector<std::string> names;
+  for (const auto& c : cases) names.push_back(c.first);
+  write_cases(names);
   for (const auto& [name, field] : cases) {
     const std::string file = case_file(name);
     const std::string what = input_error_of([&] { read_motion_c3d(file); });

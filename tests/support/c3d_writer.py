@@ -3,7 +3,8 @@
 files that tests/io/c3d_reader_test.cpp reads and the fuzz seeds of fuzz/make_seeds.py. It shares no code with
 the C++ reader, so a misreading of the manual on one side shows as a mismatch.
 
-Usage: c3d_writer.py OUTDIR  writes OUTDIR/<case>.c3d for every case below and, for the valid ones,
+Usage: c3d_writer.py OUTDIR [CASE...]  writes OUTDIR/<case>.c3d for every case below (or those named) and, for
+the valid ones,
 OUTDIR/<case>.csv: what the writer meant, as a motion CSV (time from 0 at the first stored frame, m, empty
 cells for invalid samples) whose first line "# tolerance T" is how far a reader may be off (m): 0 for float
 data, half a scale step for int16 data."""
@@ -102,7 +103,7 @@ def parameter_section(fmt, groups, params, order=None, next_patch=None):
     return section + b"\0" * (blocks * 512 - len(section))
 
 
-def write_case(folder, name, processor=84, scale=-0.1, units="mm", rate=100.0, frames=4, markers=3,
+def write_one(folder, name, processor=84, scale=-0.1, units="mm", rate=100.0, frames=4, markers=3,
                labels=None, analog_channels=0, analog_samples=1, invalid=(), locked=False, shuffled=False,
                mixed_case=False, long_frames=None, label_split=255, drop=(), tweak=None):
     """One C3D file and the CSV of its intended values. Marker j at frame k is at a smooth, distinct position;
@@ -211,8 +212,12 @@ def set_param(name, kind, values, dims=None):
     return edit
 
 
-def write_all(folder):
+def write_all(folder, only=()):
     os.makedirs(folder, exist_ok=True)
+
+    def write_case(folder, name, **options):
+        if not only or name in only:
+            write_one(folder, name, **options)
     # valid files
     write_case(folder, "intel_float", invalid={(1, 2)})
     write_case(folder, "intel_int", scale=0.05, markers=4, frames=6, rate=120.0, analog_channels=2,
@@ -253,6 +258,6 @@ def write_all(folder):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    if len(sys.argv) < 2:
         sys.exit(__doc__)
-    write_all(sys.argv[1])
+    write_all(sys.argv[1], sys.argv[2:])
