@@ -44,6 +44,22 @@ TEST(Cli, SimulateWritesParaViewCsvAndSummary) {
   EXPECT_EQ(rows, 1 + 7);
 }
 
+// Which build made a result: `fling --version` and every solve's summary.json say the instruction set.
+TEST(Cli, VersionAndSummaryNameTheBuild) {
+  const CliRun r = run("--version");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("fling "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(-march="), std::string::npos) << r.output;
+  const std::string dir = ::testing::TempDir() + "fling_version_" + std::to_string(getpid());
+  const CliRun s = run("solve " + kScenes + "pendulum_hit_1.json --out " + dir + " --quiet --refine 1");
+  ASSERT_EQ(s.code, 0) << s.output;
+  std::ifstream summary(dir + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(summary);
+  const std::string first_line = r.output.substr(0, r.output.find('\n'));
+  EXPECT_EQ(j["build"].get<std::string>(), first_line);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, CheckReportsTheScene) {
   const CliRun r = run("check " + kScenes + "pendulum_swing.json");
   ASSERT_EQ(r.code, 0) << r.output;
