@@ -187,7 +187,7 @@ SolveResult solve_ilqr(const Problem& problem, const MatX& U0, const IlqrOptions
           update_damping(damping, alpha, rho, options.lambda_factor);
         }
         // A tiny decrease means convergence only for a full step with at most the initial λ: a damped one may
-        // just be short.
+        // just be short; three in a row, whatever their λ, mean the objective has stalled.
         const bool tiny = previous - result.objective <= options.relative_decrease * std::abs(previous);
         if ((tiny && alpha == 1.0 && lambda <= options.lambda) ||
             objective_stalled(result.log, result.objective, options.relative_decrease)) {

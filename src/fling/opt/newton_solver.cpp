@@ -252,7 +252,8 @@ SolveResult solve_newton(const Problem& problem, const MatX& U0, const NewtonSol
         // A tiny decrease means convergence only for a full, undamped step: a damped one may just be short.
         // At the largest λ a tiny decrease is all there is: O is not smooth here (measured on the 1 cm
         // two-arm toss: a 1e-7 rad perturbation makes the sheet buckle in some step, O jumps by 40 %), and
-        // the next iterations would only repeat this step — stop rather than crawl.
+        // the next iterations would only repeat this step — stop rather than crawl. Three tiny decreases in a
+        // row, whatever their λ, mean the objective has stalled: converged.
         const bool tiny = previous - result.objective <= options.relative_decrease * std::abs(previous);
         const bool undamped_full_step = alpha == 1.0 && lambda <= damping.floor;
         const bool stalled = objective_stalled(result.log, result.objective, options.relative_decrease);
