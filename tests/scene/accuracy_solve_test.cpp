@@ -24,15 +24,26 @@ namespace {
 
 const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
 
-TEST(AccuracySolve, PendulumHalvesTheStepUntilTheMetricsAgreeAndStopsThere) {
+/// pendulum_hit_1 on knots every 25 ms, and its held knots (the accuracy loop's start).
+struct SplinePendulum {
   SceneSpec spec = read_scene(kScenes + "pendulum_hit_1.json");
-  spec.solver.spline = SplineSpec{0.025, "/solver/controls/spline/knot_spacing"};
-  const Scene scene = build_scene(spec);
+  Scene scene;
+  MatX held;
+  SplinePendulum() {
+    spec.solver.spline = SplineSpec{0.025, "/solver/controls/spline/knot_spacing"};
+    scene = build_scene(spec);
+    held = ControlSpline(0.025, spec.steps * spec.time_step, scene.initial_controls).held_knots();
+  }
+};
+
+TEST(AccuracySolve, PendulumHalvesTheStepUntilTheMetricsAgreeAndStopsThere) {
+  const SplinePendulum pendulum;
+  const SceneSpec& spec = pendulum.spec;
   AccuracyOptions options;
   options.tolerance = 1e-4;
   int levels_seen = 0;
   const AccuracyResult a = solve_to_accuracy(
-      scene, ControlSpline(0.025, spec.steps * spec.time_step, scene.initial_controls).held_knots(), options,
+      pendulum.scene, pendulum.held, options,
       [](const Scene&, const Problem& p, const MatX& K, int) { return solve_newton(p, K); },
       [&](const AccuracyLevel&) { ++levels_seen; });
   ASSERT_EQ(a.levels.size(), 2u);
@@ -64,14 +75,13 @@ TEST(AccuracySolve, PendulumHalvesTheStepUntilTheMetricsAgreeAndStopsThere) {
 // a level's end) makes the same plan as the uninterrupted loop, bit for bit; a checkpoint of another scene or
 // one that should have stopped is refused.
 TEST(AccuracySolve, ContinuedAfterALevelItMakesTheSamePlanBitForBit) {
-  SceneSpec spec = read_scene(kScenes + "pendulum_hit_1.json");
-  spec.solver.spline = SplineSpec{0.025, "/solver/controls/spline/knot_spacing"};
-  const Scene scene = build_scene(spec);
+  const SplinePendulum pendulum;
+  const Scene& scene = pendulum.scene;
   AccuracyOptions options;
   options.tolerance = 1e-5;
   options.max_levels = 3;
   const LevelSolver newton = [](const Scene&, const Problem& p, const MatX& K, int) { return solve_newton(p, K); };
-  const MatX K0 = ControlSpline(0.025, spec.steps * spec.time_step, scene.initial_controls).held_knots();
+  const MatX& K0 = pendulum.held;
   std::vector<std::pair<std::vector<AccuracyLevel>, MatX>> boundaries;
   const AccuracyResult whole = solve_to_accuracy(scene, K0, options, newton, {},
                                                  [&](const std::vector<AccuracyLevel>& done, const MatX& next) {

@@ -39,7 +39,7 @@ Motion load_motion(const MotionSource& source, const SceneSpec& base, const std:
   m.spec = source.scene.empty() ? base : read_scene(source.scene);
   m.data = read_motion_file(source.csv);  // .csv or .c3d
   check_motion_markers(m.data, markers);
-  FLING_CHECK(m.data.times[0] >= 0, source.csv, "row 2", std::to_string(m.data.times[0]),
+  FLING_CHECK(m.data.times[0] >= 0, source.csv, "times[0]", std::to_string(m.data.times[0]),
               "capture times start at t >= 0 (the scene's t = 0)");
   std::vector<double> values;
   for (Eigen::Index r = 0; r < m.data.values.rows(); ++r)
