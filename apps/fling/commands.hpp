@@ -14,7 +14,8 @@ void add_evaluate(CLI::App& app);
 void add_identify(CLI::App& app);
 /// `fling execute SCENE --plan DIR --plant PLANT.json`: the plan on a mismatched plant (api/execute_plan.hpp).
 void add_execute(CLI::App& app);
-/// `fling correct SCENE --plan DIR --plant PLANT.json --trials N`: trial-to-trial correction (api/correct_plan.hpp).
+/// `fling correct SCENE --state DIR --measured TRIAL` (a robot, one throw per call) or `--plan DIR --plant PLANT.json`
+/// (a simulated plant): trial-to-trial correction (controller/trial_corrector.hpp, api/correct_plan.hpp).
 void add_correct(CLI::App& app);
 /// `fling control SCENE --plan DIR --plant PLANT.json --controller mpc`: closed loop (api/closed_loop.hpp).
 void add_control(CLI::App& app);

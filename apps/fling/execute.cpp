@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// `fling execute` and `fling correct`: command-line shells over fling::execute_plan and fling::correct_plan.
+// `fling execute` and `fling correct`: command-line shells over fling::execute_plan, fling::correct_plan (a
+// simulated plant) and fling::TrialCorrector with its state on disk (a robot's throws, one call each).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -7,6 +8,7 @@
 
 #include "commands.hpp"
 #include "fling/api/correct_plan.hpp"
+#include "fling/api/corrector_files.hpp"
 #include "fling/api/execute_plan.hpp"
 #include "fling/core/error.hpp"
 
@@ -22,6 +24,8 @@ struct ExecuteArgs {
   double lead = 0;
   std::string markers;
   double capture_rate = 100;
+  int trial = 0;
+  std::string state, measured;
   bool quiet = false;
 };
 
@@ -45,7 +49,7 @@ void print_misses(const char* what, const std::vector<TaskObservation>& obs, con
 
 void run_execute(const ExecuteArgs& args) {
   const Scene scene = load_scene(args.scene);
-  PlanExecution e = execute_plan(scene, commanded_from_csv(scene, plan_csv(args.plan)), plant_of(args), 0, args.lead);
+  PlanExecution e = execute_plan(scene, commanded_from_csv(scene, plan_csv(args.plan)), plant_of(args), args.trial, args.lead);
   if (!args.markers.empty() && e.run.ok) capture_execution(e, args.markers, args.capture_rate);
   write_execution_folder(args.out, scene, e);
   std::printf("%s on %s: %s (plant h = %g s, %.2f s, %.2f CPU s); results in %s/\n", scene.spec.name.c_str(),
@@ -56,18 +60,28 @@ void run_execute(const ExecuteArgs& args) {
   if (!e.run.ok) set_exit_code(1);
 }
 
-void run_correct(const ExecuteArgs& args) {
-  const Scene scene = load_scene(args.scene);
-  const MatX U0 = controls_at_steps(scene, commanded_from_csv(scene, plan_csv(args.plan)));
+CorrectSettings correct_settings(const ExecuteArgs& args) {
   CorrectSettings settings;
   settings.trials = args.trials;
   settings.tolerance = args.tolerance;
   settings.lambda = args.lambda;
   settings.lead = args.lead;
-  const PlanCorrection c = correct_plan(scene, U0, plant_of(args), settings, [&](const CorrectionTrial& t) {
-    if (args.quiet) return;
-    std::fprintf(stderr, "  trial %d%s: max position miss %.3e m, Φ %.4e%s\n", t.trial, t.trial == 0 ? " (open loop)" : "",
-                 t.max_position_miss, t.measured_objective, t.accepted ? "" : "  (rejected: the next step is held to a quarter of this one)");
+  return settings;
+}
+
+void print_trial(const TrialRecord& t) {
+  std::fprintf(stderr, "  trial %d%s: %s", t.trial, t.trial == 0 ? " (open loop)" : "", t.ok ? "" : "failed");
+  if (t.ok) std::fprintf(stderr, "max position miss %.3e m, Φ %.4e", t.max_position_miss, t.measured_objective);
+  std::fprintf(stderr, "%s\n", t.accepted ? "" : "  (rejected: the next step is held to a quarter of this one)");
+}
+
+/// On a simulated plant: the whole loop (its state in --state too, when given).
+void run_correct_on_plant(const Scene& scene, const ExecuteArgs& args) {
+  const MatX U0 = controls_at_steps(scene, commanded_from_csv(scene, plan_csv(args.plan)));
+  const CorrectSettings settings = correct_settings(args);
+  const PlanCorrection c = correct_plan(scene, U0, plant_of(args), settings, [&](const CorrectionTrial& t, const CorrectorState& s) {
+    if (!args.state.empty()) write_corrector_state(args.state, scene, settings, s);
+    if (!args.quiet) print_trial(t);
   });
   write_correction_folder(args.out, scene, c);
   std::printf("%s on %s: %zu trials, best %d, max position miss %.3e m → %.3e m (%.2f CPU s); results in %s/\n",
@@ -75,10 +89,46 @@ void run_correct(const ExecuteArgs& args) {
               c.trials.front().max_position_miss, c.trials[c.best_trial].max_position_miss, c.cpu_seconds, args.out.c_str());
 }
 
+/// On a robot: one call per throw. The first call (no state yet) starts from --plan; with --measured it
+/// records that throw (the plan's own, trial 0), without it writes trial_0/ for the robot to run first.
+void run_correct_from_files(const Scene& scene, const ExecuteArgs& args, const std::vector<std::string>& given) {
+  StoredCorrection c;
+  const bool fresh = !has_corrector_state(args.state);
+  if (fresh) {
+    FLING_CHECK(!args.plan.empty(), args.state, "--plan", "", "no corrector state here yet: start it from a plan (--plan DIR)");
+    c.settings = correct_settings(args);
+    c.state = TrialCorrector(scene, c.settings).start(controls_at_steps(scene, commanded_from_csv(scene, plan_csv(args.plan))));
+  } else {
+    c = read_corrector_state(args.state, scene);
+    FLING_CHECK(args.plan.empty(), args.state, "--plan", args.plan, "the state already holds its plans; a new plan starts a new --state folder");
+    for (const std::string& option : given)
+      FLING_CHECK(false, args.state, option, "", "the state keeps the settings it was started with; a new --state folder takes new ones");
+  }
+  const TrialCorrector corrector(scene, c.settings);
+  if (!args.measured.empty()) {
+    FLING_CHECK(!c.state.finished, args.state, "--measured", args.measured,
+                "the correction is finished (best trial ", c.state.best_trial, "): no throw was asked for");
+    const std::string file = measurement_path(args.measured);
+    const TrialMeasurement m = read_measurement_json(file, scene, corrector.observations());
+    corrector.record(c.state, m.values, file);
+    if (!args.quiet) print_trial(c.state.trials.back());
+  }
+  write_corrector_state(args.state, scene, c.settings, c.state);
+  const TrialRecord& best = c.state.trials.empty() ? c.state.next : c.state.trials[static_cast<size_t>(c.state.best_trial)];
+  if (c.state.finished)
+    std::printf("%s: correction finished after %zu trials; best trial %d (max position miss %.3e m): %s/trial_%d/\n",
+                scene.spec.name.c_str(), c.state.trials.size(), best.trial, best.max_position_miss, args.state.c_str(), best.trial);
+  else
+    std::printf("%s: run %s/trial_%d/%s on the robot next, then `fling correct %s --state %s --measured TRIAL_DIR`\n",
+                scene.spec.name.c_str(), args.state.c_str(), c.state.next.trial,
+                c.settings.lead > 0 ? "command.csv (the plan sent early by the lead)" : "joint_trajectory.json",
+                args.scene.c_str(), args.state.c_str());
+}
+
 void add_common(CLI::App* cmd, ExecuteArgs& args) {
   cmd->add_option("scene", args.scene, "scene file (.json): the model the plan was made on")->required();
-  cmd->add_option("--plan", args.plan, "a plan's result folder (its controls.csv)")->required();
-  cmd->add_option("--plant", args.plant, "plant file (.json): what reality differs in (docs/robustness.md)")->required();
+  cmd->add_option("--plan", args.plan, "a plan's result folder (its controls.csv)");
+  cmd->add_option("--plant", args.plant, "plant file (.json): what reality differs in (docs/robustness.md)");
   cmd->add_option("--refine", args.refine, "the plant runs at h/N (default: the plant file's, else 4)")->check(CLI::PositiveNumber);
   cmd->add_option("--lead", args.lead,
                   "send the plan this many seconds early (compensates a robot's known tracking delay; default 0)")
@@ -93,6 +143,10 @@ void add_execute(CLI::App& app) {
   args->out = "out/execute";
   CLI::App* cmd = app.add_subcommand("execute", "Run a plan on a mismatched plant: task metrics, measurements, the model's prediction");
   add_common(cmd, *args);
+  cmd->get_option("--plan")->required();
+  cmd->get_option("--plant")->required();
+  cmd->add_option("--trial", args->trial, "the trial's number: the plant's noise is drawn from its seed + this")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--markers", args->markers,
                   "markers CSV: also write the plant's motion capture of them (motion.csv, the plant's noise) for `fling identify`");
   cmd->add_option("--capture-rate", args->capture_rate, "motion capture rate, Hz")->capture_default_str()->check(CLI::PositiveNumber);
@@ -103,14 +157,35 @@ void add_execute(CLI::App& app) {
 void add_correct(CLI::App& app) {
   auto args = std::make_shared<ExecuteArgs>();
   args->out = "out/correct";
-  CLI::App* cmd = app.add_subcommand("correct", "Correct a plan trial by trial on a plant from what is measured");
+  CLI::App* cmd = app.add_subcommand(
+      "correct",
+      "Correct a plan trial by trial from what is measured: on a robot one throw per call (--state DIR --measured TRIAL), or "
+      "the whole loop on a simulated --plant");
   add_common(cmd, *args);
+  cmd->add_option("--state", args->state,
+                  "the corrector's folder: state.json and every trial's plan (trial_<k>/); kept between calls, one per throw");
+  cmd->add_option("--measured", args->measured,
+                  "what the robot's last throw measured: a trial folder with measured.json (`fling execute` or `fling ingest` "
+                  "writes it) or the file");
   cmd->add_option("--trials", args->trials, "correction trials after the open-loop one")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--lambda", args->lambda, "initial Levenberg–Marquardt λ, relative to the mean |diagonal| of the Gauss–Newton Hessian")
       ->capture_default_str();
   cmd->add_option("--tolerance", args->tolerance, "stop once every position miss is at most this, m (0: run all trials)");
-  cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
-  cmd->callback([args] { run_correct(*args); });
+  cmd->add_option("--out,-o", args->out, "output folder (--plant)")->capture_default_str();
+  cmd->callback([args, cmd] {
+    const Scene scene = load_scene(args->scene);
+    if (!args->plant.empty()) {
+      FLING_CHECK(args->measured.empty(), "", "--measured", args->measured, "measurements come from the --plant: give one of them");
+      FLING_CHECK(!args->plan.empty(), "", "--plan", "", "the plant runs a plan: give --plan DIR");
+      run_correct_on_plant(scene, *args);
+      return;
+    }
+    FLING_CHECK(!args->state.empty(), "", "--state", "", "give --plant PLANT.json (a simulated plant) or --state DIR (a robot's throws)");
+    std::vector<std::string> given;
+    for (const char* option : {"--trials", "--lambda", "--tolerance", "--lead"})
+      if (cmd->count(option) > 0) given.push_back(option);
+    run_correct_from_files(scene, *args, given);
+  });
 }
 
 }  // namespace fling::cli

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "fling/api/json_fields.hpp"
 #include "fling/core/error.hpp"
 #include "fling/core/input_file.hpp"
 #include "fling/io/output_file.hpp"
@@ -13,16 +14,6 @@ namespace {
 
 using nlohmann::json;
 constexpr const char* kFormat = "fling-solve-checkpoint-1";
-
-json matrix_json(const MatX& m) {
-  json rows = json::array();
-  for (Eigen::Index i = 0; i < m.rows(); ++i) {
-    std::vector<double> row(static_cast<size_t>(m.cols()));
-    for (Eigen::Index j = 0; j < m.cols(); ++j) row[static_cast<size_t>(j)] = m(i, j);
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 json log_json(const IterationLog& l) {
   return {{"iteration", l.iteration}, {"objective", l.objective}, {"gradient_norm", l.gradient_norm},
@@ -48,35 +39,6 @@ json level_json(const AccuracyLevel& l) {
           {"half_ok", l.half_ok}, {"agreed", l.agreed},
           {"change", {{"position", l.change.position}, {"velocity", l.change.velocity},
                       {"position_metric", l.change.position_metric}, {"velocity_metric", l.change.velocity_metric}}}};
-}
-
-/// Reads j[key] as T; InputError naming the file and the field otherwise.
-template <class T>
-T get(const json& j, const std::string& key, const std::string& file, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) throw InputError(file, where + "/" + key, "", "missing");
-  try {
-    return j.at(key).get<T>();
-  } catch (const json::exception& e) {
-    throw InputError(file, where + "/" + key, j.at(key).dump().substr(0, 80), std::string("malformed: ") + e.what());
-  }
-}
-
-MatX matrix_of(const json& j, const std::string& file, const std::string& field) {
-  if (!j.is_array()) throw InputError(file, field, "", "expected an array of rows");
-  MatX m;
-  for (size_t i = 0; i < j.size(); ++i) {
-    std::vector<double> row;
-    try {
-      row = j[i].get<std::vector<double>>();
-    } catch (const json::exception&) {
-      throw InputError(file, field + "/" + std::to_string(i), j[i].dump().substr(0, 80), "expected a row of numbers");
-    }
-    if (i == 0) m.resize(static_cast<Eigen::Index>(j.size()), static_cast<Eigen::Index>(row.size()));
-    if (static_cast<Eigen::Index>(row.size()) != m.cols())
-      throw InputError(file, field + "/" + std::to_string(i), std::to_string(row.size()), "rows differ in length");
-    for (size_t c = 0; c < row.size(); ++c) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = row[c];
-  }
-  return m;
 }
 
 std::vector<TaskMetric> metrics_from(const json& j, const std::string& file, const std::string& where) {

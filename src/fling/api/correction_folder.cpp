@@ -14,16 +14,6 @@
 namespace fling {
 namespace {
 
-JointTrajectory plan_trajectory(const Scene& scene, const MatX& U) {
-  JointTrajectory jt;
-  jt.joint_names = controlled_names(*scene.robot);
-  jt.positions.resize(U.rows() + 1, U.cols());
-  jt.positions.row(0) = scene.initial_controls.transpose();
-  jt.positions.bottomRows(U.rows()) = U;
-  for (Eigen::Index k = 0; k <= U.rows(); ++k) jt.times.push_back(static_cast<double>(k) * scene.spec.time_step);
-  return jt;
-}
-
 /// A log-scale plot of each position observation's measured miss per trial (rejected trials hollow).
 std::string miss_plot_svg(const PlanCorrection& c) {
   const double W = 640, H = 400, L = 70, R = 20, T = 30, B = 50;
@@ -77,11 +67,11 @@ std::string write_correction_folder(const std::string& dir, const Scene& scene, 
   for (const CorrectionTrial& t : c.trials) {
     const std::string sub = path_in(dir, "trial_" + std::to_string(t.trial));
     ensure_directory(sub);
-    const JointTrajectory jt = plan_trajectory(scene, t.controls);
+    const JointTrajectory jt = plan_joint_trajectory(scene, t.controls);
     write_joint_trajectory_csv(path_in(sub, "controls.csv"), jt);
     write_ros_joint_trajectory_json(path_in(sub, "joint_trajectory.json"), jt, scene.robot->links.front());
   }
-  const JointTrajectory plan = plan_trajectory(scene, best.controls);
+  const JointTrajectory plan = plan_joint_trajectory(scene, best.controls);
   write_joint_trajectory_csv(path_in(dir, "plan.csv"), plan);
   files.add("plan", path_in(dir, "plan.csv"));
   {

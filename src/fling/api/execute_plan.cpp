@@ -117,16 +117,19 @@ PlantRun run_plant(const Plant& plant, const std::vector<TaskObservation>& obser
   const MarkerNoise noise{plant.spec.noise.position, &rng};
   const double H = model_scene.spec.time_step;
   for (const TaskObservation& o : observations) r.measured.push_back(observe(o, r.states, plant.spec.refine, H, noise));
-  Eigen::Index size = 0;
-  for (const VecX& m : r.measured) size += m.size();
-  r.residual.resize(size);
-  Eigen::Index at = 0;
-  for (size_t i = 0; i < observations.size(); ++i) {
-    r.residual.segment(at, r.measured[i].size()) = std::sqrt(observations[i].weight) * (r.measured[i] - observations[i].reference);
-    at += r.measured[i].size();
-  }
+  r.residual = measured_residuals(observations, r.measured);
   r.seconds = seconds_since(start);
   return r;
+}
+
+TrialMeasurement measurement_of(const PlantRun& run) {
+  TrialMeasurement m;
+  m.ok = run.ok;
+  if (run.ok)
+    m.values = run.measured;
+  else
+    m.failure = run.failure;
+  return m;
 }
 
 ModelPrediction predict(const Scene& scene, const std::vector<TaskObservation>& observations,
@@ -185,6 +188,8 @@ std::string write_execution_folder(const std::string& dir, const Scene& scene, c
     write_text_file(path_in(dir, "motion.csv"), format_motion_csv(e.capture));
     files.add("motion", path_in(dir, "motion.csv"));
   }
+  write_measurement_json(path_in(dir, "measured.json"), scene, e.observations, measurement_of(e.run));
+  files.add("measured", path_in(dir, "measured.json"));
   const std::string summary = execution_summary_json(scene, e, &files);
   write_text_file(path_in(dir, "summary.json"), summary);
   return summary;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fling/api/corrector_files.hpp"
 #include "fling/api/plant_simulation.hpp"
 #include "fling/ident/motion_data.hpp"
 #include "fling/robot/joint_tracking.hpp"
@@ -62,6 +63,9 @@ struct PlantRun {
 PlantRun run_plant(const Plant& plant, const std::vector<TaskObservation>& observations, const Scene& model_scene,
                    const CommandedTrajectory& command, int trial);
 
+/// What a plant run reports to a corrector (measured.json): its observations, or that the throw failed.
+TrialMeasurement measurement_of(const PlantRun& run);
+
 struct ModelPrediction {
   MatX controls;  ///< the command at the model's steps
   std::vector<VecX> states;
@@ -95,7 +99,8 @@ PlanExecution execute_plan(const Scene& scene, const CommandedTrajectory& comman
 
 /// The result folder of an execution: the plant's motion as a simulation's folder (mesh.pvd, states.csv,
 /// robot.pvd, controls.csv = the executed joints, index.html), the model's prediction beside it
-/// (prediction.pvd, prediction_states.csv), motion.csv (its capture, if any), summary.json last
+/// (prediction.pvd, prediction_states.csv), motion.csv (its capture, if any), measured.json (what a corrector
+/// reads: write_measurement_json), summary.json last
 /// (execution_json.hpp). Returns its text.
 std::string write_execution_folder(const std::string& dir, const Scene& scene, const PlanExecution& execution);
 

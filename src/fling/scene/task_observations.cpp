@@ -75,6 +75,19 @@ VecX task_residuals(const std::vector<TaskObservation>& observations, const std:
   return r;
 }
 
+VecX measured_residuals(const std::vector<TaskObservation>& observations, const std::vector<VecX>& measured) {
+  Eigen::Index size = 0;
+  for (const TaskObservation& o : observations) size += o.reference.size();
+  VecX r(size);
+  Eigen::Index at = 0;
+  for (size_t i = 0; i < observations.size(); ++i) {
+    const TaskObservation& o = observations[i];
+    r.segment(at, o.reference.size()) = std::sqrt(o.weight) * (measured[i] - o.reference);
+    at += o.reference.size();
+  }
+  return r;
+}
+
 double observation_miss(const TaskObservation& o, const VecX& observed) {
   if (o.kind != "placement") return (observed - o.reference).norm();
   double sum = 0;

@@ -42,6 +42,10 @@ VecX observe(const TaskObservation& o, const std::vector<VecX>& states, int stri
 VecX task_residuals(const std::vector<TaskObservation>& observations, const std::vector<VecX>& states, int stride,
                     double time_step, const MarkerNoise& noise = {});
 
+/// The stacked residuals √w (measured − reference) of values already measured (one per observation, each of its
+/// reference's size; the caller checks the sizes).
+VecX measured_residuals(const std::vector<TaskObservation>& observations, const std::vector<VecX>& measured);
+
 /// The miss of one observation: ‖observed − reference‖ (target: m; velocity: m/s), for a placement the mean
 /// over its nodes of ‖x_j − p_j‖ (m).
 double observation_miss(const TaskObservation& o, const VecX& observed);

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+// Issue 35: `fling correct --state DIR --measured TRIAL` one throw per call gives the same plans as the loop on a
+// simulated plant (`--plant`), byte for byte; what does not fit a state is refused.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "support/cli_run.hpp"
+#include "support/mesh_checks.hpp"
+
+namespace fling {
+namespace {
+
+using testing::contains;
+using testing::run_cli;
+
+std::string text_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(CorrectCli, ThrowsOneCallEachMakeThePlantLoopsPlans) {
+  testing::TempDir dir;
+  const std::string scene = testing::kScenes + "pendulum_hit_1.json";
+  const std::string plant = dir.write("plant.json", R"({"name": "mismatched",
+      "overrides": {"density": {"scale": 1.2}, "damping": 0.5, "cable_stiffness": {"scale": 0.5}},
+      "tracking": {"delay": 0.015, "lag": 0.01}, "noise": {"position": 1e-4, "seed": 5}})");
+  const std::string plan = dir.path("plan"), loop = dir.path("loop"), state = dir.path("state");
+  ASSERT_EQ(run_cli("solve " + scene + " --quiet --out " + plan).code, 0);
+  const std::string settings = " --trials 2 --lead 0.01";
+  const testing::CliRun on_plant = run_cli("correct " + scene + " --plan " + plan + " --plant " + plant + settings + " -q --out " + loop);
+  ASSERT_EQ(on_plant.code, 0) << on_plant.output;
+
+  const testing::CliRun started = run_cli("correct " + scene + " --plan " + plan + " --state " + state + settings);
+  ASSERT_EQ(started.code, 0) << started.output;
+  EXPECT_TRUE(contains(started.output, "trial_0/command.csv"));
+  int k = 0;
+  for (; k < 10; ++k) {
+    const std::string trial = state + "/trial_" + std::to_string(k), recorded = dir.path("recorded_" + std::to_string(k));
+    const testing::CliRun ran = run_cli("execute " + scene + " --plan " + trial + " --plant " + plant + " --lead 0.01 --trial " +
+                                        std::to_string(k) + " --out " + recorded);
+    ASSERT_EQ(ran.code, 0) << ran.output;
+    const testing::CliRun corrected = run_cli("correct " + scene + " --state " + state + " --measured " + recorded);
+    ASSERT_EQ(corrected.code, 0) << corrected.output;
+    EXPECT_EQ(text_of(trial + "/controls.csv"), text_of(loop + "/trial_" + std::to_string(k) + "/controls.csv")) << "trial " << k;
+    if (contains(corrected.output, "finished")) break;
+  }
+  EXPECT_EQ(k, 2) << "trials 0, 1, 2";
+  EXPECT_FALSE(std::filesystem::exists(state + "/trial_3"));
+
+  // A finished correction takes no throw; a started one takes no new plan or settings.
+  const std::string recorded = dir.path("recorded_0");
+  EXPECT_TRUE(contains(run_cli("correct " + scene + " --state " + state + " --measured " + recorded).output, "finished"));
+  EXPECT_NE(run_cli("correct " + scene + " --state " + state + " --measured " + recorded).code, 0);
+  const std::string other = dir.path("other");
+  ASSERT_EQ(run_cli("correct " + scene + " --plan " + plan + " --state " + other).code, 0);
+  const testing::CliRun replanned = run_cli("correct " + scene + " --plan " + plan + " --state " + other);
+  EXPECT_NE(replanned.code, 0);
+  EXPECT_TRUE(contains(replanned.output, "--plan"));
+  const testing::CliRun retuned = run_cli("correct " + scene + " --state " + other + " --lambda 1e-3 --measured " + recorded);
+  EXPECT_NE(retuned.code, 0);
+  EXPECT_TRUE(contains(retuned.output, "--lambda"));
+  const testing::CliRun neither = run_cli("correct " + scene + " --plan " + plan);
+  EXPECT_NE(neither.code, 0);
+  EXPECT_TRUE(contains(neither.output, "--state"));
+}
+
+}  // namespace
+}  // namespace fling
