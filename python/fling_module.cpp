@@ -17,6 +17,7 @@
 #include "fling/api/result_folder.hpp"
 #include "fling/api/simulate_scene.hpp"
 #include "fling/api/correct_plan.hpp"
+#include "fling/scene/material_override.hpp"
 #include "fling/api/execution_json.hpp"
 #include "fling/api/solve_scene.hpp"
 #include "fling/api/summary.hpp"
@@ -142,13 +143,21 @@ PYBIND11_MODULE(_fling, m) {
                std::to_string(s.spec.steps) + " steps of " + std::to_string(s.spec.time_step) + " s>";
       });
 
-  m.def("_load_scene", [](const std::string& path, std::optional<int> steps) { return build(with_steps(read_scene(path), steps)); },
-        py::arg("path"), py::arg("steps") = py::none());
-  m.def("_scene_from_json",
-        [](const std::string& text, const std::string& name, const std::string& folder, std::optional<int> steps) {
-          return build(with_steps(read_scene_text(text, name, folder), steps));
+  m.def("_load_scene",
+        [](const std::string& path, std::optional<int> steps, const std::string& material) {
+          SceneSpec spec = read_scene(path);
+          if (!material.empty()) apply_material_override(spec, material);
+          return build(with_steps(std::move(spec), steps));
         },
-        py::arg("text"), py::arg("name"), py::arg("folder"), py::arg("steps") = py::none());
+        py::arg("path"), py::arg("steps") = py::none(), py::arg("material") = "");
+  m.def("_scene_from_json",
+        [](const std::string& text, const std::string& name, const std::string& folder, std::optional<int> steps,
+           const std::string& material) {
+          SceneSpec spec = read_scene_text(text, name, folder);
+          if (!material.empty()) apply_material_override(spec, material);
+          return build(with_steps(std::move(spec), steps));
+        },
+        py::arg("text"), py::arg("name"), py::arg("folder"), py::arg("steps") = py::none(), py::arg("material") = "");
   m.def("_scene_controls", [](const Scene& s, const std::string& csv) {
     FLING_CHECK(s.has_robot(), s.spec.file, "/robot", "", "joint-angle controls need a scene with a \"robot\"");
     bool held = false;

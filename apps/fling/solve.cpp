@@ -34,6 +34,7 @@ struct SolveArgs {
   std::optional<double> export_rate;   ///< Hz, else the scene's solver/export_rate, else 10 per knot interval
   std::optional<double> knot_spacing;  ///< s: spline controls with this spacing (wins over the scene's)
   std::string resume;  ///< a result folder holding a checkpoint.json
+  std::string material;  ///< a parameter file over the scene's material
   int every = 1;  ///< ParaView series: every N-th frame (and the last)
   bool quiet = false;
 };
@@ -52,6 +53,7 @@ SolveSettings settings_of(const SolveArgs& args) {
   s.accuracy_levels = args.accuracy_levels;
   s.export_rate = args.export_rate;
   s.knot_spacing = args.knot_spacing;
+  s.material = args.material;
   return s;
 }
 
@@ -111,6 +113,8 @@ void resume_from(SolveArgs& args, SolveSettings& settings) {
               c.scene_file, "the checkpoint is of another scene than ", args.scene);
   args.scene = c.scene_file;
   if (!args.out_given) args.out = args.resume;
+  FLING_CHECK(args.material.empty() || args.material == c.settings.material, args.resume + "/checkpoint.json",
+              "settings/material", c.settings.material, "the checkpoint's solve had another --material than ", args.material);
   const std::optional<int> cap = settings.max_iterations;
   settings = c.settings;
   if (cap) settings.max_iterations = cap;
@@ -136,7 +140,7 @@ void run_solve(SolveArgs args) {
   SolveSettings settings = settings_of(args);
   if (!args.resume.empty()) resume_from(args, settings);
   FLING_CHECK(!args.scene.empty(), "", "scene", "", "give a scene file (or --resume DIR)");
-  const Scene scene = load_scene(args.scene);
+  const Scene scene = load_scene(args.scene, settings.material);
   const int cap = iteration_cap(scene, settings);
   if (!args.quiet) {
     const int joints = scene.has_robot() ? scene.robot->num_controlled() : 0;
@@ -246,6 +250,8 @@ void add_solve(CLI::App& app) {
                   "Ipopt: start an adaptive proximal term rho*I on the Hessian at this rho (0: off; default: the "
                   "scene's \"solver\": {\"ipopt_proximal\": rho}, else off; see docs/collocation.md); also sets "
                   "mumps_pivtol=1e-2");
+  cmd->add_option("--material", args->material,
+                  "parameter file over the scene's material: `fling identify`'s identified.json (re-plan on identified material)");
   cmd->add_option("--initial", args->initial, "initial guess: a joint trajectory CSV (default: the scene's controls, or hold)");
   cmd->add_option("--max-iterations", args->max_iterations, "iteration cap");
   cmd->add_option("--hessian", args->hessian,

@@ -34,17 +34,19 @@ __all__ = ["InputError", "IterationLog", "Scene", "Plan", "Simulation", "Evaluat
 
 
 def load_scene(source: str | os.PathLike | Mapping[str, Any], *, folder: str | os.PathLike | None = None,
-               steps: int | None = None) -> Scene:
+               steps: int | None = None, material: str | os.PathLike | None = None) -> Scene:
     """A scene from a JSON file (docs/scenes.md) or from a dict of the same content.
 
     For a dict, relative paths inside it (meshes, the robot's URDF, a controls CSV) resolve against ``folder``
-    (default: the current directory). ``steps`` overrides the scene's number of steps.
+    (default: the current directory). ``steps`` overrides the scene's number of steps. ``material``: a parameter
+    file over the scene's material (``fling identify``'s identified.json), as ``fling solve --material``.
     """
     if isinstance(source, Mapping):
         text = json.dumps(source)
         name = str(source.get("name", "<dict>"))
-        return _fling._scene_from_json(text, name, os.fspath(folder) if folder is not None else ".", steps)
-    return _fling._load_scene(os.fspath(source), steps)
+        return _fling._scene_from_json(text, name, os.fspath(folder) if folder is not None else ".", steps,
+                                       os.fspath(material) if material is not None else "")
+    return _fling._load_scene(os.fspath(source), steps, os.fspath(material) if material is not None else "")
 
 
 def _controls(scene: Scene, controls: np.ndarray | str | os.PathLike | None) -> np.ndarray:

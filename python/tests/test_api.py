@@ -111,6 +111,21 @@ def test_scene_from_dict_equals_file(scenes):
     assert fling.load_scene(text, folder=scenes, steps=10).num_steps == 10
 
 
+def test_material_file_replans_like_the_cli(scenes, cli, tmp_path):
+    material = tmp_path / "identified.json"
+    material.write_text(json.dumps({"parameters": {"cable": 5000, "damping": 0.3}}))
+    scene = fling.load_scene(scenes / "pendulum_hit_1.json", material=material)
+    from_dict = fling.load_scene(json.loads((scenes / "pendulum_hit_1.json").read_text()), folder=scenes, material=material)
+    plain = fling.load_scene(scenes / "pendulum_hit_1.json")
+    assert fling.evaluate(scene).objective == fling.evaluate(from_dict).objective != fling.evaluate(plain).objective
+    plan = fling.solve(scene, refine=1)
+    run_cli(cli, "solve", scenes / "pendulum_hit_1.json", "--material", material, "--refine", "1", "--quiet", "--out", tmp_path / "cli")
+    assert json.loads((tmp_path / "cli" / "summary.json").read_text())["objective"] == plan.objective
+    with pytest.raises(fling.InputError, match="identified.json"):
+        material.write_text(json.dumps({"parameters": {"stifness": 2}}))
+        fling.load_scene(scenes / "pendulum_hit_1.json", material=material)
+
+
 def test_bad_scene_raises_input_error_with_location(scenes):
     text = json.loads((scenes / "pendulum_hit_1.json").read_text())
     text["integrator"]["time_step"] = -1

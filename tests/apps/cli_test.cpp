@@ -60,6 +60,27 @@ TEST(Cli, VersionAndSummaryNameTheBuild) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Cli, SolveReplansOnAnIdentifiedMaterial) {
+  // A parameter file as `fling identify` writes it, over the scene's own: a weaker cable, more drag.
+  const std::string dir = ::testing::TempDir() + "fling_material_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/identified.json") << R"({"parameters": {"cable": 5000, "damping": 0.3}, "standard_errors": {}})";
+  const CliRun s = run("solve " + kScenes + "pendulum_hit_1.json --material " + dir + "/identified.json --out " + dir +
+                       "/plan --quiet --refine 1");
+  ASSERT_EQ(s.code, 0) << s.output;
+  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir + "/plan/summary.json"));
+  const CliRun nominal = run("solve " + kScenes + "pendulum_hit_1.json --out " + dir + "/nominal --quiet --refine 1");
+  ASSERT_EQ(nominal.code, 0) << nominal.output;
+  const nlohmann::json plain = nlohmann::json::parse(std::ifstream(dir + "/nominal/summary.json"));
+  EXPECT_NE(summary["objective"], plain["objective"]) << "the material must reach the model";
+  std::ofstream(dir + "/bad.json") << R"({"parameters": {"stifness": 2}})";
+  const CliRun bad = run("solve " + kScenes + "pendulum_hit_1.json --material " + dir + "/bad.json --out " + dir + "/bad --quiet");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find(dir + "/bad.json"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("stifness"), std::string::npos) << bad.output;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, CheckReportsTheScene) {
   const CliRun r = run("check " + kScenes + "pendulum_swing.json");
   ASSERT_EQ(r.code, 0) << r.output;

@@ -121,6 +121,12 @@ TEST(Identification, NoiseFreeDataAreRecoveredFromAStartOff) {
   const SceneSpec spec = read_scene((f.dir / "with_override.json").string());
   EXPECT_NEAR(spec.object.shear_modulus, r.parameters[0].value, 1e-9 * r.parameters[0].value);
   EXPECT_NEAR(spec.object.viscosity, r.parameters[3].value, 1e-9);
+  // The same file over the plain scene (`fling solve --material`): the same material.
+  const Scene over = load_scene(f.scene, (out / "identified.json").string());
+  EXPECT_EQ(over.spec.object.shear_modulus, spec.object.shear_modulus);
+  EXPECT_EQ(over.spec.object.bulk_modulus, spec.object.bulk_modulus);
+  EXPECT_EQ(over.spec.object.viscosity, spec.object.viscosity);
+  EXPECT_EQ(over.spec.damping, spec.damping);
 }
 
 /// The rod with the rotation-free damping instead of Kelvin–Voigt (its swing is the handle's: a drag would

@@ -91,6 +91,7 @@ void write_checkpoint(const std::string& path, const SolveCheckpoint& c) {
   if (s.hessian) settings["hessian"] = *s.hessian;
   if (s.max_iterations) settings["max_iterations"] = *s.max_iterations;
   if (s.knot_spacing) settings["knot_spacing"] = *s.knot_spacing;
+  if (!s.material.empty()) settings["material"] = s.material;
   if (s.export_rate) settings["export_rate"] = *s.export_rate;
   if (s.accuracy) settings["accuracy"] = *s.accuracy;
   if (s.accuracy_levels) settings["accuracy_levels"] = *s.accuracy_levels;
@@ -145,6 +146,7 @@ SolveCheckpoint read_checkpoint(const std::string& path) {
   if (s.contains("hessian")) c.settings.hessian = get<std::string>(s, "hessian", path, "/settings");
   if (s.contains("max_iterations")) c.settings.max_iterations = get<int>(s, "max_iterations", path, "/settings");
   if (s.contains("knot_spacing")) c.settings.knot_spacing = get<double>(s, "knot_spacing", path, "/settings");
+  if (s.contains("material")) c.settings.material = get<std::string>(s, "material", path, "/settings");
   if (s.contains("export_rate")) c.settings.export_rate = get<double>(s, "export_rate", path, "/settings");
   if (s.contains("accuracy")) c.settings.accuracy = get<double>(s, "accuracy", path, "/settings");
   if (s.contains("accuracy_levels")) c.settings.accuracy_levels = get<int>(s, "accuracy_levels", path, "/settings");

@@ -38,6 +38,9 @@ struct SolveSettings {
   /// The initial guess (#steps × n_c); else `initial_csv`; else the scene's controls, or hold.
   std::optional<MatX> initial_controls;
   std::string initial_csv;
+  /// The scene was loaded with this parameter file over its material (load_scene(path, material): `fling solve
+  /// --material identified.json`); a checkpoint keeps it, so a resumed solve loads the same scene. Empty: none.
+  std::string material;
   /// Also roll the plan out at h/refine (the refined check); ≤ 1: not.
   int refine = 2;
   /// Spline controls with knots every this many seconds (wins over the scene's solver/controls/spline).

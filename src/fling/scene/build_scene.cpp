@@ -10,6 +10,7 @@
 #include "fling/core/input_file.hpp"
 #include "fling/core/limits.hpp"
 #include "fling/mesh/box_mesh.hpp"
+#include "fling/scene/material_override.hpp"
 #include "fling/mesh/read_mesh.hpp"
 #include "fling/physics/cable_energy.hpp"
 #include "fling/physics/coupling_energy.hpp"
@@ -19,6 +20,7 @@
 #include "fling/physics/viscous_damping.hpp"
 #include "fling/scene/handle_path.hpp"
 #include "fling/scene/scene.hpp"
+#include "fling/scene/material_override.hpp"
 #include "fling/io/csv.hpp"
 #include "fling/robot/urdf_loader.hpp"
 
@@ -336,5 +338,11 @@ Scene build_scene(const SceneSpec& spec) {
 }
 
 Scene load_scene(const std::string& path) { return build_scene(read_scene(path)); }
+
+Scene load_scene(const std::string& path, const std::string& material) {
+  SceneSpec spec = read_scene(path);
+  if (!material.empty()) apply_material_override(spec, material);
+  return build_scene(spec);
+}
 
 }  // namespace fling

@@ -72,4 +72,8 @@ std::vector<std::pair<MaterialParameter, double>> read_material_override(const s
   return out;
 }
 
+void apply_material_override(SceneSpec& spec, const std::string& path) {
+  for (const auto& [p, value] : read_material_override(path)) set_material_parameter(spec, p, value);
+}
+
 }  // namespace fling

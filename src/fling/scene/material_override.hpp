@@ -22,5 +22,7 @@ void set_material_parameter(SceneSpec& spec, MaterialParameter p, double value);
 
 /// Reads a parameter file {"parameters": {name: value, …}}; errors name the file and the parameter.
 std::vector<std::pair<MaterialParameter, double>> read_material_override(const std::string& path);
+/// Sets every parameter of the file `path` in `spec` (read_material_override, set_material_parameter).
+void apply_material_override(SceneSpec& spec, const std::string& path);
 
 }  // namespace fling

@@ -64,5 +64,8 @@ Scene build_scene(const SceneSpec& spec);
 
 /// read_scene + build_scene.
 Scene load_scene(const std::string& path);
+/// The same with the parameters of `material` (a parameter file as `fling identify` writes it) over the scene's
+/// own and its "material_override"; "" : load_scene(path).
+Scene load_scene(const std::string& path, const std::string& material);
 
 }  // namespace fling

@@ -394,7 +394,7 @@ SceneSpec read_scene_document(const json& doc, const std::string& path, const st
   if (root.has("material_override")) {  // identified parameters (`fling identify`'s identified.json) win
     const std::string file = resolve(s.folder, root.string("material_override"));
     if (!std::filesystem::is_regular_file(file)) throw root.error("material_override", "file not found: " + file);
-    for (const auto& [p, value] : read_material_override(file)) set_material_parameter(s, p, value);
+    apply_material_override(s, file);
   }
   root.finish();
   return s;
