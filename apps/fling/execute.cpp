@@ -10,6 +10,7 @@
 #include "fling/api/correct_plan.hpp"
 #include "fling/api/corrector_files.hpp"
 #include "fling/api/execute_plan.hpp"
+#include "fling/api/trial_recording.hpp"
 #include "fling/core/error.hpp"
 
 namespace fling::cli {
@@ -26,6 +27,7 @@ struct ExecuteArgs {
   double capture_rate = 100;
   int trial = 0;
   std::string state, measured;
+  std::string record, robot_markers;
   bool quiet = false;
 };
 
@@ -52,6 +54,16 @@ void run_execute(const ExecuteArgs& args) {
   PlanExecution e = execute_plan(scene, commanded_from_csv(scene, plan_csv(args.plan)), plant_of(args), args.trial, args.lead);
   if (!args.markers.empty() && e.run.ok) capture_execution(e, args.markers, args.capture_rate);
   write_execution_folder(args.out, scene, e);
+  if (!args.record.empty()) {
+    FLING_CHECK(!args.markers.empty() && !args.robot_markers.empty(), "", "--record", args.record,
+                "a recording needs the object's markers (--markers) and the robot's (--robot-markers)");
+    const std::vector<Marker> object = locate_markers(scene.mesh, read_markers_csv(args.markers), args.markers);
+    const std::vector<RobotMarker> robot = read_robot_markers_csv(args.robot_markers, *scene.robot);
+    const CommandedTrajectory sent = advanced(commanded_from_csv(scene, plan_csv(args.plan)), args.lead);
+    write_trial_recording(args.record, scene, record_execution(e, scene, sent, object, robot, args.trial));
+    std::printf("recorded as a lab would hand it over (markers.csv, encoders.csv, command.csv; truth.json apart) in %s/\n",
+                args.record.c_str());
+  }
   std::printf("%s on %s: %s (plant h = %g s, %.2f s, %.2f CPU s); results in %s/\n", scene.spec.name.c_str(),
               e.plant.spec.name.c_str(), e.run.ok ? "ok" : e.run.failure.c_str(), e.plant.scene->spec.time_step, e.run.seconds,
               e.cpu_seconds, args.out.c_str());
@@ -150,6 +162,11 @@ void add_execute(CLI::App& app) {
   cmd->add_option("--markers", args->markers,
                   "markers CSV: also write the plant's motion capture of them (motion.csv, the plant's noise) for `fling identify`");
   cmd->add_option("--capture-rate", args->capture_rate, "motion capture rate, Hz")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--record", args->record,
+                  "also write what a lab would hand over of this throw to this folder: motion capture of --markers and "
+                  "--robot-markers in the plant's \"recording\" frame, clock and rate, the encoder log, the command sent "
+                  "(and truth.json, for tests)");
+  cmd->add_option("--robot-markers", args->robot_markers, "markers on the robot (name,link,x,y,z), e.g. robots/yumi/gripper_markers.csv");
   cmd->add_option("--out,-o", args->out, "output folder")->capture_default_str();
   cmd->callback([args] { run_execute(*args); });
 }

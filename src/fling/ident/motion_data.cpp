@@ -9,82 +9,39 @@
 
 #include "fling/core/error.hpp"
 #include "fling/core/input_file.hpp"
-#include "fling/io/csv_text.hpp"
+#include "fling/io/time_series_csv.hpp"
 
 namespace fling {
 
 int MotionData::num_observed() const { return static_cast<int>((values.array() == values.array()).count()); }
 
 MotionData read_motion_csv(const std::string& path) {
-  const std::string text = read_input_file(path, "motion file", kMaxTextInputBytes);
-  const std::vector<CsvLine> lines = csv_lines(text);
+  TimeSeriesTable t = read_time_series_csv(path, "motion file");
   MotionData d;
   d.file = path;
-  FLING_CHECK(!lines.empty(), path, "", "", "no samples in the motion file");
-  const std::string first(lines.front().text);
-  std::vector<std::string> header;
-  for (std::string_view field : csv_fields(lines.front().text)) header.emplace_back(field);
-  FLING_CHECK(header[0] == "time", path, "header", first, "the first column must be \"time\"");
-  FLING_CHECK(header.size() >= 4 && (header.size() - 1) % 3 == 0, path, "header", first,
+  const std::vector<std::string>& header = t.columns;
+  std::string first = "time";
+  for (const std::string& c : header) first += "," + c;
+  FLING_CHECK(!header.empty() && header.size() % 3 == 0, path, "header", first,
               "expected time, then x, y, z columns per marker (<name>.x,<name>.y,<name>.z)");
-  for (size_t c = 1; c < header.size(); c += 3) {
+  for (size_t c = 0; c < header.size(); c += 3) {
     const std::string& col = header[c];
     const std::string name = col.size() > 2 ? col.substr(0, col.size() - 2) : "";
     FLING_CHECK(!name.empty() && col.substr(col.size() - 2) == ".x" && header[c + 1] == name + ".y" &&
                     header[c + 2] == name + ".z",
-                path, detail::concat("header column ", c + 1), col, "expected <name>.x,<name>.y,<name>.z");
+                path, detail::concat("header column ", c + 2), col, "expected <name>.x,<name>.y,<name>.z");
     d.marker_names.push_back(name);
   }
-  std::vector<std::vector<double>> rows;
-  std::vector<double> times;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (size_t k = 1; k < lines.size(); ++k) {
-    const std::string line(lines[k].text);
-    const std::vector<std::string_view> cells = csv_fields(lines[k].text);
-    const std::string item = detail::concat("line ", lines[k].number);
-    FLING_CHECK(cells.size() == header.size(), path, item, line, "expected ", header.size(), " cells, found ",
-                cells.size());
-    std::vector<double> values(cells.size() - 1, nan);
-    double t = nan;
-    for (size_t c = 0; c < cells.size(); ++c) {
-      if (cells[c].empty()) {
-        FLING_CHECK(c > 0, path, item, line, "the time is missing");
-        continue;
-      }
-      const double v = csv_number(cells[c], path, item + ", column " + header[c]);
-      if (c == 0) t = v;
-      else values[c - 1] = v;
-    }
-    FLING_CHECK(times.empty() || t > times.back(), path, item, std::string(cells[0]), "times must be strictly increasing (previous ",
-                times.empty() ? 0.0 : times.back(), ")");
-    times.push_back(t);
-    rows.push_back(std::move(values));
-  }
-  FLING_CHECK(!rows.empty(), path, "", "", "no samples in the motion file");
-  d.times = Eigen::Map<const VecX>(times.data(), static_cast<Eigen::Index>(times.size()));
-  d.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(header.size() - 1));
-  for (size_t r = 0; r < rows.size(); ++r)
-    for (size_t c = 0; c < rows[r].size(); ++c) d.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows[r][c];
+  d.times = std::move(t.times);
+  d.values = std::move(t.values);
   return d;
 }
 
 std::string format_motion_csv(const MotionData& d) {
-  std::string out = "time";
-  for (const std::string& n : d.marker_names) out += "," + n + ".x," + n + ".y," + n + ".z";
-  out += "\n";
-  char buffer[64];
-  for (Eigen::Index r = 0; r < d.times.size(); ++r) {
-    std::snprintf(buffer, sizeof buffer, "%.17g", d.times[r]);
-    out += buffer;
-    for (Eigen::Index c = 0; c < d.values.cols(); ++c) {
-      out += ",";
-      if (std::isnan(d.values(r, c))) continue;
-      std::snprintf(buffer, sizeof buffer, "%.17g", d.values(r, c));
-      out += buffer;
-    }
-    out += "\n";
-  }
-  return out;
+  std::vector<std::string> columns;
+  for (const std::string& n : d.marker_names)
+    for (const char* axis : {".x", ".y", ".z"}) columns.push_back(n + axis);
+  return format_time_series_csv(columns, d.times, d.values);
 }
 
 void check_motion_markers(const MotionData& d, const std::vector<Marker>& markers) {

@@ -83,6 +83,46 @@ RobustSpec read_robust(const JsonObject& o) {
 
 namespace {
 
+double fraction(const JsonObject& o, const std::string& key) {
+  const double v = o.number(key, 0.0);
+  if (!(v >= 0 && v < 0.5)) throw o.error(key, "must lie in [0, 0.5) (the fraction of samples lost)");
+  return v;
+}
+
+double non_negative(const JsonObject& o, const std::string& key, double fallback, const char* unit) {
+  const double v = o.number(key, fallback);
+  if (!(v >= 0) || !std::isfinite(v)) throw o.error(key, std::string("must be a finite number >= 0 (") + unit + ")");
+  return v;
+}
+
+RecordingSpec read_recording(const JsonObject& o) {
+  RecordingSpec r;
+  if (o.has("mocap")) {
+    const JsonObject m = o.object("mocap");
+    r.mocap.rate = m.positive("rate", r.mocap.rate);
+    r.mocap.rotation = m.vec3("rotation", r.mocap.rotation);
+    r.mocap.translation = m.vec3("translation", r.mocap.translation);
+    if (!r.mocap.rotation.allFinite()) throw m.error("rotation", "must be three finite numbers (a rotation vector, rad)");
+    if (!r.mocap.translation.allFinite()) throw m.error("translation", "must be three finite numbers (m)");
+    r.mocap.clock_offset = m.number("clock_offset", 0.0);
+    if (!std::isfinite(r.mocap.clock_offset)) throw m.error("clock_offset", "must be a finite number (s)");
+    r.mocap.noise = non_negative(m, "noise", 0.0, "m");
+    r.mocap.dropout = fraction(m, "dropout");
+    r.mocap.gap = m.positive("gap", r.mocap.gap);
+    m.finish();
+  }
+  if (o.has("encoders")) {
+    const JsonObject e = o.object("encoders");
+    r.encoders.rate = e.positive("rate", r.encoders.rate);
+    r.encoders.noise = non_negative(e, "noise", 0.0, "rad");
+    r.encoders.dropout = fraction(e, "dropout");
+    e.finish();
+  }
+  r.before = non_negative(o, "before", r.before, "s");
+  o.finish();
+  return r;
+}
+
 PlantSpec read_plant_document(const json& doc, const std::string& file) {
   const JsonObject root(doc, file, "");
   PlantSpec p;
@@ -106,6 +146,7 @@ PlantSpec read_plant_document(const json& doc, const std::string& file) {
   }
   p.refine = root.integer("refine", p.refine);
   if (p.refine < 1) throw root.error("refine", "must be at least 1 (the plant's step is h/refine)");
+  if (root.has("recording")) p.recording = read_recording(root.object("recording"));
   if (root.has("disturbances")) {
     if (!root.raw("disturbances").is_array()) throw root.error("disturbances", "expected a list of impulses");
     for (const JsonObject& d : root.array_of_objects("disturbances")) {

@@ -35,6 +35,29 @@ struct ImpulseSpec {
   std::string where;       ///< JSON pointer, for errors
 };
 
+/// What a lab hands over of a throw, for `fling execute --record` (the recorder that tests the real-robot chain
+/// from files alone): motion capture in its own frame, clock and rate, with noise and dropouts; the joint
+/// encoders' log at their own rate.
+struct MocapRecordingSpec {
+  double rate = 120;                 ///< Hz
+  Vec3 rotation = Vec3::Zero();      ///< p_robot = R p_mocap + t with R = exp([rotation]×) (rad)
+  Vec3 translation = Vec3::Zero();   ///< t, m
+  double clock_offset = 0;           ///< s: robot time = mocap time + offset
+  double noise = 0;                  ///< standard deviation per coordinate, m
+  double dropout = 0;                ///< the fraction of each marker's samples lost, in gaps, [0, 0.5)
+  double gap = 0.03;                 ///< the mean length of a gap, s
+};
+struct EncoderRecordingSpec {
+  double rate = 250;    ///< Hz
+  double noise = 0;     ///< standard deviation, rad (or m)
+  double dropout = 0;   ///< the fraction of samples lost (single samples), [0, 0.5)
+};
+struct RecordingSpec {
+  MocapRecordingSpec mocap;
+  EncoderRecordingSpec encoders;
+  double before = 0.2;  ///< both record from this long before the command starts, s
+};
+
 struct PlantSpec {
   std::string file;  ///< for errors
   std::string name;
@@ -43,6 +66,7 @@ struct PlantSpec {
   MeasurementNoiseSpec noise;
   int refine = 4;  ///< the plant runs at h/refine (≥ 1)
   std::vector<ImpulseSpec> disturbances;
+  std::optional<RecordingSpec> recording;  ///< how a throw on it is recorded (`fling execute --record`)
 };
 
 /// Reads a plant file; errors name the file, the field and the value (unknown fields included).

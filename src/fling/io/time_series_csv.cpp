@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+#include "fling/io/time_series_csv.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "fling/core/error.hpp"
+#include "fling/core/input_file.hpp"
+#include "fling/io/csv_text.hpp"
+
+namespace fling {
+
+TimeSeriesTable read_time_series_csv(const std::string& path, std::string_view what) {
+  const std::string text = read_input_file(path, what, kMaxTextInputBytes);
+  const std::vector<CsvLine> lines = csv_lines(text);
+  FLING_CHECK(!lines.empty(), path, "", "", "no samples in the ", what);
+  const std::string first(lines.front().text);
+  std::vector<std::string> header;
+  for (std::string_view field : csv_fields(lines.front().text)) header.emplace_back(field);
+  FLING_CHECK(header[0] == "time", path, "header", first, "the first column must be \"time\"");
+  TimeSeriesTable t;
+  t.columns.assign(header.begin() + 1, header.end());
+  std::vector<std::vector<double>> rows;
+  std::vector<double> times;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (size_t k = 1; k < lines.size(); ++k) {
+    const std::string line(lines[k].text);
+    const std::vector<std::string_view> cells = csv_fields(lines[k].text);
+    const std::string item = detail::concat("line ", lines[k].number);
+    FLING_CHECK(cells.size() == header.size(), path, item, line, "expected ", header.size(), " cells, found ", cells.size());
+    std::vector<double> values(cells.size() - 1, nan);
+    double time = nan;
+    for (size_t c = 0; c < cells.size(); ++c) {
+      if (cells[c].empty()) {
+        FLING_CHECK(c > 0, path, item, line, "the time is missing");
+        continue;
+      }
+      const double v = csv_number(cells[c], path, item + ", column " + header[c]);
+      if (c == 0) time = v;
+      else values[c - 1] = v;
+    }
+    FLING_CHECK(times.empty() || time > times.back(), path, item, std::string(cells[0]),
+                "times must be strictly increasing (previous ", times.empty() ? 0.0 : times.back(), ")");
+    times.push_back(time);
+    rows.push_back(std::move(values));
+  }
+  FLING_CHECK(!rows.empty(), path, "", "", "no samples in the ", what);
+  t.times = Eigen::Map<const VecX>(times.data(), static_cast<Eigen::Index>(times.size()));
+  t.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(t.columns.size()));
+  for (size_t r = 0; r < rows.size(); ++r)
+    for (size_t c = 0; c < rows[r].size(); ++c) t.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows[r][c];
+  return t;
+}
+
+std::string format_time_series_csv(const std::vector<std::string>& columns, const VecX& times, const MatX& values) {
+  std::string out = "time";
+  for (const std::string& c : columns) out += "," + c;
+  out += "\n";
+  char buffer[64];
+  for (Eigen::Index r = 0; r < times.size(); ++r) {
+    std::snprintf(buffer, sizeof buffer, "%.17g", times[r]);
+    out += buffer;
+    for (Eigen::Index c = 0; c < values.cols(); ++c) {
+      out += ",";
+      if (std::isnan(values(r, c))) continue;
+      std::snprintf(buffer, sizeof buffer, "%.17g", values(r, c));
+      out += buffer;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace fling

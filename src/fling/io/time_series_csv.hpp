@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+/// Recorded signals as CSV, the shape every lab's logger writes: a header `time,<column>,…`, then one row per
+/// sample time; an empty cell is a sample the recorder missed (a dropout), held as NaN. Motion capture
+/// (ident/motion_data.hpp) and joint encoder logs (io/encoder_log.hpp) are both this, with their own column names.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fling/core/types.hpp"
+
+namespace fling {
+
+struct TimeSeriesTable {
+  std::vector<std::string> columns;  ///< after "time", in file order
+  VecX times;                        ///< strictly increasing, s
+  MatX values;                       ///< #times × #columns; NaN where a sample is missing
+};
+
+/// @param what  what the file is, for messages ("motion file", "encoder log")
+/// @throws InputError naming the file and the line or column: no samples, a first column that is not "time", a
+///         row with the wrong number of cells, a missing time, a non-number, times not strictly increasing.
+TimeSeriesTable read_time_series_csv(const std::string& path, std::string_view what);
+
+/// The CSV text (full precision, 17 significant digits; NaN as an empty cell).
+std::string format_time_series_csv(const std::vector<std::string>& columns, const VecX& times, const MatX& values);
+
+}  // namespace fling
