@@ -45,18 +45,37 @@ bool MarkerObserver::update(const VecX& control_sent, const VecX& measured) {
   std::vector<const VecX*> states{&x};
   states.insert(states.end(), history.begin(), history.end());
   scene_.model->step_jacobian(states, anchors, jacobian_, scratch_);
-  const VecX residual = measured - marker_positions(markers_, x);
+  VecX residual = measured - marker_positions(markers_, x);
+  const bool complete = residual.allFinite();
+  SpMat normal;  // CᵀC over the markers seen at this step
+  if (!complete) {
+    // Markers missing at this step (dropouts): their rows leave C, the prediction carries them.
+    SpMat seen(residual.size(), residual.size());
+    for (Eigen::Index r = 0; r < residual.size(); ++r)
+      if (std::isfinite(residual[r])) seen.insert(r, r) = 1;
+      else residual[r] = 0;
+    const SpMat C = seen * markers_map_;
+    normal = SpMat(C.transpose()) * C;
+  }
+  const SpMat& CtC = complete ? markers_normal_ : normal;
   const VecX rhs = weight_ * (markers_map_.transpose() * residual);
-  system_ = jacobian_ + weight_ * markers_normal_;
-  solver_.factorize(system_);
-  if (solver_.info() == Eigen::Success && (solver_.vectorD().array() > 0).all()) {
-    x += solver_.solve(rhs);
+  bool solved = false;
+  if (complete) {
+    system_ = jacobian_ + weight_ * markers_normal_;
+    solver_.factorize(system_);
+    solved = solver_.info() == Eigen::Success && (solver_.vectorD().array() > 0).all();
+    if (solved) x += solver_.solve(rhs);
   } else {
+    const Eigen::SimplicialLDLT<SpMat> partial(SpMat(jacobian_ + weight_ * CtC));
+    solved = partial.info() == Eigen::Success && (partial.vectorD().array() > 0).all();
+    if (solved) x += partial.solve(rhs);
+  }
+  if (!solved) {
     // The exact ∂g/∂x is indefinite here (a buckling rod): its inertia part alone.
     SpMat inertia(x.size(), x.size());
     inertia.reserve(Eigen::VectorXi::Constant(x.size(), 1));
     for (Eigen::Index i = 0; i < x.size(); ++i) inertia.insert(i, i) = scene_.model->lag_mass(0)[i];
-    const Eigen::SimplicialLDLT<SpMat> fallback(inertia + weight_ * markers_normal_);
+    const Eigen::SimplicialLDLT<SpMat> fallback(inertia + weight_ * CtC);
     x += fallback.solve(rhs);
   }
   previous_anchors_ = anchors;

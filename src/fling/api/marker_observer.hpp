@@ -24,8 +24,8 @@ class MarkerObserver {
   MarkerObserver(const Scene& model_scene, std::vector<Marker> markers, double noise, double prior_energy);
 
   /// Advances the estimate by one model step: the step x̂_s → x̂_{s+1} with the control u_s sent, corrected
-  /// to the markers measured at t_{s+1} (#markers·3). False when the model's step fails (the estimate then
-  /// holds the uncorrected best iterate).
+  /// to the markers measured at t_{s+1} (#markers·3; NaN for a marker not seen then: the prediction carries it).
+  /// False when the model's step fails (the estimate then holds the uncorrected best iterate).
   bool update(const VecX& control_sent, const VecX& measured);
   /// The estimates x̂_0 … x̂_s.
   const std::vector<VecX>& estimates() const { return estimates_; }

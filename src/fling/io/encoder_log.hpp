@@ -24,8 +24,5 @@ std::string format_encoder_log(const EncoderLog& log);
 /// The log's columns in the order of `joints` (InputError naming the file for a joint it lacks): #times × #joints.
 MatX encoder_positions(const EncoderLog& log, const std::vector<std::string>& joints);
 
-/// Joint values at `times` from the log: per joint, linear interpolation between the nearest present samples on
-/// each side; NaN where either side's sample is more than `max_gap` s away or t lies outside the log.
-MatX interpolate_encoders(const VecX& log_times, const MatX& positions, const std::vector<double>& times, double max_gap);
 
 }  // namespace fling

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "fling/io/time_series_csv.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -68,6 +69,31 @@ std::string format_time_series_csv(const std::vector<std::string>& columns, cons
       out += buffer;
     }
     out += "\n";
+  }
+  return out;
+}
+
+MatX interpolate_samples(const VecX& log_times, const MatX& positions, const std::vector<double>& times, double max_gap) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  MatX out = MatX::Constant(static_cast<Eigen::Index>(times.size()), positions.cols(), nan);
+  for (Eigen::Index j = 0; j < positions.cols(); ++j) {
+    std::vector<double> t, q;  // the present samples of this joint
+    for (Eigen::Index r = 0; r < log_times.size(); ++r)
+      if (!std::isnan(positions(r, j))) t.push_back(log_times[r]), q.push_back(positions(r, j));
+    if (t.empty()) continue;
+    for (size_t i = 0; i < times.size(); ++i) {
+      const double s = times[i];
+      const size_t hi = static_cast<size_t>(std::lower_bound(t.begin(), t.end(), s) - t.begin());
+      if (hi < t.size() && t[hi] == s) {
+        out(static_cast<Eigen::Index>(i), j) = q[hi];
+        continue;
+      }
+      if (hi == 0 || hi == t.size()) continue;
+      const size_t lo = hi - 1;
+      if (s - t[lo] > max_gap || t[hi] - s > max_gap) continue;
+      const double w = (s - t[lo]) / (t[hi] - t[lo]);
+      out(static_cast<Eigen::Index>(i), j) = (1 - w) * q[lo] + w * q[hi];
+    }
   }
   return out;
 }

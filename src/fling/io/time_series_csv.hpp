@@ -25,4 +25,8 @@ TimeSeriesTable read_time_series_csv(const std::string& path, std::string_view w
 /// The CSV text (full precision, 17 significant digits; NaN as an empty cell).
 std::string format_time_series_csv(const std::vector<std::string>& columns, const VecX& times, const MatX& values);
 
+/// Recorded values at `times`: per column, linear interpolation between the nearest present samples on each
+/// side; NaN where either side's sample is more than `max_gap` s away or t lies outside the record.
+MatX interpolate_samples(const VecX& sample_times, const MatX& values, const std::vector<double>& times, double max_gap);
+
 }  // namespace fling
