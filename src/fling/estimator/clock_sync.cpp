@@ -162,23 +162,31 @@ ClockSyncEstimate synchronize_clocks(const VecX& mocap_times, const MatX& mocap,
   const double sse = registered_sse(p, &X);
   const double noise = std::sqrt(sse / std::max(1, 3 * n - 7));  // per coordinate
 
-  // A point that only jitters about its mean fits every offset equally well.
-  double movement = 0;
+  // A point that only jitters about its mean fits every offset equally well. Its jitter is compared with the noise
+  // of the fit and with that of the mocap's second differences, which does not depend on the offset (at an offset
+  // beyond the search range the fit's residual is large, and the motion would look small beside it).
+  double movement = 0, d2 = 0;
+  int count_d2 = 0;
   for (int j = 0; j < pairs.points(); ++j) {
     Vec3 sum = Vec3::Zero(), sum2 = Vec3::Zero();
     int count = 0;
     for (int k = 0; k < n; ++k)
       if (p.point[k] == j) sum += p.mocap[k], sum2 += p.mocap[k].cwiseAbs2(), ++count;
     if (count > 1) movement = std::max(movement, std::sqrt((sum2 / count - (sum / count).cwiseAbs2()).cwiseMax(0).sum()));
+    for (Eigen::Index i = 1; i + 1 < mocap.rows(); ++i) {
+      const Vec3 second = mocap.row(i + 1).segment<3>(3 * j) - 2 * mocap.row(i).segment<3>(3 * j) +
+                          mocap.row(i - 1).segment<3>(3 * j);
+      if (second.allFinite()) d2 += second.squaredNorm(), ++count_d2;
+    }
   }
-  FLING_CHECK(movement > std::max(3 * std::sqrt(3.0) * noise, 1e-9), source, "mocap", detail::concat(movement, " m"),
-              "the points never move (largest rms motion ", movement, " m against a residual noise of ", noise,
+  const double jitter = count_d2 > 0 ? std::min(noise, std::sqrt(d2 / (18.0 * count_d2))) : noise;  // var = 6σ²
+  FLING_CHECK(movement > std::max(3 * std::sqrt(3.0) * jitter, 1e-9), source, "mocap", detail::concat(movement, " m"),
+              "the points never move (largest rms motion ", movement, " m against a noise of ", jitter,
               " m per coordinate): the clock offset is undetermined");
-
+  FLING_CHECK(max_offset - std::abs(out.offset) > 0.01 * step, source, "offset", detail::concat(out.offset, " s"),
+              "the best offset is at the edge of the search range [", -max_offset, ", ", max_offset,
+              "] s: the true offset is beyond it (widen max_offset)");
   out.registration = register_points(stack(p.mocap), stack(p.robot), source);
-  FLING_CHECK(max_offset - std::abs(out.offset) > 0.01 * step, source, "offset",
-              detail::concat(out.offset, " s"), "the best offset is at the edge of the search range [", -max_offset,
-              ", ", max_offset, "] s: the true offset is beyond it (widen max_offset)");
 
   // Joint Gauss–Newton covariance of (δ, δθ, δt): r = R m + t − reference(t_mocap + δ).
   Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();

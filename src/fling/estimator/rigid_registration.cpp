@@ -2,7 +2,8 @@
 #include "fling/estimator/rigid_registration.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/SVD>
 #include <cmath>
 
 #include "fling/core/error.hpp"
@@ -21,10 +22,16 @@ std::string meters(double v) { return detail::concat(v, " m"); }
 }  // namespace
 
 RigidTransform fit_rigid_transform(const Eigen::Matrix3Xd& mocap, const Eigen::Matrix3Xd& robot) {
-  const Eigen::Matrix4d T = Eigen::umeyama(mocap, robot, false);
+  // Kabsch/Umeyama without scale: R maximizes tr(Rᵀ Σ) for the cross-covariance Σ of the centred points; the sign
+  // of the last singular direction keeps det R = +1 (a reflection fits a planar set as well).
+  const Vec3 m_mean = mocap.rowwise().mean(), r_mean = robot.rowwise().mean();
+  const Mat3 sigma = (robot.colwise() - r_mean) * (mocap.colwise() - m_mean).transpose();
+  const Eigen::JacobiSVD<Mat3> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Vec3 s = Vec3::Ones();
+  if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0) s[2] = -1;
   RigidTransform out;
-  out.rotation = T.topLeftCorner<3, 3>();
-  out.translation = T.topRightCorner<3, 1>();
+  out.rotation = svd.matrixU() * s.asDiagonal() * svd.matrixV().transpose();
+  out.translation = r_mean - out.rotation * m_mean;
   return out;
 }
 

@@ -26,7 +26,7 @@ struct RegistrationEstimate {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
-/// robot.col(i) ≈ R mocap.col(i) + t, least squares (Umeyama without scale) over the columns where neither has a NaN;
+/// robot.col(i) ≈ R mocap.col(i) + t, least squares (Kabsch, Umeyama without scale) over the columns where neither has a NaN;
 /// σ from the Gauss–Newton covariance scaled by the residual variance SSE / (3n − 6).
 /// Throws InputError naming `source` when fewer than 3 pairs are usable, or when the mocap points are (nearly)
 /// coincident or collinear: their spread across the weakest direction is not above 3× the residual noise (or 1e-5 of

@@ -17,12 +17,27 @@ constexpr int kMinValues = 10;
 constexpr double kScanStep = 5e-4;  // s, of the pure-delay scan that starts Levenberg–Marquardt
 constexpr double kMaxCorrelation = 0.999;
 
+double median_interval(std::vector<double> t) {
+  if (t.size() < 2) return 0;
+  for (size_t i = 0; i + 1 < t.size(); ++i) t[i] = t[i + 1] - t[i];
+  t.pop_back();
+  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+  return t[t.size() / 2];
+}
+
 /// r(d, T) = track(q_cmd; d, T)(t) − q_enc(t) over the encoder values without NaN.
 class TrackingResidual {
  public:
   TrackingResidual(const std::vector<double>& command_times, const MatX& command_positions, const VecX& initial,
-                   const VecX& encoder_times, const MatX& encoder_positions)
+                   const VecX& encoder_times, const MatX& encoder_positions, double max_delay)
       : command_times_(command_times), command_positions_(command_positions), initial_(initial) {
+    // A lag much shorter than the spacing of the command's samples or of the encoder's shows only next to the
+    // command's kinks (it rounds them off over ~T): ∂r/∂v there is a secant over T up to a quarter of that spacing
+    // (at most a tenth of max_delay: sparse commands, e.g. one ramp, have kinks far apart).
+    const double spacing = std::max(median_interval(command_times), median_interval(
+        std::vector<double>(encoder_times.data(), encoder_times.data() + encoder_times.size())));
+    const double probe_T = std::min(0.25 * spacing, 0.1 * max_delay);
+    min_probe_v_ = std::max(1e-12, probe_T * probe_T);
     for (Eigen::Index k = 0; k < encoder_times.size(); ++k) {
       if (encoder_times[k] < 0) {
         ++before_zero_;  // at rest at `initial`: no need to run the model there
@@ -58,10 +73,10 @@ class TrackingResidual {
     return (*this)(phi[0] - T, T);
   }
 
-  /// ∂r/∂(D, v) by central differences, forward ones in v next to v = 0.
+  /// ∂r/∂(D, v) by central differences, forward ones in v next to v = 0 (v < the probe).
   MatX jacobian(const VecX& phi, const VecX& r) const {
     MatX J(size(), 2);
-    const double hD = 1e-6, hv = std::max(1e-10, 1e-4 * phi[1]);
+    const double hD = 1e-6, hv = std::max(min_probe_v_, 1e-4 * phi[1]);
     VecX a = phi, b = phi;
     a[0] += hD, b[0] -= hD;
     J.col(0) = (at(a) - at(b)) / (2 * hD);
@@ -82,6 +97,7 @@ class TrackingResidual {
   const VecX& initial_;
   std::vector<double> at_times_;
   int before_zero_ = 0;
+  double min_probe_v_ = 0;  // s²
   std::vector<std::pair<int, int>> entries_;
   std::vector<double> measured_;
 };
@@ -122,7 +138,7 @@ TrackingEstimate fit_tracking(const std::vector<double>& command_times, const Ma
                               const VecX& initial, const VecX& encoder_times, const MatX& encoder_positions,
                               double max_delay, const std::string& source) {
   check_inputs(command_times, command_positions, initial, encoder_times, encoder_positions, max_delay, source);
-  const TrackingResidual residual(command_times, command_positions, initial, encoder_times, encoder_positions);
+  const TrackingResidual residual(command_times, command_positions, initial, encoder_times, encoder_positions, max_delay);
   const int m = residual.size();
   FLING_CHECK(m >= kMinValues, source, "encoder_positions", detail::concat(m, " values"), "too few encoder samples: ",
               m, " values without NaN; need ", kMinValues);
@@ -143,13 +159,16 @@ TrackingEstimate fit_tracking(const std::vector<double>& command_times, const Ma
   }
 
   const double inf = std::numeric_limits<double>::infinity();
+  LmOptions options;
+  options.cost_tolerance = 1e-10;  // relative: far below what the noise lets one resolve
+  options.step_tolerance = 1e-9;   // s in D (and s² in v: 1e-9 s² moves T by < 0.1 ms above T = 5 ms)
   LmResult fit = levenberg_marquardt(
       [&](const VecX& x, VecX& r, MatX& J) {
         r = residual.at(x);
         J = residual.jacobian(x, r);
         return r.allFinite();
       },
-      phi0, VecX::Zero(2), VecX::Constant(2, inf));
+      phi0, VecX::Zero(2), VecX::Constant(2, inf), options);
   VecX phi = fit.phi;
   if (phi[0] - std::sqrt(phi[1]) < 0) {
     // The unconstrained best wants d < 0: the optimum is on d = 0, a fit of T alone (D = T, v = T²), whose
@@ -167,7 +186,7 @@ TrackingEstimate fit_tracking(const std::vector<double>& command_times, const Ma
           J = residual.jacobian(dv, r) * chain;
           return r.allFinite();
         },
-        x0, VecX::Zero(1), VecX::Constant(1, inf));
+        x0, VecX::Zero(1), VecX::Constant(1, inf), options);
     phi << fit.phi[0], fit.phi[0] * fit.phi[0];
   }
 
