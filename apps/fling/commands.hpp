@@ -14,6 +14,9 @@ void add_evaluate(CLI::App& app);
 void add_identify(CLI::App& app);
 /// `fling execute SCENE --plan DIR --plant PLANT.json`: the plan on a mismatched plant (api/execute_plan.hpp).
 void add_execute(CLI::App& app);
+/// `fling ingest SCENE TRIAL_DIR --markers M.csv --robot-markers R.csv`: a lab's recording of a throw to the
+/// measured task observations, with the frame, clocks and tracking estimated from it (api/trial_ingest.hpp).
+void add_ingest(CLI::App& app);
 /// `fling correct SCENE --state DIR --measured TRIAL` (a robot, one throw per call) or `--plan DIR --plant PLANT.json`
 /// (a simulated plant): trial-to-trial correction (controller/trial_corrector.hpp, api/correct_plan.hpp).
 void add_correct(CLI::App& app);

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   fling::cli::add_identify(app);
   fling::cli::add_execute(app);
   fling::cli::add_control(app);
+  fling::cli::add_ingest(app);
   fling::cli::add_correct(app);
   fling::cli::add_render(app);
   try {

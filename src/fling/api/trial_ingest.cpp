@@ -93,8 +93,9 @@ IngestReport ingest_trial(const Scene& scene, const TrialRecordingFiles& rec, co
   const int n = scene.spec.steps;
   std::vector<double> step_times;
   for (int k = 1; k <= n; ++k) step_times.push_back(k * h);
-  const MatX markers_at = interpolate_samples(robot_times, registered, step_times, settings.max_gap);
-  const MatX joints_at = interpolate_samples(rec.encoders.times, encoders, step_times, settings.max_gap);
+  // A record ending at the throw's end may end a few σ of the offset before it: 1 ms is taken as its end.
+  const MatX markers_at = interpolate_samples(robot_times, registered, step_times, settings.max_gap, 1e-3);
+  const MatX joints_at = interpolate_samples(rec.encoders.times, encoders, step_times, settings.max_gap, 1e-3);
   for (int k = 0; k < n; ++k)
     FLING_CHECK(joints_at.row(k).allFinite(), rec.encoders.file, "time", std::to_string(step_times[static_cast<size_t>(k)]),
                 "the encoder log does not cover the throw here (a gap longer than ", settings.max_gap, " s, or the log ends)");

@@ -16,14 +16,16 @@
 namespace fling {
 namespace {
 
-/// Sample times from −before at `rate` up to `end` (s).
+/// Sample times from −before at `rate`, and `end` itself (s): the plant's motion ends there, where a lab's
+/// recording would run on; the last sample keeps the throw's end covered.
 std::vector<double> sample_times(double before, double rate, double end) {
   std::vector<double> t;
   for (long i = 0;; ++i) {
     const double s = -before + static_cast<double>(i) / rate;
-    if (s > end + 1e-12) break;
+    if (s >= end - 1e-9) break;
     t.push_back(s);
   }
+  t.push_back(end);
   return t;
 }
 
@@ -51,7 +53,8 @@ void drop_gaps(MatX& values, Eigen::Index first_col, int cols, const std::vector
   double lost = 0;
   while (lost < fraction * span) {
     const double a = start(rng), b = a + length(rng);
-    for (size_t r = 0; r < times.size(); ++r)
+    // The last sample (the throw's end) is kept: a lab records on past it, this recorder's plant stops there.
+    for (size_t r = 0; r + 1 < times.size(); ++r)
       if (times[r] >= a && times[r] < b) values.block(static_cast<Eigen::Index>(r), first_col, 1, cols).setConstant(std::numeric_limits<double>::quiet_NaN());
     lost += b - a;
   }
@@ -133,7 +136,8 @@ TrialRecording record_execution(const PlanExecution& e, const Scene& scene, cons
   for (Eigen::Index i = 0; i < r.encoders.positions.rows(); ++i)
     for (Eigen::Index j = 0; j < r.encoders.positions.cols(); ++j) {
       r.encoders.positions(i, j) += spec.encoders.noise * unit(rng);
-      if (spec.encoders.dropout > 0 && lost(rng)) r.encoders.positions(i, j) = std::numeric_limits<double>::quiet_NaN();
+      if (spec.encoders.dropout > 0 && lost(rng) && i + 1 < r.encoders.positions.rows())
+        r.encoders.positions(i, j) = std::numeric_limits<double>::quiet_NaN();
     }
   return r;
 }

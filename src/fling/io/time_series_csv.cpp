@@ -73,7 +73,8 @@ std::string format_time_series_csv(const std::vector<std::string>& columns, cons
   return out;
 }
 
-MatX interpolate_samples(const VecX& log_times, const MatX& positions, const std::vector<double>& times, double max_gap) {
+MatX interpolate_samples(const VecX& log_times, const MatX& positions, const std::vector<double>& times, double max_gap,
+                         double edge) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   MatX out = MatX::Constant(static_cast<Eigen::Index>(times.size()), positions.cols(), nan);
   for (Eigen::Index j = 0; j < positions.cols(); ++j) {
@@ -82,7 +83,9 @@ MatX interpolate_samples(const VecX& log_times, const MatX& positions, const std
       if (!std::isnan(positions(r, j))) t.push_back(log_times[r]), q.push_back(positions(r, j));
     if (t.empty()) continue;
     for (size_t i = 0; i < times.size(); ++i) {
-      const double s = times[i];
+      // Within `edge` outside the record: at its end (round-off in a clock offset, not a gap).
+      const double s = std::clamp(times[i], times[i] >= t.front() - edge ? t.front() : times[i],
+                                  times[i] <= t.back() + edge ? t.back() : times[i]);
       const size_t hi = static_cast<size_t>(std::lower_bound(t.begin(), t.end(), s) - t.begin());
       if (hi < t.size() && t[hi] == s) {
         out(static_cast<Eigen::Index>(i), j) = q[hi];
@@ -91,8 +94,22 @@ MatX interpolate_samples(const VecX& log_times, const MatX& positions, const std
       if (hi == 0 || hi == t.size()) continue;
       const size_t lo = hi - 1;
       if (s - t[lo] > max_gap || t[hi] - s > max_gap) continue;
-      const double w = (s - t[lo]) / (t[hi] - t[lo]);
-      out(static_cast<Eigen::Index>(i), j) = (1 - w) * q[lo] + w * q[hi];
+      double v = 0;
+      if (lo >= 1 && hi + 1 < t.size() && t[lo] - t[lo - 1] <= max_gap && t[hi + 1] - t[hi] <= max_gap) {
+        // The cubic through two present samples on each side (Lagrange): a fast marker's path curves between
+        // samples (at 3 m/s and 100 m/s², linear interpolation at 180 Hz is off by 0.4 mm).
+        const size_t k[4] = {lo - 1, lo, hi, hi + 1};
+        for (int a = 0; a < 4; ++a) {
+          double w = 1;
+          for (int b = 0; b < 4; ++b)
+            if (b != a) w *= (s - t[k[b]]) / (t[k[a]] - t[k[b]]);
+          v += w * q[k[a]];
+        }
+      } else {
+        const double w = (s - t[lo]) / (t[hi] - t[lo]);
+        v = (1 - w) * q[lo] + w * q[hi];
+      }
+      out(static_cast<Eigen::Index>(i), j) = v;
     }
   }
   return out;

@@ -25,8 +25,11 @@ TimeSeriesTable read_time_series_csv(const std::string& path, std::string_view w
 /// The CSV text (full precision, 17 significant digits; NaN as an empty cell).
 std::string format_time_series_csv(const std::vector<std::string>& columns, const VecX& times, const MatX& values);
 
-/// Recorded values at `times`: per column, linear interpolation between the nearest present samples on each
-/// side; NaN where either side's sample is more than `max_gap` s away or t lies outside the record.
-MatX interpolate_samples(const VecX& sample_times, const MatX& values, const std::vector<double>& times, double max_gap);
+/// Recorded values at `times`: per column, the cubic through the two nearest present samples on each side (linear
+/// when only one is present on a side within `max_gap`); NaN where either side's nearest sample is more than
+/// `max_gap` s away or t lies outside the record by more than `edge` s (within it, the record's first or last value:
+/// round-off in a clock offset, not a gap). A sample at t itself is taken as it is.
+MatX interpolate_samples(const VecX& sample_times, const MatX& values, const std::vector<double>& times, double max_gap,
+                         double edge = 0);
 
 }  // namespace fling
