@@ -97,7 +97,7 @@ TEST(Registration, RecoversNoisyTransformsWithinReportedSigma) {
     for (int i = 0; i < points; ++i) usable += c.mocap.col(i).allFinite() && c.robot.col(i).allFinite();
     EXPECT_EQ(e.num_pairs, usable);
   }
-  std::printf("registration: worst |error|/sigma %.2f, worst error at the cluster %.2e m\n", worst_ratio, worst_point);
+  std::printf("registration: worst |error|/sigma %.2f, worst error at the markers %.2e m\n", worst_ratio, worst_point);
   EXPECT_LT(worst_ratio, 4.5);
   EXPECT_LT(worst_point, 3e-3);
 }
@@ -114,7 +114,8 @@ TEST(Registration, ReportedSigmaMatchesTheSpreadOverRepeats) {
     Eigen::Matrix3Xd mocap = clean;
     for (int i = 0; i < mocap.cols(); ++i) mocap.col(i) += gaussian3(rng, 5e-4);
     const RegistrationEstimate e = register_points(mocap, robot, "repeat.csv");
-    errors.col(r) << rotation_error(e.mocap_to_robot.rotation, truth.rotation), e.mocap_to_robot.translation - truth.translation;
+    errors.col(r).head<3>() = rotation_error(e.mocap_to_robot.rotation, truth.rotation);
+    errors.col(r).tail<3>() = e.mocap_to_robot.translation - truth.translation;
     sigma.head<3>() += e.rotation_sigma / kRepeats;
     sigma.tail<3>() += e.translation_sigma / kRepeats;
   }

@@ -26,9 +26,12 @@ struct ClockSyncEstimate {
 /// @param mocap_times  #samples, mocap clock, s, strictly increasing (any rate)
 /// @param mocap        #samples × 3·#points, m, mocap frame (x, y, z of point j in columns 3j…3j+2; NaN: missing)
 /// @param reference    robot time (s) → 3 × #points, m, robot frame (NaN columns where unknown, e.g. outside the log)
-/// Throws InputError naming `source` when: the points never move (the offset is undetermined); fewer than 20 mocap
-/// samples overlap the reference at the best offset; the best offset is at the edge of the search range (the true
-/// offset lies beyond the data); the registration is degenerate (register_points); σ exceeds the scan step.
+/// The reference is called about (#scan offsets + 40) × #samples times (#scan offsets = 2·max_offset / 5 ms + 1).
+/// Throws InputError naming `source`, checked in this order: fewer than 20 mocap samples meet a known reference at
+/// every offset (too little overlap between the clocks); the points never move (rms motion not above 3√3× the noise,
+/// from the fit and from the mocap's second differences: the offset is undetermined); the best offset is at the edge
+/// of the search range (the true offset lies beyond it); the registration is degenerate (register_points: too few,
+/// coincident or collinear points); σ of the offset exceeds the scan step.
 ClockSyncEstimate synchronize_clocks(const VecX& mocap_times, const MatX& mocap,
                                      const std::function<Eigen::Matrix3Xd(double)>& reference, double max_offset,
                                      const std::string& source);

@@ -14,7 +14,9 @@ struct TrackingEstimate {
   double lag = 0, lag_sigma = 0;      ///< T ≥ 0, s (at T ≈ 0 σ is the 1σ upper bound: see fit_tracking)
   double rms_residual = 0;            ///< rad (or m for prismatic joints)
   int num_samples = 0;                ///< encoder values used (one per joint and sample without NaN)
-  std::string solver_status;          ///< Levenberg–Marquardt's status ("converged", "no_progress", …)
+  /// Levenberg–Marquardt's status: "converged", or "no_progress" when no trial lowered the cost further (at a minimum
+  /// the FD Jacobian does not resolve to LM's gradient tolerance; the estimate is the best point either way).
+  std::string solver_status;
 };
 
 /// min over d ≥ 0, T ≥ 0 of Σ ‖q_enc(t) − track(q_cmd; d, T)(t)‖² over the encoder values (NaN: dropped), with
@@ -22,8 +24,10 @@ struct TrackingEstimate {
 ///
 /// Why not (d, T) directly: the lag's kernel has mean T and variance T², so q ≈ q_cmd(t − D) + ½ T² q̈_cmd(t − D) with
 /// D = d + T. To first order only D shows, and ∂q/∂T → ∂q/∂d as T → 0: the (d, T) Jacobian is singular at the
-/// common T = 0. Levenberg–Marquardt runs in (D, v = T²), v ≥ 0, where it is regular (FD Jacobian, one-sided at
-/// v = 0), from the best pure delay of a scan. σ: Gauss–Newton covariance in (D, v) with the residual variance,
+/// common T = 0. Levenberg–Marquardt (ident/) runs in (D, v = T²), v ≥ 0, where it is regular (FD Jacobian, one-sided
+/// at v = 0; below a quarter of the command's or encoder's sample spacing a lag only rounds the command's kinks, so
+/// ∂r/∂v there is a secant up to that T), from the best pure delay of a scan; a best point with d < 0 is refitted on
+/// d = 0. σ: Gauss–Newton covariance in (D, v) with the residual variance,
 /// mapped to T by σ_T = √(T̂² + σ_v) − T̂ (the delta method for T̂² ≫ σ_v, √σ_v, a bound, at T̂ = 0) and to d = D − T
 /// with the same slope.
 /// @param command_times      ascending, s, first = 0 (command_positions.row(0) is the command there)
@@ -31,7 +35,7 @@ struct TrackingEstimate {
 /// @param initial            #joints, the configuration at rest before t = 0
 /// @param encoder_times      ascending, s, robot clock (any rate)
 /// @param encoder_positions  #encoder_times × #joints (NaN: a dropped value)
-/// @param max_delay          s, > 0: the delay scan's range; a best d at or beyond it is refused
+/// @param max_delay          s, > 0: the largest delay accepted (the scan of d + T runs to twice it)
 /// Throws InputError naming `source`: inconsistent sizes or unordered times; a command that never moves; fewer than
 /// 10 encoder values; d and T not separable (|corr(D, T²)| > 0.999, or σ_d or σ_T above max_delay: e.g. a log that
 /// only sees the middle of a ramp, where a delay and a lag look the same); a best d at max_delay.
