@@ -107,7 +107,11 @@ TEST(ClockSync, RecoversOffsetAndTransformOfRandomRecordings) {
     const RigidTransform truth = testing::random_transform(rng, k);
     const double offset = (k % 3 == 0 ? -1 : 1) * uniform_in(rng, 0.005, 0.5);
     const Recording rec = record(rng, motion, truth, offset, rates[k % 4], uniform_in(rng, 1e-4, 1e-3), uniform_in(rng, 0.05, 0.3));
-    const ClockSyncEstimate e = synchronize_clocks(rec.times, rec.mocap, reference_of(motion), 0.6, "take_" + std::to_string(k));
+    long calls = 0;
+    const auto reference = [&](double t) { return ++calls, motion.at(t); };
+    const ClockSyncEstimate e = synchronize_clocks(rec.times, rec.mocap, reference, 0.6, "take_" + std::to_string(k));
+    std::printf("clock sync case %d: %ld samples, %ld reference calls, offset error %.1e s (sigma %.1e)\n", k,
+                static_cast<long>(rec.times.size()), calls, e.offset - offset, e.offset_sigma);
     const Vec3 dtheta = rotation_error(e.registration.mocap_to_robot.rotation, truth.rotation);
     const Vec3 dt = e.registration.mocap_to_robot.translation - truth.translation;
     worst_offset = std::max(worst_offset, std::abs(e.offset - offset));

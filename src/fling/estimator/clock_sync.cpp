@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "fling/estimator/clock_sync.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -15,6 +16,7 @@ namespace {
 constexpr int kMinOverlapSamples = 20;
 constexpr double kMaxScanStep = 5e-3;   // s: well inside the basin of any arm motion slower than ~20 Hz
 constexpr double kDerivativeStep = 1e-4;  // s, for ∂reference/∂t
+constexpr int kScanSamples = 300;         // mocap samples the scan and the golden section look at, at most
 
 /// The (mocap, reference) pairs at one offset. `allowed` (#samples·#points, optional) keeps the pair set fixed while
 /// the refinement moves the offset, so the cost stays continuous there.
@@ -40,10 +42,11 @@ class PairMaker {
     return r;
   }
 
-  Pairs at(double offset, const std::vector<char>* allowed = nullptr) const {
+  /// `stride` > 1: every stride-th sample only (the scan needs the basin, not the last digit).
+  Pairs at(double offset, const std::vector<char>* allowed = nullptr, int stride = 1) const {
     Pairs p;
     p.mask.assign(static_cast<size_t>(times_.size()) * points_, 0);
-    for (Eigen::Index i = 0; i < times_.size(); ++i) {
+    for (Eigen::Index i = 0; i < times_.size(); i += stride) {
       bool any_mocap = false;
       for (int j = 0; j < points_; ++j) any_mocap = any_mocap || mocap_.row(i).segment<3>(3 * j).allFinite();
       if (!any_mocap) continue;  // a dropout: no need to ask for the reference
@@ -88,6 +91,36 @@ double registered_sse(const Pairs& p, RigidTransform* transform = nullptr) {
   return ((X.rotation * m).colwise() + X.translation - r).squaredNorm();
 }
 
+/// Gauss–Newton's normal equations of (δ, δθ, δt) for r = R m + t − reference(t_mocap + δ) at the pairs `p`
+/// (∂reference/∂t by central differences; a pair at the reference's edge, without one, only counts in the fit).
+struct JointSystem {
+  Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
+  Eigen::Matrix<double, 7, 1> g = Eigen::Matrix<double, 7, 1>::Zero();
+};
+
+JointSystem joint_system(const PairMaker& pairs, const VecX& times, const Pairs& p, const RigidTransform& X,
+                         double offset) {
+  JointSystem out;
+  Eigen::Index last = -1;
+  Eigen::Matrix3Xd ahead, behind;
+  for (size_t k = 0; k < p.mocap.size(); ++k) {
+    const int i = p.sample[k];
+    if (i != last) {  // pairs come sample by sample
+      ahead = pairs.reference_at(times[i] + offset + kDerivativeStep);
+      behind = pairs.reference_at(times[i] + offset - kDerivativeStep);
+      last = i;
+    }
+    const Vec3 velocity = (ahead.col(p.point[k]) - behind.col(p.point[k])) / (2 * kDerivativeStep);
+    if (!velocity.allFinite()) continue;
+    Eigen::Matrix<double, 3, 7> J;
+    J.col(0) = -velocity;
+    J.rightCols<6>() = registration_residual_jacobian(X, p.mocap[k]);
+    out.H.noalias() += J.transpose() * J;
+    out.g.noalias() += J.transpose() * (X.apply(p.mocap[k]) - p.robot[k]);
+  }
+  return out;
+}
+
 }  // namespace
 
 ClockSyncEstimate synchronize_clocks(const VecX& mocap_times, const MatX& mocap,
@@ -112,34 +145,37 @@ ClockSyncEstimate synchronize_clocks(const VecX& mocap_times, const MatX& mocap,
   const double step = 2 * max_offset / (n_grid - 1);
   std::vector<double> cost(n_grid);
   std::vector<int> overlap(n_grid);
+  const int stride = std::max<int>(1, static_cast<int>((mocap_times.size() + kScanSamples - 1) / kScanSamples));
   for (int k = 0; k < n_grid; ++k) {
-    const Pairs p = pairs.at(-max_offset + k * step);
+    const Pairs p = pairs.at(-max_offset + k * step, nullptr, stride);
     overlap[k] = p.num_samples;
     cost[k] = registered_sse(p) / std::max<size_t>(1, p.mocap.size());
   }
   const int most = *std::max_element(overlap.begin(), overlap.end());
   int best = -1;
   for (int k = 0; k < n_grid; ++k) {
-    if (overlap[k] < std::max(kMinOverlapSamples, most / 2) || !std::isfinite(cost[k])) continue;
+    if (overlap[k] < std::max(1, most / 2) || !std::isfinite(cost[k])) continue;
     if (best < 0 || cost[k] < cost[best]) best = k;
   }
   FLING_CHECK(best >= 0, source, "mocap_times", detail::concat(mocap_times[0], " .. ", mocap_times[mocap_times.size() - 1]),
-              "too little overlap between the clocks: at most ", most, " mocap samples meet a known reference for "
-              "offsets in [", -max_offset, ", ", max_offset, "] s; need ", kMinOverlapSamples);
+              "too little overlap between the clocks: no mocap sample meets a known reference for offsets in [",
+              -max_offset, ", ", max_offset, "] s");
 
-  // Refinement: golden section on [best − step, best + step] with the pair set fixed.
-  double lo = std::max(-max_offset, -max_offset + (best - 1) * step);
-  double hi = std::min(max_offset, -max_offset + (best + 1) * step);
-  std::vector<char> allowed = pairs.at(-max_offset + best * step).mask;
+  // Refinement: golden section on [best − step, best + step] with the scan's samples and the pair set fixed (so the
+  // cost stays continuous), to a fiftieth of the step; then Gauss–Newton on all samples, δ with the transform.
+  const double lo_bracket = std::max(-max_offset, -max_offset + (best - 1) * step);
+  const double hi_bracket = std::min(max_offset, -max_offset + (best + 1) * step);
+  double lo = lo_bracket, hi = hi_bracket;
+  std::vector<char> allowed = pairs.at(-max_offset + best * step, nullptr, stride).mask;
   for (const double end : {lo, hi}) {
-    const std::vector<char> m = pairs.at(end).mask;
+    const std::vector<char> m = pairs.at(end, nullptr, stride).mask;
     for (size_t k = 0; k < allowed.size(); ++k) allowed[k] = allowed[k] && m[k];
   }
-  const auto refined_cost = [&](double offset) { return registered_sse(pairs.at(offset, &allowed)); };
+  const auto refined_cost = [&](double offset) { return registered_sse(pairs.at(offset, &allowed, stride)); };
   const double golden = 0.5 * (std::sqrt(5.0) - 1);
   double a = hi - golden * (hi - lo), b = lo + golden * (hi - lo);
   double fa = refined_cost(a), fb = refined_cost(b);
-  while (hi - lo > 1e-6 * step) {
+  while (hi - lo > 0.02 * step) {
     if (fa <= fb) {
       hi = b, b = a, fb = fa;
       a = hi - golden * (hi - lo), fa = refined_cost(a);
@@ -151,15 +187,33 @@ ClockSyncEstimate synchronize_clocks(const VecX& mocap_times, const MatX& mocap,
   ClockSyncEstimate out;
   out.offset = 0.5 * (lo + hi);
   out.scan_step = step;
+  Pairs p = pairs.at(out.offset);
+  RigidTransform X;
+  double sse = registered_sse(p, &X);
+  {
+    double mean = sse / std::max<size_t>(1, p.mocap.size());
+    for (int it = 0; it < 8 && std::isfinite(mean); ++it) {
+      const JointSystem s = joint_system(pairs, mocap_times, p, X, out.offset);
+      const Eigen::Matrix<double, 7, 1> delta = s.H.ldlt().solve(-s.g);
+      if (!delta.allFinite()) break;
+      bool accepted = false;
+      for (double scale = 1; scale > 0.1 && !accepted; scale *= 0.5) {
+        const double trial = std::clamp(out.offset + scale * delta[0], lo_bracket, hi_bracket);
+        Pairs q = pairs.at(trial);
+        RigidTransform Y;
+        const double trial_mean = registered_sse(q, &Y) / std::max<size_t>(1, q.mocap.size());
+        if (trial_mean <= mean) out.offset = trial, mean = trial_mean, p = std::move(q), X = Y, accepted = true;
+      }
+      if (!accepted || std::abs(delta[0]) < 1e-9) break;
+    }
+    sse = mean * static_cast<double>(p.mocap.size());
+  }
 
-  const Pairs p = pairs.at(out.offset);
   out.num_samples = p.num_samples;
   FLING_CHECK(p.num_samples >= kMinOverlapSamples, source, "offset", detail::concat(out.offset, " s"),
               "too little overlap between the clocks at the best offset: ", p.num_samples,
               " mocap samples meet a known reference; need ", kMinOverlapSamples);
   const int n = static_cast<int>(p.mocap.size());
-  RigidTransform X;
-  const double sse = registered_sse(p, &X);
   const double noise = std::sqrt(sse / std::max(1, 3 * n - 7));  // per coordinate
 
   // A point that only jitters about its mean fits every offset equally well. Its jitter is compared with the noise
@@ -188,22 +242,8 @@ ClockSyncEstimate synchronize_clocks(const VecX& mocap_times, const MatX& mocap,
               "] s: the true offset is beyond it (widen max_offset)");
   out.registration = register_points(stack(p.mocap), stack(p.robot), source);
 
-  // Joint Gauss–Newton covariance of (δ, δθ, δt): r = R m + t − reference(t_mocap + δ).
-  Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
-  std::vector<Eigen::Matrix3Xd> ahead(mocap_times.size()), behind(mocap_times.size());
-  for (int k = 0; k < n; ++k) {
-    const int i = p.sample[k];
-    if (ahead[i].cols() == 0) {
-      ahead[i] = pairs.reference_at(mocap_times[i] + out.offset + kDerivativeStep);
-      behind[i] = pairs.reference_at(mocap_times[i] + out.offset - kDerivativeStep);
-    }
-    const Vec3 velocity = (ahead[i].col(p.point[k]) - behind[i].col(p.point[k])) / (2 * kDerivativeStep);
-    if (!velocity.allFinite()) continue;  // at the edge of the reference: the pair still counts in the fit
-    Eigen::Matrix<double, 3, 7> J;
-    J.col(0) = -velocity;
-    J.rightCols<6>() = registration_residual_jacobian(X, p.mocap[k]);
-    H.noalias() += J.transpose() * J;
-  }
+  // Joint Gauss–Newton covariance of (δ, δθ, δt).
+  const Eigen::Matrix<double, 7, 7> H = joint_system(pairs, mocap_times, p, X, out.offset).H;
   const Eigen::Matrix<double, 7, 7> C = noise * noise * H.inverse();
   out.offset_sigma = std::sqrt(C(0, 0));
   FLING_CHECK(std::isfinite(out.offset_sigma) && out.offset_sigma <= step, source, "offset",

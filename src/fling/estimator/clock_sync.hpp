@@ -20,13 +20,15 @@ struct ClockSyncEstimate {
 };
 
 /// Minimizes over the offset δ ∈ [−max_offset, max_offset] the mean squared registration residual of the pairs
-/// (mocap(i, point j), reference(mocap_times[i] + δ) column j): a coarse scan (step ≤ 5 ms, 41–2001 offsets), then a
-/// golden-section refinement within one step of the best. σ from the Gauss–Newton covariance of (δ, δθ, δt) with the
-/// residual variance (∂reference/∂t by central differences).
+/// (mocap(i, point j), reference(mocap_times[i] + δ) column j): a coarse scan (step ≤ 5 ms, 41–2001 offsets) and a
+/// golden section within one step of the best, both on at most ~300 evenly spread samples, then Gauss–Newton in
+/// (δ, δθ, δt) on all of them. σ from that Gauss–Newton covariance with the residual variance (∂reference/∂t by
+/// central differences of 0.1 ms).
 /// @param mocap_times  #samples, mocap clock, s, strictly increasing (any rate)
 /// @param mocap        #samples × 3·#points, m, mocap frame (x, y, z of point j in columns 3j…3j+2; NaN: missing)
 /// @param reference    robot time (s) → 3 × #points, m, robot frame (NaN columns where unknown, e.g. outside the log)
-/// The reference is called about (#scan offsets + 40) × #samples times (#scan offsets = 2·max_offset / 5 ms + 1).
+/// The reference is called about 300 × (#scan offsets + 15) + 15 × #samples times (#scan offsets = 2·max_offset /
+/// 5 ms + 1): make it cheap (O(log n) in the encoder log).
 /// Throws InputError naming `source`, checked in this order: fewer than 20 mocap samples meet a known reference at
 /// every offset (too little overlap between the clocks); the points never move (rms motion not above 3√3× the noise,
 /// from the fit and from the mocap's second differences: the offset is undetermined); the best offset is at the edge
