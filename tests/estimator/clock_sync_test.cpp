@@ -207,6 +207,14 @@ TEST(ClockSync, RefusesClocksThatDoNotOverlap) {
   ASSERT_TRUE(e);
   EXPECT_TRUE(contains(e->what(), "apart.c3d"));
   EXPECT_TRUE(contains(e->what(), "too little overlap between the clocks"));
+  // An encoder log of 0.1 s: 10 mocap samples at 100 Hz meet it.
+  Motion brief = motion;
+  brief.log_end = 0.1;
+  const Recording short_rec = record(rng, motion, testing::random_transform(rng, 1), 0.02, 100, 5e-4, 0.0);
+  const auto few = input_error_of([&] { synchronize_clocks(short_rec.times, short_rec.mocap, reference_of(brief), 0.5, "brief.c3d"); });
+  ASSERT_TRUE(few);
+  EXPECT_TRUE(contains(few->what(), "brief.c3d"));
+  EXPECT_TRUE(contains(few->what(), "too little overlap between the clocks at the best offset"));
 }
 
 }  // namespace
