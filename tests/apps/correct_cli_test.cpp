@@ -69,5 +69,40 @@ TEST(CorrectCli, ThrowsOneCallEachMakeThePlantLoopsPlans) {
   EXPECT_TRUE(contains(neither.output, "--state"));
 }
 
+TEST(CorrectCli, TheRealRobotLoopRunsOnRecordedFilesAlone) {
+  // plan → throw (the plant as the lab: a recording in its own frame and clock) → ingest → correct, as commands.
+  testing::TempDir dir;
+  const std::string scene = testing::kScenes + "pendulum_hit_1.json";
+  const std::string plant = dir.write("lab.json", R"({"name": "lab", "overrides": {"density": {"scale": 1.15}, "damping": 0.4},
+      "tracking": {"delay": 0.02, "lag": 0.008}, "noise": {"position": 1e-4, "seed": 2},
+      "recording": {"mocap": {"rate": 150, "rotation": [0.4, -1.1, 0.7], "translation": [1.1, 0.3, -0.6], "clock_offset": 0.21,
+                              "noise": 1e-4, "dropout": 0.05},
+                    "encoders": {"rate": 500, "noise": 1e-5, "dropout": 0.01}}})");
+  const std::string markers = dir.write("markers.csv", "name,node\nmass,0\n");
+  const std::string robot_markers = std::string(FLING_SOURCE_DIR) + "/robots/yumi/gripper_markers.csv";
+  const std::string plan = dir.path("plan"), state = dir.path("state");
+  ASSERT_EQ(run_cli("solve " + scene + " --quiet --out " + plan).code, 0);
+  ASSERT_EQ(run_cli("correct " + scene + " --plan " + plan + " --state " + state + " --trials 1").code, 0);
+  for (int k = 0; k < 2; ++k) {
+    const std::string trial = state + "/trial_" + std::to_string(k), lab = dir.path("lab_" + std::to_string(k));
+    const testing::CliRun ran = run_cli("execute " + scene + " --plan " + trial + " --plant " + plant + " --trial " + std::to_string(k) +
+                                        " --markers " + markers + " --robot-markers " + robot_markers + " --record " + lab +
+                                        " --out " + dir.path("plant_" + std::to_string(k)));
+    ASSERT_EQ(ran.code, 0) << ran.output;
+    EXPECT_FALSE(std::filesystem::exists(lab + "/measured.json")) << "the recording holds only what a lab would hand over";
+    const testing::CliRun ingested = run_cli("ingest " + scene + " " + lab + " --markers " + markers + " --robot-markers " + robot_markers);
+    ASSERT_EQ(ingested.code, 0) << ingested.output;
+    EXPECT_TRUE(contains(ingested.output, "robot = mocap +0.21")) << ingested.output;
+    EXPECT_TRUE(contains(ingested.output, "delay 20.0")) << ingested.output;
+    const testing::CliRun corrected = run_cli("correct " + scene + " --state " + state + " --measured " + lab);
+    ASSERT_EQ(corrected.code, 0) << corrected.output;
+  }
+  EXPECT_TRUE(contains(text_of(state + "/state.json"), "\"finished\": true"));
+  // A recording without the robot's markers cannot be registered.
+  const testing::CliRun bad = run_cli("ingest " + scene + " " + dir.path("lab_0") + " --markers " + markers + " --robot-markers " + markers);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(contains(bad.output, "markers.csv")) << bad.output;
+}
+
 }  // namespace
 }  // namespace fling

@@ -70,11 +70,12 @@ IngestReport ingest_trial(const Scene& scene, const TrialRecordingFiles& rec, co
   const RobotPoints robot_points(scene.robot, points);
   RobotPointsData data(robot_points);
   const Eigen::Index n_robot = static_cast<Eigen::Index>(points.size());
+  const SampleInterpolator joints_of(rec.encoders.times, encoders, settings.max_gap);
   const auto reference = [&](double t) {
-    const MatX q = interpolate_samples(rec.encoders.times, encoders, {t}, settings.max_gap);
+    const VecX q = joints_of.at(t);
     Eigen::Matrix3Xd p = Eigen::Matrix3Xd::Constant(3, n_robot, std::numeric_limits<double>::quiet_NaN());
     if (!q.allFinite()) return p;
-    robot_points_forward(robot_points, q.row(0).transpose(), data);
+    robot_points_forward(robot_points, q, data);
     p = Eigen::Map<const Eigen::Matrix3Xd>(data.a.data(), 3, n_robot);
     return p;
   };

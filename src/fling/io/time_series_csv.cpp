@@ -73,46 +73,59 @@ std::string format_time_series_csv(const std::vector<std::string>& columns, cons
   return out;
 }
 
-MatX interpolate_samples(const VecX& log_times, const MatX& positions, const std::vector<double>& times, double max_gap,
-                         double edge) {
+SampleInterpolator::SampleInterpolator(const VecX& sample_times, const MatX& values, double max_gap, double edge)
+    : times_(static_cast<size_t>(values.cols())), values_(static_cast<size_t>(values.cols())), max_gap_(max_gap), edge_(edge) {
+  for (Eigen::Index j = 0; j < values.cols(); ++j)
+    for (Eigen::Index r = 0; r < sample_times.size(); ++r)
+      if (!std::isnan(values(r, j))) times_[static_cast<size_t>(j)].push_back(sample_times[r]), values_[static_cast<size_t>(j)].push_back(values(r, j));
+}
+
+double SampleInterpolator::value(size_t column, double time) const {
+  const std::vector<double>& t = times_[column];
+  const std::vector<double>& q = values_[column];
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  MatX out = MatX::Constant(static_cast<Eigen::Index>(times.size()), positions.cols(), nan);
-  for (Eigen::Index j = 0; j < positions.cols(); ++j) {
-    std::vector<double> t, q;  // the present samples of this joint
-    for (Eigen::Index r = 0; r < log_times.size(); ++r)
-      if (!std::isnan(positions(r, j))) t.push_back(log_times[r]), q.push_back(positions(r, j));
-    if (t.empty()) continue;
-    for (size_t i = 0; i < times.size(); ++i) {
-      // Within `edge` outside the record: at its end (round-off in a clock offset, not a gap).
-      const double s = std::clamp(times[i], times[i] >= t.front() - edge ? t.front() : times[i],
-                                  times[i] <= t.back() + edge ? t.back() : times[i]);
-      const size_t hi = static_cast<size_t>(std::lower_bound(t.begin(), t.end(), s) - t.begin());
-      if (hi < t.size() && t[hi] == s) {
-        out(static_cast<Eigen::Index>(i), j) = q[hi];
-        continue;
-      }
-      if (hi == 0 || hi == t.size()) continue;
-      const size_t lo = hi - 1;
-      if (s - t[lo] > max_gap || t[hi] - s > max_gap) continue;
-      double v = 0;
-      if (lo >= 1 && hi + 1 < t.size() && t[lo] - t[lo - 1] <= max_gap && t[hi + 1] - t[hi] <= max_gap) {
-        // The cubic through two present samples on each side (Lagrange): a fast marker's path curves between
-        // samples (at 3 m/s and 100 m/s², linear interpolation at 180 Hz is off by 0.4 mm).
-        const size_t k[4] = {lo - 1, lo, hi, hi + 1};
-        for (int a = 0; a < 4; ++a) {
-          double w = 1;
-          for (int b = 0; b < 4; ++b)
-            if (b != a) w *= (s - t[k[b]]) / (t[k[a]] - t[k[b]]);
-          v += w * q[k[a]];
-        }
-      } else {
-        const double w = (s - t[lo]) / (t[hi] - t[lo]);
-        v = (1 - w) * q[lo] + w * q[hi];
-      }
-      out(static_cast<Eigen::Index>(i), j) = v;
+  if (t.empty()) return nan;
+  // Within `edge` outside the record: at its end (round-off in a clock offset, not a gap).
+  double s = time;
+  if (s < t.front() && s >= t.front() - edge_) s = t.front();
+  if (s > t.back() && s <= t.back() + edge_) s = t.back();
+  const size_t hi = static_cast<size_t>(std::lower_bound(t.begin(), t.end(), s) - t.begin());
+  if (hi < t.size() && t[hi] == s) return q[hi];
+  if (hi == 0 || hi == t.size()) return nan;
+  const size_t lo = hi - 1;
+  if (s - t[lo] > max_gap_ || t[hi] - s > max_gap_) return nan;
+  if (lo >= 1 && hi + 1 < t.size() && t[lo] - t[lo - 1] <= max_gap_ && t[hi + 1] - t[hi] <= max_gap_) {
+    // The cubic through two present samples on each side (Lagrange): a fast marker's path curves between
+    // samples (at 3 m/s and 100 m/s², linear interpolation at 180 Hz is off by 0.4 mm).
+    const size_t k[4] = {lo - 1, lo, hi, hi + 1};
+    double v = 0;
+    for (int a = 0; a < 4; ++a) {
+      double w = 1;
+      for (int b = 0; b < 4; ++b)
+        if (b != a) w *= (s - t[k[b]]) / (t[k[a]] - t[k[b]]);
+      v += w * q[k[a]];
     }
+    return v;
   }
+  const double w = (s - t[lo]) / (t[hi] - t[lo]);
+  return (1 - w) * q[lo] + w * q[hi];
+}
+
+VecX SampleInterpolator::at(double time) const {
+  VecX out(static_cast<Eigen::Index>(times_.size()));
+  for (size_t j = 0; j < times_.size(); ++j) out[static_cast<Eigen::Index>(j)] = value(j, time);
   return out;
+}
+
+MatX SampleInterpolator::at(const std::vector<double>& times) const {
+  MatX out(static_cast<Eigen::Index>(times.size()), static_cast<Eigen::Index>(times_.size()));
+  for (size_t i = 0; i < times.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = at(times[i]).transpose();
+  return out;
+}
+
+MatX interpolate_samples(const VecX& sample_times, const MatX& values, const std::vector<double>& times, double max_gap,
+                         double edge) {
+  return SampleInterpolator(sample_times, values, max_gap, edge).at(times);
 }
 
 }  // namespace fling

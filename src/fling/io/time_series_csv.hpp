@@ -25,6 +25,21 @@ TimeSeriesTable read_time_series_csv(const std::string& path, std::string_view w
 /// The CSV text (full precision, 17 significant digits; NaN as an empty cell).
 std::string format_time_series_csv(const std::vector<std::string>& columns, const VecX& times, const MatX& values);
 
+/// Recorded values with gaps, prepared once for many interpolations (interpolate_samples below, per call).
+class SampleInterpolator {
+ public:
+  SampleInterpolator(const VecX& sample_times, const MatX& values, double max_gap, double edge = 0);
+  /// #times × #columns, as interpolate_samples.
+  MatX at(const std::vector<double>& times) const;
+  /// One time: #columns.
+  VecX at(double time) const;
+
+ private:
+  double value(size_t column, double time) const;
+  std::vector<std::vector<double>> times_, values_;  ///< per column, its present samples
+  double max_gap_, edge_;
+};
+
 /// Recorded values at `times`: per column, the cubic through the two nearest present samples on each side (linear
 /// when only one is present on a side within `max_gap`); NaN where either side's nearest sample is more than
 /// `max_gap` s away or t lies outside the record by more than `edge` s (within it, the record's first or last value:
