@@ -65,13 +65,6 @@ json parse_json_file(const std::string& path, const char* what) {
   }
 }
 
-JointTrajectory joint_trajectory_of(const Scene& scene, const CommandedTrajectory& c) {
-  JointTrajectory jt;
-  jt.joint_names = controlled_names(*scene.robot);
-  jt.times = c.times;
-  jt.positions = c.positions;
-  return jt;
-}
 
 }  // namespace
 
@@ -99,7 +92,7 @@ void write_corrector_state(const std::string& dir, const Scene& scene, const Cor
     write_ros_joint_trajectory_json(path_in(sub, "joint_trajectory.json"), plan, scene.robot->links.front());
     if (settings.lead > 0)
       write_joint_trajectory_csv(path_in(sub, "command.csv"),
-                                 joint_trajectory_of(scene, advanced(commanded_from_controls(scene, state.next.controls), settings.lead)));
+                                 to_joint_trajectory(scene, advanced(commanded_from_controls(scene, state.next.controls), settings.lead)));
   }
   json trials = json::array();
   for (const TrialRecord& t : state.trials) trials.push_back(record_json(t));

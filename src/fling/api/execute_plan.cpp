@@ -63,6 +63,14 @@ MatX controls_at_steps(const Scene& scene, const CommandedTrajectory& command) {
                                 {VecX::Zero(nc), VecX::Zero(nc)}, step_times(scene.spec.time_step, scene.spec.steps));
 }
 
+JointTrajectory to_joint_trajectory(const Scene& scene, const CommandedTrajectory& c) {
+  JointTrajectory jt;
+  jt.joint_names = controlled_names(*scene.robot);
+  jt.times = c.times;
+  jt.positions = c.positions;
+  return jt;
+}
+
 CommandedTrajectory advanced(const CommandedTrajectory& command, double lead) {
   FLING_CHECK(std::isfinite(lead) && lead >= 0, "", "lead", std::to_string(lead), "must be a finite time >= 0 s");
   if (lead == 0) return command;

@@ -11,6 +11,7 @@
 #include "fling/api/corrector_files.hpp"
 #include "fling/api/plant_simulation.hpp"
 #include "fling/ident/motion_data.hpp"
+#include "fling/io/csv.hpp"
 #include "fling/robot/joint_tracking.hpp"
 #include "fling/scene/plant_spec.hpp"
 #include "fling/scene/scene.hpp"
@@ -28,6 +29,8 @@ struct CommandedTrajectory {
 /// naming the file for a missing or unknown joint, or a first sample (t = 0) that is not the initial
 /// configuration.
 CommandedTrajectory commanded_from_csv(const Scene& scene, const std::string& path);
+/// As a joint trajectory file holds it (the scene's controlled joints' names).
+JointTrajectory to_joint_trajectory(const Scene& scene, const CommandedTrajectory& command);
 /// From per-step controls (row i = u_i at t_{i+1}).
 CommandedTrajectory commanded_from_controls(const Scene& scene, const MatX& controls);
 /// The command sampled at the scene's steps (linear interpolation): #steps × n_c.

@@ -8,6 +8,7 @@
 #include "fling/api/marker_observer.hpp"
 #include "fling/core/error.hpp"
 #include "fling/core/input_file.hpp"
+#include "fling/io/csv.hpp"
 #include "fling/io/motion_file.hpp"
 #include "fling/io/output_file.hpp"
 #include "fling/io/time_series_csv.hpp"
@@ -113,6 +114,27 @@ IngestReport ingest_trial(const Scene& scene, const TrialRecordingFiles& rec, co
       if (std::isfinite(y[r])) squared += (fit[r] - y[r]) * (fit[r] - y[r]), ++report.marker_samples;
   }
   report.marker_rms = report.marker_samples > 0 ? std::sqrt(3 * squared / report.marker_samples) : 0;
+  // For identification: the registered markers over the throw, the encoders from rest.
+  report.motion.file = rec.mocap.file;
+  report.motion.marker_names = object_names;
+  std::vector<Eigen::Index> during;
+  for (Eigen::Index i = 0; i < robot_times.size(); ++i)
+    if (robot_times[i] >= 0 && robot_times[i] <= n * h) during.push_back(i);
+  report.motion.times = robot_times(during);
+  report.motion.values = registered(during, Eigen::all);
+  std::vector<double> encoder_times{0.0};
+  for (Eigen::Index i = 0; i < rec.encoders.times.size(); ++i)
+    if (rec.encoders.times[i] > 1e-9) encoder_times.push_back(rec.encoders.times[i]);
+  const MatX logged = joints_of.at(encoder_times);
+  report.executed.positions.resize(logged.rows(), logged.cols());
+  Eigen::Index kept = 0;
+  for (Eigen::Index i = 0; i < logged.rows(); ++i) {
+    if (i > 0 && !logged.row(i).allFinite()) continue;
+    report.executed.times.push_back(encoder_times[static_cast<size_t>(i)]);
+    report.executed.positions.row(kept++) = i == 0 ? Eigen::RowVectorXd(scene.initial_controls.transpose()) : Eigen::RowVectorXd(logged.row(i));
+  }
+  report.executed.positions.conservativeResize(kept, Eigen::NoChange);
+
   const std::vector<TaskObservation> observations = task_observations(scene);
   report.measurement.ok = true;
   for (const TaskObservation& o : observations) {
@@ -150,6 +172,8 @@ std::string write_ingest_files(const std::string& dir, const Scene& scene, const
       {"object", {{"marker_rms", r.marker_rms}, {"marker_samples", r.marker_samples}, {"markers_seen", seen}}},
       {"status", "ok"}};
   const std::string text = j.dump(2) + "\n";
+  write_text_file(path_in(dir, "motion.csv"), format_motion_csv(r.motion));
+  write_joint_trajectory_csv(path_in(dir, "executed.csv"), to_joint_trajectory(scene, r.executed));
   write_text_file(path_in(dir, "ingest.json"), text);
   write_measurement_json(path_in(dir, "measured.json"), scene, observations, r.measurement);
   return text;

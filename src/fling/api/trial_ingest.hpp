@@ -43,6 +43,12 @@ struct IngestReport {
   std::vector<int> markers_seen;  ///< per observation: the object's markers seen at its step
   double marker_rms = 0;          ///< m: the estimated state's markers against the registered ones
   int marker_samples = 0;         ///< registered marker positions used
+  /// The object's markers registered to the robot's frame and clock over the throw (0 ≤ t ≤ the scene's end),
+  /// in the markers file's order: what `fling identify --data` reads.
+  MotionData motion;
+  /// The joints as the encoders logged them (gaps interpolated over), from t = 0 at the initial configuration:
+  /// what `fling identify --controls` reads.
+  CommandedTrajectory executed;
 };
 
 /// InputError naming `source` (the trial's folder) and what: markers or joints the recording lacks, the
@@ -52,8 +58,8 @@ IngestReport ingest_trial(const Scene& scene, const TrialRecordingFiles& recordi
                           const std::vector<RobotMarker>& robot_markers, const IngestSettings& settings,
                           const std::string& source);
 
-/// DIR/ingest.json (the estimates with their σ, the fits' residuals), then DIR/measured.json (what the corrector
-/// reads), each atomically. Returns ingest.json's text.
+/// DIR/motion.csv and executed.csv (for `fling identify`), ingest.json (the estimates with their σ, the fits'
+/// residuals), then measured.json (what the corrector reads), each atomically. Returns ingest.json's text.
 std::string write_ingest_files(const std::string& dir, const Scene& scene, const std::vector<TaskObservation>& observations,
                                const IngestReport& report);
 

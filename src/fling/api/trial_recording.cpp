@@ -146,11 +146,7 @@ void write_trial_recording(const std::string& dir, const Scene& scene, const Tri
   ensure_directory(dir);
   write_text_file(path_in(dir, "markers.csv"), format_motion_csv(r.mocap));
   write_text_file(path_in(dir, "encoders.csv"), format_encoder_log(r.encoders));
-  JointTrajectory command;
-  command.joint_names = controlled_names(*scene.robot);
-  command.times = r.command.times;
-  command.positions = r.command.positions;
-  write_joint_trajectory_csv(path_in(dir, "command.csv"), command);
+  write_joint_trajectory_csv(path_in(dir, "command.csv"), to_joint_trajectory(scene, r.command));
   const nlohmann::json truth = {{"format", "fling-recording-truth-1"},
                                 {"note", "what the recording was made with: for tests, never read by the chain"},
                                 {"rotation", matrix_json(r.truth.rotation)},
