@@ -75,7 +75,7 @@ sanitize: sanitize-build
 # has): the same build in build-sanitize-ci/ with the input-facing tests only: the readers and their limits
 # (core, mesh, io/csv, URDF, scene JSON), the CLI's error paths, the derivative checks of the energies, the
 # kinematics and the control derivatives, small physics scenes, and the corpora replays (always built).
-SANITIZE_CI_TESTS = ^(core/|mesh/|io/(csv|robot_frames_csv|c3d)_|robot/(urdf_|robot_model_|kinematics_derivatives_)|scene/(scene|scene_input_limits|objective_spec)_test|apps/check_input_|physics/|sim/control_derivatives_|validation/(free_fall|momentum|pendulum_period)_)
+SANITIZE_CI_TESTS = ^(core/|mesh/|io/(csv|robot_frames_csv|c3d|encoder_log)_|robot/(urdf_|robot_model_|kinematics_derivatives_)|scene/(scene|scene_input_limits|objective_spec)_test|apps/check_input_|physics/|sim/control_derivatives_|validation/(free_fall|momentum|pendulum_period)_)
 sanitize-ci:
 	@$(MAKE) --no-print-directory sanitize SANITIZE_BUILD=build-sanitize-ci SANITIZE_TESTS='$(SANITIZE_CI_TESTS)'
 
