@@ -48,9 +48,9 @@ def random_plant(rng, k, scene):
 
 
 def true_miss(execution_dir):
-    """The plant's own (noise-free) miss of the throw: the largest target/placement distance, m."""
+    """The plant's own (noise-free) miss of the throw: the largest target distance or placement mean distance, m."""
     s = json.loads((execution_dir / "summary.json").read_text())
-    return max(m.get("distance", 0) for m in s["task"] if m["kind"] != "velocity")
+    return max(m.get("distance", m.get("mean_distance", 0)) for m in s["task"] if m["kind"] != "velocity")
 
 
 def main():
