@@ -17,7 +17,7 @@ namespace {
 
 const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
 
-std::string error_of(const std::function<void()>& f) { return testing::input_error_of(f); }
+std::string error_of(const std::function<void()>& f) { return testing::input_error_message(f); }
 
 const Scene& pendulum() {
   static const Scene scene = load_scene(kScenes + "pendulum_hit_1.json");

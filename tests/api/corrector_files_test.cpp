@@ -10,10 +10,11 @@
 #include "fling/api/correct_plan.hpp"
 #include "fling/api/corrector_files.hpp"
 #include "fling/api/execute_plan.hpp"
-#include "fling/opt/newton_solver.hpp"
 #include "fling/core/input_file.hpp"
 #include "fling/io/output_file.hpp"
+#include "support/input_error.hpp"
 #include "support/mesh_checks.hpp"
+#include "support/pendulum_scene.hpp"
 
 namespace fling {
 namespace {
@@ -22,25 +23,9 @@ using testing::contains;
 using testing::TempDir;
 const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
 
-std::string error_of(const std::function<void()>& f) {
-  const std::optional<InputError> e = testing::input_error_of(f);
-  return e ? e->what() : "";
-}
-
-const Scene& pendulum() {
-  static const Scene scene = load_scene(kScenes + "pendulum_hit_1.json");
-  return scene;
-}
-
-const MatX& pendulum_plan() {
-  static const MatX plan = [] {
-    const Objective objective = scene_objective(pendulum());
-    const Problem problem = build_problem(pendulum(), objective);
-    bool held = false;
-    return solve_newton(problem, scene_controls(pendulum(), "", held)).controls;
-  }();
-  return plan;
-}
+std::string error_of(const std::function<void()>& f) { return testing::input_error_message(f); }
+const Scene& pendulum() { return testing::pendulum_hit_1(); }
+const MatX& pendulum_plan() { return testing::pendulum_hit_1_plan(); }
 
 PlantSpec mismatched_plant(double noise, unsigned seed) {
   return read_plant_text(R"({"name": "mismatched",

@@ -10,6 +10,7 @@
 #include "fling/api/plan_checks.hpp"
 #include "fling/core/error.hpp"
 #include "support/input_error.hpp"
+#include "support/pendulum_scene.hpp"
 #include "fling/opt/newton_solver.hpp"
 #include "fling/robot/joint_tracking.hpp"
 #include "fling/scene/refined_scene.hpp"
@@ -20,23 +21,10 @@ namespace {
 
 const std::string kScenes = std::string(FLING_SOURCE_DIR) + "/scenes/";
 
-std::string error_of(const std::function<void()>& f) { return testing::input_error_of(f); }
+std::string error_of(const std::function<void()>& f) { return testing::input_error_message(f); }
 
-/// The pendulum's plan on the nominal model, solved once for every test here.
-const MatX& pendulum_plan(const Scene& scene) {
-  static const MatX plan = [&] {
-    const Objective objective = scene_objective(scene);
-    const Problem problem = build_problem(scene, objective);
-    bool held = false;
-    return solve_newton(problem, scene_controls(scene, "", held)).controls;
-  }();
-  return plan;
-}
-
-const Scene& pendulum() {
-  static const Scene scene = load_scene(kScenes + "pendulum_hit_1.json");
-  return scene;
-}
+const Scene& pendulum() { return testing::pendulum_hit_1(); }
+const MatX& pendulum_plan(const Scene&) { return testing::pendulum_hit_1_plan(); }
 
 TEST(PlantSpec, BadInputNamesTheField) {
   EXPECT_NE(error_of([] { read_plant_text(R"({"overrides": {"stifness": {"scale": 2}}})", "p.json"); })

@@ -12,8 +12,9 @@
 #include "fling/api/correct_plan.hpp"
 #include "fling/api/trial_ingest.hpp"
 #include "fling/api/trial_recording.hpp"
-#include "fling/opt/newton_solver.hpp"
+#include "support/input_error.hpp"
 #include "support/mesh_checks.hpp"
+#include "support/pendulum_scene.hpp"
 
 namespace fling {
 namespace {
@@ -21,25 +22,9 @@ namespace {
 using testing::contains;
 const std::string kRoot = std::string(FLING_SOURCE_DIR) + "/";
 
-std::string error_of(const std::function<void()>& f) {
-  const std::optional<InputError> e = testing::input_error_of(f);
-  return e ? e->what() : "";
-}
-
-const Scene& pendulum() {
-  static const Scene scene = load_scene(kRoot + "scenes/pendulum_hit_1.json");
-  return scene;
-}
-
-const MatX& pendulum_plan() {
-  static const MatX plan = [] {
-    const Objective objective = scene_objective(pendulum());
-    const Problem problem = build_problem(pendulum(), objective);
-    bool held = false;
-    return solve_newton(problem, scene_controls(pendulum(), "", held)).controls;
-  }();
-  return plan;
-}
+std::string error_of(const std::function<void()>& f) { return testing::input_error_message(f); }
+const Scene& pendulum() { return testing::pendulum_hit_1(); }
+const MatX& pendulum_plan() { return testing::pendulum_hit_1_plan(); }
 
 struct LabCase {
   Vec3 rotation, translation;

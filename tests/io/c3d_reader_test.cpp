@@ -174,7 +174,7 @@ TEST(C3dReader, BadFilesNameTheFileAndTheField) {
   write_cases(names);
   for (const auto& [name, field] : cases) {
     const std::string file = case_file(name);
-    const std::string what = input_error_of([&] { read_motion_c3d(file); });
+    const std::string what = input_error_message([&] { read_motion_c3d(file); });
     EXPECT_NE(what.find(file + ": " + field), std::string::npos) << name << ": " << what;
   }
 }
@@ -185,7 +185,7 @@ TEST(C3dReader, EveryTruncationAndEveryByteSetTo0xFFIsAnInputErrorOrARead) {
   int refused = 0;
   for (std::size_t n = 0; n < good.size(); ++n) {
     const std::string_view cut = std::string_view(good).substr(0, n);
-    const std::string what = input_error_of([&] { read_motion_c3d_bytes(cut, "cut.c3d"); });
+    const std::string what = input_error_message([&] { read_motion_c3d_bytes(cut, "cut.c3d"); });
     refused += !what.empty();
   }
   EXPECT_EQ(refused, static_cast<int>(good.size()));  // every proper prefix misses bytes the layout needs
@@ -209,7 +209,7 @@ TEST(C3dReader, MotionFileDispatchesOnTheExtension) {
   fs::copy_file(case_file("intel_float"), upper, fs::copy_options::overwrite_existing);
   EXPECT_EQ(read_motion_file(upper.string()).num_markers(), 3);
   const std::string trc = (fs::path(case_file("intel_float")).parent_path() / "motion.trc").string();
-  const std::string what = input_error_of([&] { read_motion_file(trc); });
+  const std::string what = input_error_message([&] { read_motion_file(trc); });
   EXPECT_NE(what.find(trc + ": extension = .trc"), std::string::npos) << what;
 }
 

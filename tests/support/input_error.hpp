@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The message of the InputError that f throws ("" when it throws none): for tests of bad input.
+// The message of the InputError that f throws ("" when it throws none): for tests of bad input (mesh_checks.hpp's
+// input_error_of returns the error itself).
 #include <functional>
 #include <string>
 
@@ -8,7 +9,7 @@
 
 namespace fling::testing {
 
-inline std::string input_error_of(const std::function<void()>& f) {
+inline std::string input_error_message(const std::function<void()>& f) {
   try {
     f();
   } catch (const InputError& e) {
