@@ -17,6 +17,10 @@
 #include "fling/api/result_folder.hpp"
 #include "fling/api/simulate_scene.hpp"
 #include "fling/api/correct_plan.hpp"
+#include "fling/api/corrector_files.hpp"
+#include "fling/api/trial_ingest.hpp"
+#include "fling/core/input_file.hpp"
+#include "fling/io/output_file.hpp"
 #include "fling/scene/material_override.hpp"
 #include "fling/api/execution_json.hpp"
 #include "fling/api/solve_scene.hpp"
@@ -364,6 +368,42 @@ PYBIND11_MODULE(_fling, m) {
         },
         py::arg("scene"), py::arg("controls"), py::arg("csv"), py::arg("plant"), py::arg("trials"), py::arg("tolerance"),
         py::arg("lead"), py::arg("out"));
+  // Issue 35: a robot's correction, one throw per call (advance_correction); returns state.json's text.
+  m.def("_correct_trial",
+        [](ScenePtr scene, const std::string& state, std::optional<MatX> controls, const std::string& csv,
+           std::optional<int> trials, std::optional<double> tolerance, std::optional<double> lead,
+           std::optional<double> lambda, const std::string& measured) {
+          py::gil_scoped_release release;
+          std::optional<MatX> plan = controls;
+          if (!plan && !csv.empty()) plan = controls_at_steps(*scene, commanded_from_csv(*scene, csv));
+          CorrectSettings s;
+          std::vector<std::string> given;
+          if (trials) s.trials = *trials, given.push_back("trials");
+          if (tolerance) s.tolerance = *tolerance, given.push_back("tolerance");
+          if (lead) s.lead = *lead, given.push_back("lead");
+          if (lambda) s.lambda = *lambda, given.push_back("lambda");
+          advance_correction(*scene, state, plan, s, given, measured);
+          return read_input_file(path_in(state, "state.json"), "corrector state", kMaxTextInputBytes);
+        },
+        py::arg("scene"), py::arg("state"), py::arg("controls"), py::arg("csv"), py::arg("trials"), py::arg("tolerance"),
+        py::arg("lead"), py::arg("lambda_"), py::arg("measured"));
+  // Issue 35: a lab's recording of a throw to measured.json; returns ingest.json's text.
+  m.def("_ingest",
+        [](ScenePtr scene, const std::string& trial, const std::string& markers, const std::string& robot_markers,
+           double max_clock_offset, double max_delay, double max_gap, double marker_noise) {
+          py::gil_scoped_release release;
+          IngestSettings s;
+          s.max_clock_offset = max_clock_offset;
+          s.max_delay = max_delay;
+          s.max_gap = max_gap;
+          s.marker_noise = marker_noise;
+          const std::vector<Marker> object = locate_markers(scene->mesh, read_markers_csv(markers), markers);
+          const std::vector<RobotMarker> robot = read_robot_markers_csv(robot_markers, *scene->robot);
+          const IngestReport r = ingest_trial(*scene, read_trial_recording(trial, *scene), object, robot, s, trial);
+          return write_ingest_files(trial, *scene, task_observations(*scene), r);
+        },
+        py::arg("scene"), py::arg("trial"), py::arg("markers"), py::arg("robot_markers"), py::arg("max_clock_offset"),
+        py::arg("max_delay"), py::arg("max_gap"), py::arg("marker_noise"));
   // Issue 21: the closed loop; returns summary.json's text.
   m.def("_control",
         [](ScenePtr scene, std::optional<MatX> controls, const std::string& csv, const std::string& plant,

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
@@ -104,28 +105,10 @@ void run_correct_on_plant(const Scene& scene, const ExecuteArgs& args) {
 /// On a robot: one call per throw. The first call (no state yet) starts from --plan; with --measured it
 /// records that throw (the plan's own, trial 0), without it writes trial_0/ for the robot to run first.
 void run_correct_from_files(const Scene& scene, const ExecuteArgs& args, const std::vector<std::string>& given) {
-  StoredCorrection c;
-  const bool fresh = !has_corrector_state(args.state);
-  if (fresh) {
-    FLING_CHECK(!args.plan.empty(), args.state, "--plan", "", "no corrector state here yet: start it from a plan (--plan DIR)");
-    c.settings = correct_settings(args);
-    c.state = TrialCorrector(scene, c.settings).start(controls_at_steps(scene, commanded_from_csv(scene, plan_csv(args.plan))));
-  } else {
-    c = read_corrector_state(args.state, scene);
-    FLING_CHECK(args.plan.empty(), args.state, "--plan", args.plan, "the state already holds its plans; a new plan starts a new --state folder");
-    for (const std::string& option : given)
-      FLING_CHECK(false, args.state, option, "", "the state keeps the settings it was started with; a new --state folder takes new ones");
-  }
-  const TrialCorrector corrector(scene, c.settings);
-  if (!args.measured.empty()) {
-    FLING_CHECK(!c.state.finished, args.state, "--measured", args.measured,
-                "the correction is finished (best trial ", c.state.best_trial, "): no throw was asked for");
-    const std::string file = measurement_path(args.measured);
-    const TrialMeasurement m = read_measurement_json(file, scene, corrector.observations());
-    corrector.record(c.state, m.values, file);
-    if (!args.quiet) print_trial(c.state.trials.back());
-  }
-  write_corrector_state(args.state, scene, c.settings, c.state);
+  std::optional<MatX> plan;
+  if (!args.plan.empty()) plan = controls_at_steps(scene, commanded_from_csv(scene, plan_csv(args.plan)));
+  const StoredCorrection c = advance_correction(scene, args.state, plan, correct_settings(args), given, args.measured);
+  if (!args.measured.empty() && !args.quiet) print_trial(c.state.trials.back());
   const TrialRecord& best = c.state.trials.empty() ? c.state.next : c.state.trials[static_cast<size_t>(c.state.best_trial)];
   if (c.state.finished)
     std::printf("%s: correction finished after %zu trials; best trial %d (max position miss %.3e m): %s/trial_%d/\n",

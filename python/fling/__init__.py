@@ -29,7 +29,7 @@ import numpy as np  # noqa: E402
 from ._fling import InputError, IterationLog, Scene, has_ipopt  # noqa: E402
 from . import _fling  # noqa: E402
 
-__all__ = ["InputError", "IterationLog", "Scene", "Plan", "Simulation", "Evaluation", "load_scene", "simulate",
+__all__ = ["InputError", "IterationLog", "Scene", "Plan", "Simulation", "Evaluation", "load_scene", "simulate", "correct_trial", "ingest",
            "evaluate", "solve", "identify", "execute", "correct", "control", "refined_check", "has_ipopt"]
 
 
@@ -231,6 +231,29 @@ def correct(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: st
     controls, csv = _plan_source(scene, plan)
     return json.loads(_fling._correct(scene, controls, csv, os.fspath(plant), trials, tolerance, float(lead),
                                       os.fspath(out) if out else ""))
+
+
+def correct_trial(scene: Scene, state: str | os.PathLike, *, plan: Plan | np.ndarray | str | os.PathLike | None = None,
+                  measured: str | os.PathLike | None = None, trials: int | None = None, tolerance: float | None = None,
+                  lead: float | None = None, lambda_: float | None = None) -> dict:
+    """One call of a robot's correction kept in the folder ``state``, as ``fling correct --state``: the first call
+    starts it from ``plan`` (the settings given, else the defaults; ``state/trial_0/`` is the first throw's plan);
+    later calls record the throw ``measured`` (a trial folder with measured.json, as ``ingest`` writes it) and write
+    the next plan to ``state/trial_<k>/``. Settings given again after the start are refused. Returns state.json's
+    content."""
+    controls, csv = _plan_source(scene, plan) if plan is not None else (None, "")
+    return json.loads(_fling._correct_trial(scene, os.fspath(state), controls, csv, trials, tolerance,
+                                            None if lead is None else float(lead), lambda_,
+                                            os.fspath(measured) if measured is not None else ""))
+
+
+def ingest(scene: Scene, trial: str | os.PathLike, markers: str | os.PathLike, robot_markers: str | os.PathLike, *,
+           max_clock_offset: float = 1.0, max_delay: float = 0.1, max_gap: float = 0.05, marker_noise: float = 2e-4) -> dict:
+    """A lab's recording of a throw (``trial``/markers.csv or .c3d, encoders.csv, command.csv) to the measured task,
+    as ``fling ingest``: writes measured.json, ingest.json, motion.csv and executed.csv into ``trial`` and returns
+    ingest.json's content (the clocks' offset, the mocap frame and the tracking delay and lag, each with its σ)."""
+    return json.loads(_fling._ingest(scene, os.fspath(trial), os.fspath(markers), os.fspath(robot_markers),
+                                     float(max_clock_offset), float(max_delay), float(max_gap), float(marker_noise)))
 
 
 def control(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: str | os.PathLike, *,

@@ -220,3 +220,36 @@ def test_identify_from_a_plants_throw(scenes, tmp_path):
                        ["shear_modulus", "bulk_modulus"], controls=tmp_path / "throw" / "controls.csv")
     assert r["parameters"]["shear_modulus"]["value"] == pytest.approx(1.3 * 21149, rel=0.02)
 
+
+
+def test_real_robot_loop_matches_the_cli(scenes, cli, tmp_path):
+    """ingest and correct_trial on a recorded throw give the command line's files, bit for bit."""
+    plant = tmp_path / "lab.json"
+    plant.write_text(json.dumps({
+        "name": "lab", "overrides": {"density": {"scale": 1.15}}, "tracking": {"delay": 0.02},
+        "noise": {"position": 1e-4, "seed": 2},
+        "recording": {"mocap": {"rate": 150, "rotation": [0.4, -1.1, 0.7], "translation": [1.1, 0.3, -0.6],
+                                "clock_offset": 0.21, "noise": 1e-4, "dropout": 0.05},
+                      "encoders": {"rate": 500, "noise": 1e-5}}}))
+    markers = tmp_path / "markers.csv"
+    markers.write_text("name,node\nmass,0\n")
+    robot_markers = scenes.parent / "robots" / "yumi" / "gripper_markers.csv"
+    scene_file = scenes / "pendulum_hit_1.json"
+    scene = fling.load_scene(scene_file)
+    run_cli(cli, "solve", scene_file, "--quiet", "--out", tmp_path / "plan")
+    state = fling.correct_trial(scene, tmp_path / "py_state", plan=tmp_path / "plan" / "controls.csv", trials=1)
+    assert state["next"]["trial"] == 0 and not state["trials"]
+    run_cli(cli, "correct", scene_file, "--plan", tmp_path / "plan", "--state", tmp_path / "cli_state", "--trials", 1)
+    run_cli(cli, "execute", scene_file, "--plan", tmp_path / "py_state" / "trial_0", "--plant", plant, "--markers", markers,
+            "--robot-markers", robot_markers, "--record", tmp_path / "lab_0", "--out", tmp_path / "plant_0")
+    report = fling.ingest(scene, tmp_path / "lab_0", markers, robot_markers)
+    assert abs(report["clock"]["offset"] - 0.21) < 1e-3 and abs(report["tracking"]["delay"] - 0.02) < 1e-3
+    measured_py = (tmp_path / "lab_0" / "measured.json").read_text()
+    run_cli(cli, "ingest", scene_file, tmp_path / "lab_0", "--markers", markers, "--robot-markers", robot_markers, "--quiet")
+    assert (tmp_path / "lab_0" / "measured.json").read_text() == measured_py
+    state = fling.correct_trial(scene, tmp_path / "py_state", measured=tmp_path / "lab_0")
+    run_cli(cli, "correct", scene_file, "--state", tmp_path / "cli_state", "--measured", tmp_path / "lab_0")
+    assert (tmp_path / "py_state" / "state.json").read_text() == (tmp_path / "cli_state" / "state.json").read_text()
+    assert state["next"]["trial"] == 1
+    with pytest.raises(fling.InputError, match="lambda"):
+        fling.correct_trial(scene, tmp_path / "py_state", lambda_=1e-3)

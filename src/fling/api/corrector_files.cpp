@@ -171,6 +171,32 @@ StoredCorrection read_corrector_state(const std::string& dir, const Scene& scene
   return c;
 }
 
+StoredCorrection advance_correction(const Scene& scene, const std::string& dir, const std::optional<MatX>& plan,
+                                    const CorrectSettings& settings, const std::vector<std::string>& changed_settings,
+                                    const std::string& measured) {
+  StoredCorrection c;
+  if (!has_corrector_state(dir)) {
+    FLING_CHECK(plan.has_value(), dir, "--plan", "", "no corrector state here yet: start it from a plan (--plan DIR)");
+    c.settings = settings;
+    c.state = TrialCorrector(scene, c.settings).start(*plan);
+  } else {
+    c = read_corrector_state(dir, scene);
+    FLING_CHECK(!plan, dir, "--plan", "", "the state already holds its plans; a new plan starts a new --state folder");
+    for (const std::string& option : changed_settings)
+      FLING_CHECK(false, dir, option, "", "the state keeps the settings it was started with; a new --state folder takes new ones");
+  }
+  if (!measured.empty()) {
+    FLING_CHECK(!c.state.finished, dir, "--measured", measured,
+                "the correction is finished (best trial ", c.state.best_trial, "): no throw was asked for");
+    const TrialCorrector corrector(scene, c.settings);
+    const std::string file = measurement_path(measured);
+    const TrialMeasurement m = read_measurement_json(file, scene, corrector.observations());
+    corrector.record(c.state, m.values, file);
+  }
+  write_corrector_state(dir, scene, c.settings, c.state);
+  return c;
+}
+
 std::string measurement_path(const std::string& trial) {
   return std::filesystem::is_directory(trial) ? path_in(trial, "measured.json") : trial;
 }

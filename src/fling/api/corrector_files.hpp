@@ -6,6 +6,7 @@
 /// - DIR/trial_<k>/controls.csv and joint_trajectory.json: the plan of trial k (what the robot runs next);
 /// - TRIAL/measured.json: what was measured of a throw, one value per task observation (by name), or that the
 ///   throw failed; `fling execute` writes it, and so does `fling ingest` from a lab's recordings.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,15 @@ void write_corrector_state(const std::string& dir, const Scene& scene, const Cor
 /// InputError naming DIR/state.json and the field: not a state, a state of another scene (name, steps or
 /// controlled joints differ), malformed fields.
 StoredCorrection read_corrector_state(const std::string& dir, const Scene& scene);
+
+/// One call of a robot's correction kept in `dir` (`fling correct --state DIR`): with no state there yet, it
+/// starts from `plan` with `settings` (InputError naming DIR when no plan is given); else it continues the state
+/// (InputError for a new plan, or for `changed_settings`: the names of settings given again, which the state keeps
+/// from its start). With `measured` (a trial folder or its measured.json) it records that throw (InputError when
+/// the correction is finished). The state is written back; it is returned.
+StoredCorrection advance_correction(const Scene& scene, const std::string& dir, const std::optional<MatX>& plan,
+                                    const CorrectSettings& settings, const std::vector<std::string>& changed_settings,
+                                    const std::string& measured);
 
 /// What was measured of one throw: per observation its value, or nothing when the throw failed.
 struct TrialMeasurement {
