@@ -93,7 +93,7 @@ void run_correct_on_plant(const Scene& scene, const ExecuteArgs& args) {
   const MatX U0 = controls_at_steps(scene, commanded_from_csv(scene, plan_csv(args.plan)));
   const CorrectSettings settings = correct_settings(args);
   const PlanCorrection c = correct_plan(scene, U0, plant_of(args), settings, [&](const CorrectionTrial& t, const CorrectorState& s) {
-    if (!args.state.empty()) write_corrector_state(args.state, scene, settings, s);
+    if (!args.state.empty()) write_corrector_state(args.state, scene, StoredCorrection{settings, s, {}});
     if (!args.quiet) print_trial(t);
   });
   write_correction_folder(args.out, scene, c);

@@ -43,7 +43,7 @@ bool same_bits(const MatX& a, const MatX& b) {
 /// read back by a corrector rebuilt from the state on disk.
 std::vector<TrialRecord> corrected_from_files(const std::string& dir, const PlantSpec& plant, const CorrectSettings& settings) {
   const Scene& scene = pendulum();
-  write_corrector_state(dir, scene, settings, TrialCorrector(scene, settings).start(pendulum_plan()));
+  write_corrector_state(dir, scene, StoredCorrection{settings, TrialCorrector(scene, settings).start(pendulum_plan()), {}});
   for (int throws = 0; throws < 20; ++throws) {
     StoredCorrection c = read_corrector_state(dir, scene);
     if (c.state.finished) return c.state.trials;
@@ -56,7 +56,7 @@ std::vector<TrialRecord> corrected_from_files(const std::string& dir, const Plan
     const TrialCorrector corrector(scene, c.settings);
     const TrialMeasurement m = read_measurement_json(measurement_path(recorded), scene, corrector.observations());
     corrector.record(c.state, m.values, recorded);
-    write_corrector_state(dir, scene, c.settings, c.state);
+    write_corrector_state(dir, scene, c);
   }
   ADD_FAILURE() << "the correction did not finish";
   return {};
@@ -120,7 +120,7 @@ TEST(CorrectorFiles, BadStatesAndMeasurementsNameTheFileAndField) {
   const PlantRun run = run_plant(plant, corrector.observations(), scene, commanded_from_controls(scene, s.next.controls), 0);
   corrector.record(s, run.measured, "trial_0");
   const std::string state_dir = dir.path("state");
-  write_corrector_state(state_dir, scene, settings, s);
+  write_corrector_state(state_dir, scene, StoredCorrection{settings, s, {}});
   EXPECT_TRUE(std::filesystem::exists(state_dir + "/trial_1/controls.csv"));
   EXPECT_TRUE(std::filesystem::exists(state_dir + "/trial_1/joint_trajectory.json"));
   const StoredCorrection back = read_corrector_state(state_dir, scene);

@@ -52,6 +52,13 @@ TEST(CorrectCli, ThrowsOneCallEachMakeThePlantLoopsPlans) {
   EXPECT_EQ(k, 2) << "trials 0, 1, 2";
   EXPECT_FALSE(std::filesystem::exists(state + "/trial_3"));
 
+  // A throw recorded twice is refused (here on a fresh state that has recorded trial 0).
+  const std::string twice = dir.path("twice");
+  ASSERT_EQ(run_cli("correct " + scene + " --plan " + plan + " --state " + twice + settings).code, 0);
+  ASSERT_EQ(run_cli("correct " + scene + " --state " + twice + " --measured " + dir.path("recorded_0")).code, 0);
+  const testing::CliRun again = run_cli("correct " + scene + " --state " + twice + " --measured " + dir.path("recorded_0"));
+  EXPECT_NE(again.code, 0);
+  EXPECT_TRUE(contains(again.output, "recorded already, as trial 0")) << again.output;
   // A finished correction takes no throw; a started one takes no new plan or settings.
   const std::string recorded = dir.path("recorded_0");
   EXPECT_TRUE(contains(run_cli("correct " + scene + " --state " + state + " --measured " + recorded).output, "finished"));

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "fling/api/corrector_files.hpp"
 
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -16,6 +18,15 @@ namespace fling {
 namespace {
 
 using nlohmann::json;
+
+/// FNV-1a, 64 bits, as 16 hex digits: a file's identity across calls (not a security hash).
+std::string digest(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
 constexpr const char* kStateFormat = "fling-corrector-state-1";
 constexpr const char* kMeasurementFormat = "fling-measurement-1";
 
@@ -80,8 +91,9 @@ JointTrajectory plan_joint_trajectory(const Scene& scene, const MatX& U) {
 
 bool has_corrector_state(const std::string& dir) { return is_regular_input_file(path_in(dir, "state.json")); }
 
-void write_corrector_state(const std::string& dir, const Scene& scene, const CorrectSettings& settings,
-                           const CorrectorState& state) {
+void write_corrector_state(const std::string& dir, const Scene& scene, const StoredCorrection& correction) {
+  const CorrectSettings& settings = correction.settings;
+  const CorrectorState& state = correction.state;
   ensure_directory(dir);
   if (!state.finished) {
     // The plan first, the state that names it last: a crash between them leaves the previous state.
@@ -108,7 +120,8 @@ void write_corrector_state(const std::string& dir, const Scene& scene, const Cor
             {"best_trial", state.best_trial},
             {"lambda", state.lambda},
             {"radius", state.radius},
-            {"trials", trials}};
+            {"trials", trials},
+            {"measurements", correction.measurements}};
   if (!state.finished) j["next"] = record_json(state.next);
   write_text_file(path_in(dir, "state.json"), j.dump(1) + "\n");
 }
@@ -143,6 +156,7 @@ StoredCorrection read_corrector_state(const std::string& dir, const Scene& scene
   c.state.best_trial = get<int>(j, "best_trial", path, "");
   c.state.lambda = get<double>(j, "lambda", path, "");
   c.state.radius = get<double>(j, "radius", path, "");
+  if (j.contains("measurements")) c.measurements = get<std::vector<std::string>>(j, "measurements", path, "");
   const json trials = get<json>(j, "trials", path, "");
   FLING_CHECK(trials.is_array(), path, "/trials", trials.dump().substr(0, 80), "expected the array of the trials measured so far");
   for (size_t i = 0; i < trials.size(); ++i) {
@@ -191,9 +205,15 @@ StoredCorrection advance_correction(const Scene& scene, const std::string& dir, 
     const TrialCorrector corrector(scene, c.settings);
     const std::string file = measurement_path(measured);
     const TrialMeasurement m = read_measurement_json(file, scene, corrector.observations());
+    const std::string id = digest(read_input_file(file, "measurement", kMaxTextInputBytes));
+    for (size_t k = 0; k < c.measurements.size(); ++k)
+      FLING_CHECK(c.measurements[k] != id, file, "", "", "this throw was recorded already, as trial ", k,
+                  ": measure the next plan (", dir, "/trial_", c.state.next.trial, "/) first");
     corrector.record(c.state, m.values, file);
+    c.measurements.resize(c.state.trials.size() - 1);
+    c.measurements.push_back(id);
   }
-  write_corrector_state(dir, scene, c.settings, c.state);
+  write_corrector_state(dir, scene, c);
   return c;
 }
 

@@ -19,6 +19,9 @@ namespace fling {
 struct StoredCorrection {
   CorrectSettings settings;
   CorrectorState state;
+  /// Per trial recorded from a file: a digest of its measured.json (FNV-1a, 64 bits, hex), so the same throw
+  /// given twice is refused instead of counting as the next one; "" for a trial recorded otherwise.
+  std::vector<std::string> measurements;
 };
 
 /// A per-step plan as the joint trajectory files hold it: the initial configuration at t = 0, then u_i at t_{i+1}.
@@ -27,8 +30,7 @@ JointTrajectory plan_joint_trajectory(const Scene& scene, const MatX& U);
 /// Whether DIR holds a corrector state.
 bool has_corrector_state(const std::string& dir);
 /// Writes DIR/state.json (after the plan of the next trial, if any, as DIR/trial_<k>/).
-void write_corrector_state(const std::string& dir, const Scene& scene, const CorrectSettings& settings,
-                           const CorrectorState& state);
+void write_corrector_state(const std::string& dir, const Scene& scene, const StoredCorrection& correction);
 /// InputError naming DIR/state.json and the field: not a state, a state of another scene (name, steps or
 /// controlled joints differ), malformed fields.
 StoredCorrection read_corrector_state(const std::string& dir, const Scene& scene);
@@ -37,7 +39,7 @@ StoredCorrection read_corrector_state(const std::string& dir, const Scene& scene
 /// starts from `plan` with `settings` (InputError naming DIR when no plan is given); else it continues the state
 /// (InputError for a new plan, or for `changed_settings`: the names of settings given again, which the state keeps
 /// from its start). With `measured` (a trial folder or its measured.json) it records that throw (InputError when
-/// the correction is finished). The state is written back; it is returned.
+/// the correction is finished, or when that file's content was recorded before). The state is written back; it is returned.
 StoredCorrection advance_correction(const Scene& scene, const std::string& dir, const std::optional<MatX>& plan,
                                     const CorrectSettings& settings, const std::vector<std::string>& changed_settings,
                                     const std::string& measured);
