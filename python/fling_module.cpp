@@ -372,7 +372,7 @@ PYBIND11_MODULE(_fling, m) {
   m.def("_correct_trial",
         [](ScenePtr scene, const std::string& state, std::optional<MatX> controls, const std::string& csv,
            std::optional<int> trials, std::optional<double> tolerance, std::optional<double> lead,
-           std::optional<double> lambda, const std::string& measured) {
+           std::optional<double> lambda, std::optional<double> rate, const std::string& measured) {
           py::gil_scoped_release release;
           std::optional<MatX> plan = controls;
           if (!plan && !csv.empty()) plan = controls_at_steps(*scene, commanded_from_csv(*scene, csv));
@@ -382,11 +382,12 @@ PYBIND11_MODULE(_fling, m) {
           if (tolerance) s.tolerance = *tolerance, given.push_back("tolerance");
           if (lead) s.lead = *lead, given.push_back("lead");
           if (lambda) s.lambda = *lambda, given.push_back("lambda");
+          if (rate) s.rate = *rate, given.push_back("rate");
           advance_correction(*scene, state, plan, s, given, measured);
           return read_input_file(path_in(state, "state.json"), "corrector state", kMaxTextInputBytes);
         },
         py::arg("scene"), py::arg("state"), py::arg("controls"), py::arg("csv"), py::arg("trials"), py::arg("tolerance"),
-        py::arg("lead"), py::arg("lambda_"), py::arg("measured"));
+        py::arg("lead"), py::arg("lambda_"), py::arg("rate"), py::arg("measured"));
   // Issue 35: a lab's recording of a throw to measured.json; returns ingest.json's text.
   m.def("_ingest",
         [](ScenePtr scene, const std::string& trial, const std::string& markers, const std::string& robot_markers,

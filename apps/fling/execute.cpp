@@ -24,6 +24,7 @@ struct ExecuteArgs {
   double tolerance = 0;
   double lambda = CorrectSettings{}.lambda;
   double lead = 0;
+  double rate = 0;
   std::string markers;
   double capture_rate = 100;
   int trial = 0;
@@ -79,6 +80,7 @@ CorrectSettings correct_settings(const ExecuteArgs& args) {
   settings.tolerance = args.tolerance;
   settings.lambda = args.lambda;
   settings.lead = args.lead;
+  settings.rate = args.rate;
   return settings;
 }
 
@@ -114,10 +116,10 @@ void run_correct_from_files(const Scene& scene, const ExecuteArgs& args, const s
     std::printf("%s: correction finished after %zu trials; best trial %d (max position miss %.3e m): %s/trial_%d/\n",
                 scene.spec.name.c_str(), c.state.trials.size(), best.trial, best.max_position_miss, args.state.c_str(), best.trial);
   else
-    std::printf("%s: run %s/trial_%d/%s on the robot next, then `fling correct %s --state %s --measured TRIAL_DIR`\n",
-                scene.spec.name.c_str(), args.state.c_str(), c.state.next.trial,
-                c.settings.lead > 0 ? "command.csv (the plan sent early by the lead)" : "joint_trajectory.json",
-                args.scene.c_str(), args.state.c_str());
+    std::printf("%s: send %s/trial_%d/joint_trajectory.json (or command.csv: %g Hz%s) to the robot next, then `fling correct %s "
+                "--state %s --measured TRIAL_DIR`\n", scene.spec.name.c_str(), args.state.c_str(), c.state.next.trial,
+                c.settings.rate > 0 ? c.settings.rate : 1 / scene.spec.time_step,
+                c.settings.lead > 0 ? ", sent early by the lead" : "", args.scene.c_str(), args.state.c_str());
 }
 
 void add_common(CLI::App* cmd, ExecuteArgs& args) {
@@ -171,6 +173,8 @@ void add_correct(CLI::App& app) {
   cmd->add_option("--lambda", args->lambda, "initial Levenberg–Marquardt λ, relative to the mean |diagonal| of the Gauss–Newton Hessian")
       ->capture_default_str();
   cmd->add_option("--tolerance", args->tolerance, "stop once every position miss is at most this, m (0: run all trials)");
+  cmd->add_option("--rate", args->rate, "--state: what the robot is sent is sampled at its controller's rate, Hz (default: the plan's steps)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--out,-o", args->out, "output folder (--plant)")->capture_default_str();
   cmd->callback([args, cmd] {
     const Scene scene = load_scene(args->scene);
@@ -182,7 +186,7 @@ void add_correct(CLI::App& app) {
     }
     FLING_CHECK(!args->state.empty(), "", "--state", "", "give --plant PLANT.json (a simulated plant) or --state DIR (a robot's throws)");
     std::vector<std::string> given;
-    for (const char* option : {"--trials", "--lambda", "--tolerance", "--lead"})
+    for (const char* option : {"--trials", "--lambda", "--tolerance", "--lead", "--rate"})
       if (cmd->count(option) > 0) given.push_back(option);
     run_correct_from_files(scene, *args, given);
   });

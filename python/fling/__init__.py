@@ -235,15 +235,16 @@ def correct(scene: Scene, plan: Plan | np.ndarray | str | os.PathLike, plant: st
 
 def correct_trial(scene: Scene, state: str | os.PathLike, *, plan: Plan | np.ndarray | str | os.PathLike | None = None,
                   measured: str | os.PathLike | None = None, trials: int | None = None, tolerance: float | None = None,
-                  lead: float | None = None, lambda_: float | None = None) -> dict:
+                  lead: float | None = None, lambda_: float | None = None, rate: float | None = None) -> dict:
     """One call of a robot's correction kept in the folder ``state``, as ``fling correct --state``: the first call
     starts it from ``plan`` (the settings given, else the defaults; ``state/trial_0/`` is the first throw's plan);
     later calls record the throw ``measured`` (a trial folder with measured.json, as ``ingest`` writes it) and write
-    the next plan to ``state/trial_<k>/``. Settings given again after the start are refused. Returns state.json's
-    content."""
+    the next plan to ``state/trial_<k>/`` (``rate``: what the robot is sent, sampled at its controller's rate, Hz).
+    Settings given again after the start are refused. Returns state.json's content."""
     controls, csv = _plan_source(scene, plan) if plan is not None else (None, "")
     return json.loads(_fling._correct_trial(scene, os.fspath(state), controls, csv, trials, tolerance,
                                             None if lead is None else float(lead), lambda_,
+                                            None if rate is None else float(rate),
                                             os.fspath(measured) if measured is not None else ""))
 
 

@@ -11,6 +11,7 @@
 #include "fling/api/corrector_files.hpp"
 #include "fling/api/execute_plan.hpp"
 #include "fling/core/input_file.hpp"
+#include "fling/io/csv.hpp"
 #include "fling/io/output_file.hpp"
 #include "support/input_error.hpp"
 #include "support/mesh_checks.hpp"
@@ -108,6 +109,24 @@ TEST(CorrectorFiles, AFailedThrowIsRejectedAndTheNextStepHeldShorter) {
   EXPECT_DOUBLE_EQ(s.radius, CorrectSettings{}.shrink * first_step);
   EXPECT_LE(s.next.step_norm, s.radius * (1 + 1e-9));
   EXPECT_EQ(s.next.trial, 2);
+}
+
+TEST(CorrectorFiles, WhatTheRobotIsSentIsAtItsControllersRateWithTheLead) {
+  const Scene& scene = pendulum();
+  CorrectSettings settings;
+  settings.rate = 4 / scene.spec.time_step;  // every plan step is a sample
+  settings.lead = scene.spec.time_step;      // one step early
+  TempDir dir;
+  const CorrectorState s = TrialCorrector(scene, settings).start(pendulum_plan());
+  write_corrector_state(dir.path("state"), scene, StoredCorrection{settings, s, {}});
+  const JointTrajectory sent = read_joint_trajectory_csv(dir.path("state") + "/trial_0/command.csv");
+  ASSERT_EQ(sent.num_samples(), 4 * (scene.spec.steps - 1) + 1);  // the sent command ends a lead early
+  for (int i = 1; i < sent.num_samples(); ++i) EXPECT_NEAR(sent.times[i] - sent.times[i - 1], 1 / settings.rate, 1e-12);
+  // At the plan's steps: u_{k+1} sent at t_k (one step early), the initial configuration at t = 0.
+  EXPECT_EQ(sent.positions.row(0), scene.initial_controls.transpose());
+  for (int k = 1; k + 1 < scene.spec.steps; ++k)
+    EXPECT_LT((sent.positions.row(4 * k) - pendulum_plan().row(k)).norm(), 1e-12) << "step " << k;
+  EXPECT_TRUE(std::filesystem::exists(dir.path("state") + "/trial_0/joint_trajectory.json"));
 }
 
 TEST(CorrectorFiles, BadStatesAndMeasurementsNameTheFileAndField) {

@@ -37,7 +37,7 @@ TEST(CorrectCli, ThrowsOneCallEachMakeThePlantLoopsPlans) {
 
   const testing::CliRun started = run_cli("correct " + scene + " --plan " + plan + " --state " + state + settings);
   ASSERT_EQ(started.code, 0) << started.output;
-  EXPECT_TRUE(contains(started.output, "trial_0/command.csv"));
+  EXPECT_TRUE(contains(started.output, "trial_0/joint_trajectory.json")) << started.output;
   int k = 0;
   for (; k < 10; ++k) {
     const std::string trial = state + "/trial_" + std::to_string(k), recorded = dir.path("recorded_" + std::to_string(k));

@@ -99,12 +99,14 @@ void write_corrector_state(const std::string& dir, const Scene& scene, const Sto
     // The plan first, the state that names it last: a crash between them leaves the previous state.
     const std::string sub = path_in(dir, "trial_" + std::to_string(state.next.trial));
     ensure_directory(sub);
-    const JointTrajectory plan = plan_joint_trajectory(scene, state.next.controls);
-    write_joint_trajectory_csv(path_in(sub, "controls.csv"), plan);
-    write_ros_joint_trajectory_json(path_in(sub, "joint_trajectory.json"), plan, scene.robot->links.front());
-    if (settings.lead > 0)
-      write_joint_trajectory_csv(path_in(sub, "command.csv"),
-                                 to_joint_trajectory(scene, advanced(commanded_from_controls(scene, state.next.controls), settings.lead)));
+    // controls.csv: the plan on the model's clock; command.csv and joint_trajectory.json: what the robot is sent
+    // (the lead applied, at its controller's rate).
+    write_joint_trajectory_csv(path_in(sub, "controls.csv"), plan_joint_trajectory(scene, state.next.controls));
+    const double rate = settings.rate > 0 ? settings.rate : 1 / scene.spec.time_step;
+    const JointTrajectory sent = to_joint_trajectory(
+        scene, sampled_at_rate(scene, advanced(commanded_from_controls(scene, state.next.controls), settings.lead), rate));
+    write_joint_trajectory_csv(path_in(sub, "command.csv"), sent);
+    write_ros_joint_trajectory_json(path_in(sub, "joint_trajectory.json"), sent, scene.robot->links.front());
   }
   json trials = json::array();
   for (const TrialRecord& t : state.trials) trials.push_back(record_json(t));
@@ -115,7 +117,8 @@ void write_corrector_state(const std::string& dir, const Scene& scene, const Sto
             {"joints", controlled_names(*scene.robot)},
             {"settings",
              {{"trials", settings.trials}, {"lambda", settings.lambda}, {"lambda_factor", settings.lambda_factor},
-              {"shrink", settings.shrink}, {"tolerance", settings.tolerance}, {"lead", settings.lead}}},
+              {"shrink", settings.shrink}, {"tolerance", settings.tolerance}, {"lead", settings.lead},
+              {"rate", settings.rate}}},
             {"finished", state.finished},
             {"best_trial", state.best_trial},
             {"lambda", state.lambda},
@@ -147,6 +150,7 @@ StoredCorrection read_corrector_state(const std::string& dir, const Scene& scene
   c.settings.shrink = get<double>(s, "shrink", path, "/settings");
   c.settings.tolerance = get<double>(s, "tolerance", path, "/settings");
   c.settings.lead = get<double>(s, "lead", path, "/settings");
+  c.settings.rate = get<double>(s, "rate", path, "/settings");
   try {
     c.settings.validate();
   } catch (const InputError& e) {

@@ -63,6 +63,19 @@ MatX controls_at_steps(const Scene& scene, const CommandedTrajectory& command) {
                                 {VecX::Zero(nc), VecX::Zero(nc)}, step_times(scene.spec.time_step, scene.spec.steps));
 }
 
+CommandedTrajectory sampled_at_rate(const Scene& scene, const CommandedTrajectory& command, double rate) {
+  FLING_CHECK(rate > 0 && std::isfinite(rate), "", "rate", std::to_string(rate), "must be a finite rate > 0 Hz");
+  const double end = command.times.empty() ? 0.0 : command.times.back();
+  CommandedTrajectory out;  // uniform, through the last sample (held after it)
+  const long last = static_cast<long>(std::ceil(end * rate - 1e-9));
+  for (long k = 0; k <= std::max(last, 1L); ++k) out.times.push_back(static_cast<double>(k) / rate);
+  const Eigen::Index nc = command.positions.cols();
+  out.positions = track_joint_trajectory(command.times, command.positions, scene.initial_controls,
+                                         {VecX::Zero(nc), VecX::Zero(nc)}, out.times);
+  out.positions.row(0) = scene.initial_controls.transpose();
+  return out;
+}
+
 JointTrajectory to_joint_trajectory(const Scene& scene, const CommandedTrajectory& c) {
   JointTrajectory jt;
   jt.joint_names = controlled_names(*scene.robot);

@@ -35,6 +35,9 @@ JointTrajectory to_joint_trajectory(const Scene& scene, const CommandedTrajector
 CommandedTrajectory commanded_from_controls(const Scene& scene, const MatX& controls);
 /// The command sampled at the scene's steps (linear interpolation): #steps × n_c.
 MatX controls_at_steps(const Scene& scene, const CommandedTrajectory& command);
+/// The command sampled at `rate` Hz from t = 0 (the initial configuration) through its last sample (linear between
+/// samples, held after the last): what a robot's controller takes at its own rate. InputError for a rate that is not > 0.
+CommandedTrajectory sampled_at_rate(const Scene& scene, const CommandedTrajectory& command, double rate);
 /// The command sent `lead` seconds early, q_sent(t) = q(t + lead): what compensates a robot's known tracking
 /// delay d (lead = d; the joints then follow q itself after t = d, and move towards it from the start before).
 /// The samples after `lead`, shifted; the robot ramps from its initial configuration to the first. InputError

@@ -93,6 +93,7 @@ void CorrectSettings::validate() const {
   FLING_CHECK(shrink > 0 && shrink < 1, "", "shrink", std::to_string(shrink), "must lie in (0, 1)");
   FLING_CHECK(tolerance >= 0 && std::isfinite(tolerance), "", "tolerance", std::to_string(tolerance), "must be >= 0 (m)");
   FLING_CHECK(lead >= 0 && std::isfinite(lead), "", "lead", std::to_string(lead), "must be a finite time >= 0 s");
+  FLING_CHECK(rate >= 0 && std::isfinite(rate), "", "rate", std::to_string(rate), "must be a finite rate >= 0 Hz (0: the plan's steps)");
 }
 
 std::vector<double> observation_misses(const std::vector<TaskObservation>& observations, const VecX& residual) {

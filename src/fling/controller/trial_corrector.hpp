@@ -32,6 +32,9 @@ struct CorrectSettings {
   double tolerance = 0;
   /// s ≥ 0: every trial's command goes to the robot this much early (advanced(): a known tracking delay).
   double lead = 0;
+  /// Hz: what is sent to the robot (joint_trajectory.json, command.csv) is sampled at its controller's rate; 0:
+  /// at the plan's steps.
+  double rate = 0;
   void validate() const;  ///< InputError naming the setting
 };
 
