@@ -47,6 +47,28 @@ def random_plant(rng, k, scene):
                           "encoders": {"rate": rng.choice([250, 1000]), "noise": 1e-5, "dropout": 0.01}}}
 
 
+def rotation_matrix(v):
+    """exp([v]x) by Rodrigues' formula."""
+    angle = math.sqrt(sum(a * a for a in v))
+    if angle == 0:
+        return [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    x, y, z = (a / angle for a in v)
+    c, s, C = math.cos(angle), math.sin(angle), 1 - math.cos(angle)
+    return [[c + x * x * C, x * y * C - z * s, x * z * C + y * s],
+            [y * x * C + z * s, c + y * y * C, y * z * C - x * s],
+            [z * x * C - y * s, z * y * C + x * s, c + z * z * C]]
+
+
+def frame_errors(ingest, mocap):
+    """The registration's rotation error (the angle of R̂ᵀR, rad) and translation error (m) against the truth."""
+    R = rotation_matrix(mocap["rotation"])
+    Rh = ingest["registration"]["rotation"]
+    trace = sum(Rh[i][j] * R[i][j] for i in range(3) for j in range(3))  # tr(R̂ᵀR)
+    angle = math.acos(max(-1.0, min(1.0, (trace - 1) / 2)))
+    t, th = mocap["translation"], ingest["registration"]["translation"]
+    return angle, math.sqrt(sum((a - b) ** 2 for a, b in zip(t, th)))
+
+
 def true_miss(execution_dir):
     """The plant's own (noise-free) miss of the throw: the largest target distance or placement mean distance, m."""
     s = json.loads((execution_dir / "summary.json").read_text())
@@ -125,12 +147,15 @@ def main():
             misses[-1] = (miss, accepted)
         truth = plant["tracking"]
         ident = json.loads(material.read_text())["parameters"]
-        rows.append({"plant": k, "nominal": miss0, "throws": misses,
+        rotation_error, translation_error = frame_errors(ingest, plant["recording"]["mocap"])
+        kept = json.loads((state / "state.json").read_text())["best_trial"]
+        rows.append({"plant": k, "nominal": miss0, "throws": misses, "kept": misses[kept][0],
+                     "frame_error": (rotation_error, translation_error),
                      "offset": (ingest["clock"]["offset"], plant["recording"]["mocap"]["clock_offset"]),
                      "delay": (ingest["tracking"]["delay"], truth["delay"]), "lag": (ingest["tracking"]["lag"], truth.get("lag", 0)),
                      "identified": ident, "plant_overrides": plant["overrides"]})
-        best = min(m for m, ok in misses if ok is not False)
-        print(f"plant {k}: nominal {1e3 * miss0:.2f} mm → re-planned {1e3 * misses[0][0]:.2f} mm → best {1e3 * best:.3f} mm; "
+        print(f"plant {k}: nominal {1e3 * miss0:.2f} mm → re-planned {1e3 * misses[0][0]:.2f} mm → kept {1e3 * misses[kept][0]:.3f} mm; "
+              f"frame {1e3 * rotation_error:.2f} mrad / {1e3 * translation_error:.2f} mm; "
               f"offset {ingest['clock']['offset']:+.4f} (true {plant['recording']['mocap']['clock_offset']:+.4f}) s, "
               f"delay {1e3 * ingest['tracking']['delay']:.2f} (true {1e3 * truth['delay']:.2f}) ms, "
               f"lag {1e3 * ingest['tracking']['lag']:.2f} (true {1e3 * truth.get('lag', 0):.2f}) ms", flush=True)
