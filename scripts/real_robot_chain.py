@@ -82,6 +82,8 @@ def main():
     ap.add_argument("--plants", type=int, default=10)
     ap.add_argument("--corrections", type=int, default=3)
     ap.add_argument("--seed", type=int, default=35)
+    ap.add_argument("--tolerance", type=float, default=0.0,
+                    help="stop correcting once every measured position miss is at most this, m (0: every correction)")
     ap.add_argument("--params", default="density,shear_modulus,bulk_modulus,damping")
     ap.add_argument("--out", default=None, help="default: out/real_robot_chain/<scene>")
     a = ap.parse_args()
@@ -134,7 +136,7 @@ def main():
         run([fling, "solve", replanned_scene, "--quiet", "--refine", "1", "--initial", lab / "replanned_coarse" / "controls.csv",
              "--out", lab / "replanned"])
         run([fling, "correct", replanned_scene, "--plan", lab / "replanned", "--state", state, "--trials", a.corrections,
-             "--lead", f"{lead:.6f}"])
+             "--lead", f"{lead:.6f}", "--tolerance", a.tolerance])
         misses = []
         for t in range(a.corrections + 1):
             st = json.loads((state / "state.json").read_text())
