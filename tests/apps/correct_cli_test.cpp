@@ -3,9 +3,12 @@
 // simulated plant (`--plant`), byte for byte; what does not fit a state is refused.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "support/cli_run.hpp"
 #include "support/mesh_checks.hpp"
@@ -105,6 +108,26 @@ TEST(CorrectCli, TheRealRobotLoopRunsOnRecordedFilesAlone) {
     ASSERT_EQ(corrected.code, 0) << corrected.output;
   }
   EXPECT_TRUE(contains(text_of(state + "/state.json"), "\"finished\": true"));
+  // The same throw as the C3D a mocap system writes (an independent writer; its clock starts at the first frame):
+  // the same measurement, the clocks' offset shifted by the CSV's first time.
+  const std::string lab = dir.path("lab_0"), c3d = dir.path("lab_c3d");
+  std::filesystem::create_directories(c3d);
+  ASSERT_EQ(std::system((std::string(FLING_PYTHON3) + " " + FLING_SOURCE_DIR + "/tests/support/c3d_writer.py --from-csv " + lab +
+                         "/markers.csv " + c3d + "/markers.c3d").c_str()), 0);
+  for (const char* f : {"encoders.csv", "command.csv"}) std::filesystem::copy_file(lab + "/" + f, c3d + "/" + f);
+  const testing::CliRun from_c3d = run_cli("ingest " + scene + " " + c3d + " --markers " + markers + " --robot-markers " + robot_markers);
+  ASSERT_EQ(from_c3d.code, 0) << from_c3d.output;
+  const nlohmann::json a = nlohmann::json::parse(text_of(lab + "/ingest.json")), b = nlohmann::json::parse(text_of(c3d + "/ingest.json"));
+  std::istringstream csv(text_of(lab + "/markers.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::getline(csv, line);
+  const double first = std::stod(line.substr(0, line.find(',')));
+  EXPECT_NEAR(b["clock"]["offset"].get<double>(), a["clock"]["offset"].get<double>() + first, 1e-5);
+  const nlohmann::json ma = nlohmann::json::parse(text_of(lab + "/measured.json")), mb = nlohmann::json::parse(text_of(c3d + "/measured.json"));
+  for (size_t i = 0; i < ma["observations"].size(); ++i)
+    for (size_t d = 0; d < ma["observations"][i]["value"].size(); ++d)
+      EXPECT_NEAR(mb["observations"][i]["value"][d].get<double>(), ma["observations"][i]["value"][d].get<double>(), 1e-5);
   // A recording without the robot's markers cannot be registered.
   const testing::CliRun bad = run_cli("ingest " + scene + " " + dir.path("lab_0") + " --markers " + markers + " --robot-markers " + markers);
   EXPECT_EQ(bad.code, 2);

@@ -5,6 +5,8 @@ the C++ reader, so a misreading of the manual on one side shows as a mismatch.
 
 Usage: c3d_writer.py OUTDIR [CASE...]  writes OUTDIR/<case>.c3d for every case below (or those named) and, for
 the valid ones,
+       c3d_writer.py --from-csv MOTION.csv OUT.c3d  writes a motion CSV (uniform times, m; empty cells missing) as
+the float C3D a motion-capture system would hand over (its clock starts at the first frame);
 OUTDIR/<case>.csv: what the writer meant, as a motion CSV (time from 0 at the first stored frame, m, empty
 cells for invalid samples) whose first line "# tolerance T" is how far a reader may be off (m): 0 for float
 data, half a scale step for int16 data."""
@@ -105,17 +107,21 @@ def parameter_section(fmt, groups, params, order=None, next_patch=None):
 
 def write_one(folder, name, processor=84, scale=-0.1, units="mm", rate=100.0, frames=4, markers=3,
                labels=None, analog_channels=0, analog_samples=1, invalid=(), locked=False, shuffled=False,
-               mixed_case=False, long_frames=None, label_split=255, drop=(), tweak=None):
+               mixed_case=False, long_frames=None, label_split=255, drop=(), tweak=None, data=None):
     """One C3D file and the CSV of its intended values. Marker j at frame k is at a smooth, distinct position;
     `invalid` holds (frame, marker) pairs written with residual −1 (and junk coordinates); long_frames "trial"
     or "long" gives the frame count in TRIAL:ACTUAL_START/END_FIELD or POINT:LONG_FRAMES (POINT:FRAMES 65535);
-    `drop` names POINT parameters left out (the reader takes the header's words instead)."""
+    `drop` names POINT parameters left out (the reader takes the header's words instead); `data` (frames × markers
+    of (x, y, z) in `units`, or None for a missing sample) replaces the smooth positions."""
     fmt = Format(processor)
     floats = scale < 0
     metres = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}.get(units.lower(), 1.0)
     labels = labels if labels is not None else ["marker%d" % j for j in range(markers)]
     truth = [[(100 * j + 12.5 * math.sin(0.3 * k + j), -50.25 * j + 70 * math.sin(0.1 * k),
                300 + 20 * math.cos(0.05 * k) - 3.3 * j) for j in range(markers)] for k in range(frames)]
+    if data is not None:
+        invalid = set(invalid) | {(k, j) for k in range(frames) for j in range(markers) if data[k][j] is None}
+        truth = [[x if x is not None else (0.0, 0.0, 0.0) for x in row] for row in data]
     analog_per_frame = analog_channels * analog_samples
     p = ("Point", "Rate") if mixed_case else ("POINT", "RATE")
     params = [
@@ -257,7 +263,27 @@ def write_all(folder, only=()):
     write_case(folder, "bad_sample_nan", tweak={"bytes": lambda b: b[:len(b) - 16] + nan_x + b[len(b) - 12:]}, **good)
 
 
+def write_motion_csv_as_c3d(csv_path, c3d_path):
+    with open(csv_path) as f:
+        rows = [line.strip().split(",") for line in f if line.strip() and not line.startswith("#")]
+    header, body = rows[0], rows[1:]
+    names = [header[c][:-2] for c in range(1, len(header), 3)]
+    times = [float(r[0]) for r in body]
+    step = (times[-1] - times[0]) / (len(times) - 1)
+    if any(abs(b - a - step) > 1e-9 for a, b in zip(times, times[1:])):
+        sys.exit(f"{csv_path}: times are not uniform: a C3D file has one rate")
+    data = [[tuple(float(r[1 + 3 * j + d]) for d in range(3)) if all(r[1 + 3 * j + d] for d in range(3)) else None
+             for j in range(len(names))] for r in body]
+    folder, name = os.path.split(os.path.splitext(c3d_path)[0])
+    write_one(folder or ".", name, scale=-1.0, units="m", rate=1 / step, frames=len(body), markers=len(names),
+              labels=names, data=data)
+    os.remove(os.path.join(folder or ".", name + ".csv"))  # what the writer meant: the input itself
+
+
 if __name__ == "__main__":
     if len(sys.argv) < 2:
         sys.exit(__doc__)
-    write_all(sys.argv[1], sys.argv[2:])
+    if sys.argv[1] == "--from-csv":
+        write_motion_csv_as_c3d(sys.argv[2], sys.argv[3])
+    else:
+        write_all(sys.argv[1], sys.argv[2:])
